@@ -1,0 +1,76 @@
+# pmm: PMM test analysis and manoeuvre simulation. Builds libpmm, the pmm
+# program, the tests (ctest) and the benchmarks. Options:
+#   PMM_WERROR    warnings are errors (on in CI through the Makefile)
+#   PMM_SANITIZE  build everything with AddressSanitizer and UBSan
+cmake_minimum_required(VERSION 3.18)
+project(pmm VERSION 0.1.0 LANGUAGES C)
+
+set(CMAKE_C_STANDARD 11)
+set(CMAKE_C_STANDARD_REQUIRED ON)
+set(CMAKE_C_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo)
+endif()
+
+option(PMM_WERROR "Treat warnings as errors" OFF)
+option(PMM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+add_compile_options(-Wall -Wextra -Wshadow -Wstrict-prototypes -Wno-unused-parameter)
+add_compile_definitions(_POSIX_C_SOURCE=200809L)
+if(PMM_WERROR)
+  add_compile_options(-Werror)
+endif()
+if(PMM_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# ---- dependencies: each one named by its Debian package when missing ----
+find_package(PkgConfig)
+if(NOT PKG_CONFIG_FOUND)
+  message(FATAL_ERROR "pkg-config not found: install the Debian package 'pkg-config' (or run scripts/deps.sh)")
+endif()
+
+macro(pmm_require_pc var module debpkg)
+  pkg_check_modules(${var} IMPORTED_TARGET ${module})
+  if(NOT ${var}_FOUND)
+    message(FATAL_ERROR "${module} not found: install the Debian package '${debpkg}' (or run scripts/deps.sh)")
+  endif()
+endmacro()
+
+macro(pmm_require_lib var header lib debpkg)
+  find_path(${var}_INCLUDE_DIR ${header} PATH_SUFFIXES suitesparse)
+  find_library(${var}_LIBRARY ${lib})
+  if(NOT ${var}_INCLUDE_DIR OR NOT ${var}_LIBRARY)
+    message(FATAL_ERROR "${header} / lib${lib} not found: install the Debian package '${debpkg}' (or run scripts/deps.sh)")
+  endif()
+endmacro()
+
+pmm_require_pc(GSL gsl libgsl-dev)
+pmm_require_pc(INIH inih libinih-dev)
+pmm_require_pc(PLPLOT plplot libplplot-dev)
+pmm_require_lib(CSV csv.h csv libcsv-dev)
+pmm_require_lib(SPQR SuiteSparseQR_C.h spqr libsuitesparse-dev)
+pmm_require_lib(CHOLMOD cholmod.h cholmod libsuitesparse-dev)
+pmm_require_lib(SSCONFIG SuiteSparse_config.h suitesparseconfig libsuitesparse-dev)
+
+# ---- libpmm ----
+configure_file(include/pmm/version.h.in ${CMAKE_BINARY_DIR}/include/pmm/version.h @ONLY)
+file(GLOB PMM_LIB_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/lib/*.c)
+add_library(pmm STATIC ${PMM_LIB_SOURCES})
+target_include_directories(pmm PUBLIC ${CMAKE_SOURCE_DIR}/include ${CMAKE_BINARY_DIR}/include
+  PRIVATE ${CMAKE_SOURCE_DIR}/lib ${CSV_INCLUDE_DIR} ${SPQR_INCLUDE_DIR})
+target_link_libraries(pmm PUBLIC PkgConfig::GSL PkgConfig::INIH PkgConfig::PLPLOT
+  ${CSV_LIBRARY} ${SPQR_LIBRARY} ${CHOLMOD_LIBRARY} ${SSCONFIG_LIBRARY} m)
+
+# ---- the pmm program ----
+file(GLOB PMM_TOOL_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tools/*.c)
+add_executable(pmm-cli ${PMM_TOOL_SOURCES})
+set_target_properties(pmm-cli PROPERTIES OUTPUT_NAME pmm RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+target_include_directories(pmm-cli PRIVATE ${CMAKE_SOURCE_DIR}/tools)
+target_link_libraries(pmm-cli PRIVATE pmm)
+
+# ---- tests and benchmarks ----
+enable_testing()
+add_subdirectory(tests)
+add_subdirectory(bench)

@@ -1,0 +1,8 @@
+/* pmm/pmm.h: all of libpmm's public headers. */
+#ifndef PMM_PMM_H
+#define PMM_PMM_H
+
+#include <pmm/version.h>
+#include <pmm/error.h>
+
+#endif

@@ -1,0 +1,29 @@
+# Unit tests: every tests/test_*.c is one program and one ctest test.
+# End-to-end tests: every tests/e2e_*.sh is run with the pmm binary and the
+# source tree as arguments. Bad-input cases: every folder testdata/bad/<case>/
+# is one test run by tests/bad_input.sh (see testdata/bad/README.md).
+file(GLOB PMM_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.c)
+foreach(src ${PMM_UNIT_TESTS})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/lib)
+  target_link_libraries(${name} PRIVATE pmm)
+  target_compile_definitions(${name} PRIVATE PMM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  add_test(NAME ${name} COMMAND ${name} WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+endforeach()
+
+file(GLOB PMM_E2E_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/e2e_*.sh)
+foreach(script ${PMM_E2E_TESTS})
+  get_filename_component(name ${script} NAME_WE)
+  add_test(NAME ${name} COMMAND sh ${script} $<TARGET_FILE:pmm-cli> ${CMAKE_SOURCE_DIR}
+    WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
+endforeach()
+
+file(GLOB PMM_BAD_CASES LIST_DIRECTORIES true CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/testdata/bad/*)
+foreach(dir ${PMM_BAD_CASES})
+  if(IS_DIRECTORY ${dir})
+    get_filename_component(name ${dir} NAME)
+    add_test(NAME bad_${name} COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/bad_input.sh
+      $<TARGET_FILE:pmm-cli> ${dir})
+  endif()
+endforeach()

@@ -1,0 +1,76 @@
+/* Helpers shared by the pmm commands: strict option parsing, error reports
+ * with the exit-code policy (2 bad input/usage, 1 failed computation), and a
+ * checked flush of stdout so that a failed write is never silent. */
+#include "commands.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdlib.h>
+
+int pmm_cli_flush_stdout(void)
+{
+	if (fflush(stdout) != 0 || ferror(stdout)) {
+		fprintf(stderr, "pmm: error writing to standard output\n");
+		return PMM_EXIT_FAIL;
+	}
+	return PMM_EXIT_OK;
+}
+
+int pmm_cli_report(const char *cmd, int status, const pmm_error *err)
+{
+	char buf[PMM_ERROR_TEXT_MAX + PMM_ERROR_PATH_MAX + 64];
+	if (err && err->code != PMM_OK)
+		pmm_error_format(err, buf, sizeof buf);
+	else
+		snprintf(buf, sizeof buf, "%s", pmm_strerror(status));
+	fprintf(stderr, "pmm %s: %s\n", cmd, buf);
+	switch (status) {
+	case PMM_EINVAL:
+	case PMM_EIO:
+	case PMM_EPARSE:
+	case PMM_EDATA:
+	case PMM_ERANGE:
+	case PMM_ENOTFOUND:
+		return PMM_EXIT_USAGE;
+	default:
+		return PMM_EXIT_FAIL;
+	}
+}
+
+int pmm_cli_usage_error(const char *cmd, const char *fmt, ...)
+{
+	va_list ap;
+	fprintf(stderr, "pmm %s: ", cmd);
+	va_start(ap, fmt);
+	vfprintf(stderr, fmt, ap);
+	va_end(ap);
+	fprintf(stderr, "\nTry 'pmm %s --help'.\n", cmd);
+	return PMM_EXIT_USAGE;
+}
+
+int pmm_cli_parse_double(const char *s, double *out)
+{
+	if (!s || !*s)
+		return -1;
+	char *end;
+	errno = 0;
+	double v = strtod(s, &end);
+	if (errno || *end || !isfinite(v))
+		return -1;
+	*out = v;
+	return 0;
+}
+
+int pmm_cli_parse_int(const char *s, long lo, long hi, long *out)
+{
+	if (!s || !*s)
+		return -1;
+	char *end;
+	errno = 0;
+	long v = strtol(s, &end, 10);
+	if (errno || *end || v < lo || v > hi)
+		return -1;
+	*out = v;
+	return 0;
+}

@@ -1,0 +1,36 @@
+/* The pmm program's commands and the helpers they share (tools/cli.c). */
+#ifndef PMM_TOOLS_COMMANDS_H
+#define PMM_TOOLS_COMMANDS_H
+
+#include <pmm/error.h>
+#include <stdio.h>
+
+struct pmm_command {
+	const char *name;
+	const char *summary;
+	int (*run)(int argc, char **argv); /* argv[0] is the command name */
+};
+
+int cmd_harmonics(int argc, char **argv);
+
+/* Exit codes of the program. */
+enum { PMM_EXIT_OK = 0, PMM_EXIT_FAIL = 1, PMM_EXIT_USAGE = 2 };
+
+/* Flushes stdout and turns a failed write (disk full, closed pipe) into an
+ * error message and exit code 1. Returns the exit code to use. */
+int pmm_cli_flush_stdout(void);
+
+/* Prints "pmm CMD: file:line:col: text" to stderr and returns the exit code
+ * for the status: 2 for bad input or usage, 1 for a failed computation. */
+int pmm_cli_report(const char *cmd, int status, const pmm_error *err);
+
+/* Prints "pmm CMD: message\nTry 'pmm CMD --help'." and returns 2. */
+int pmm_cli_usage_error(const char *cmd, const char *fmt, ...)
+	__attribute__((format(printf, 2, 3)));
+
+/* Strict number parsing for options: the whole string must be a finite
+ * number. Returns 0 on success, -1 otherwise. */
+int pmm_cli_parse_double(const char *s, double *out);
+int pmm_cli_parse_int(const char *s, long lo, long hi, long *out);
+
+#endif

@@ -1,0 +1,41 @@
+/* The pmm program: dispatches `pmm <command> ...` to one file per command. */
+#include "commands.h"
+
+#include <pmm/pmm.h>
+#include <stdio.h>
+#include <string.h>
+
+static const struct pmm_command commands[] = {
+	{"harmonics", "first-harmonic and steady analysis of a PMM campaign", cmd_harmonics},
+};
+
+static void usage(FILE *f)
+{
+	fprintf(f, "Usage: pmm <command> [options] [arguments]\n"
+		   "       pmm --help | --version\n\nCommands:\n");
+	for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++)
+		fprintf(f, "  %-12s %s\n", commands[i].name, commands[i].summary);
+	fprintf(f, "\n`pmm <command> --help` describes each command.\n");
+}
+
+int main(int argc, char **argv)
+{
+	pmm_gsl_quiet();
+	if (argc < 2) {
+		usage(stderr);
+		return 2;
+	}
+	if (!strcmp(argv[1], "--help") || !strcmp(argv[1], "-h")) {
+		usage(stdout);
+		return pmm_cli_flush_stdout();
+	}
+	if (!strcmp(argv[1], "--version")) {
+		printf("pmm %s\n", pmm_version());
+		return pmm_cli_flush_stdout();
+	}
+	for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++)
+		if (!strcmp(argv[1], commands[i].name))
+			return commands[i].run(argc - 1, argv + 1);
+	fprintf(stderr, "pmm: unknown command '%s'\nTry 'pmm --help'.\n", argv[1]);
+	return 2;
+}
