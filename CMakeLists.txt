@@ -16,7 +16,7 @@ option(PMM_WERROR "Treat warnings as errors" OFF)
 option(PMM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 
 add_compile_options(-Wall -Wextra -Wshadow -Wstrict-prototypes -Wno-unused-parameter)
-add_compile_definitions(_POSIX_C_SOURCE=200809L)
+add_compile_definitions(_DEFAULT_SOURCE)  # POSIX plus M_PI and madvise
 if(PMM_WERROR)
   add_compile_options(-Werror)
 endif()

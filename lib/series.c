@@ -5,7 +5,6 @@
  * every message (libcsv itself does not count lines, and drops blank lines),
  * and lets comment lines be skipped before libcsv sees them. The file is read
  * in blocks, so memory is the columns kept plus one block. */
-#define _DEFAULT_SOURCE /* madvise */
 #include <pmm/series.h>
 
 #include <csv.h>
