@@ -4,5 +4,6 @@
 
 #include <pmm/version.h>
 #include <pmm/error.h>
+#include <pmm/regress.h>
 
 #endif
