@@ -122,7 +122,8 @@ typedef struct sparse_ws {
 	int started;
 	cholmod_sparse *a;         /* scaled copy of the design */
 	SuiteSparseQR_C_factorization *qr;
-	double *scale;             /* p column norms */
+	double *scale;             /* p powers of two near the column norms */
+	double *norm;              /* p column norms (1 for a zero column) */
 	double *colss;             /* p column SS for VIF */
 	double *w;                 /* p x p, row-major: E R^-1 (scaled) */
 	double *bs;                /* p scaled coefficients */
@@ -137,6 +138,7 @@ static void sparse_ws_free(sparse_ws *s)
 		cholmod_l_finish(&s->cc);
 	}
 	free(s->scale);
+	free(s->norm);
 	free(s->colss);
 	free(s->w);
 	free(s->bs);
@@ -182,6 +184,7 @@ static int scaled_copy(sparse_ws *s, const pmm_regress_input *in)
 			sum += A->values[k];
 		}
 		s->scale[j] = pow2_scale(sqrt(ss));
+		s->norm[j] = ss > 0.0 ? sqrt(ss) : 1.0;
 		double mean = sum / (double)s->n, css = 0.0;
 		for (long k = b; k < e; k++) {
 			ri[k] = A->rowind[k];
@@ -453,7 +456,9 @@ static int leverages(sparse_ws *s, pmm_regress_result *res)
 	return PMM_OK;
 }
 
-/* cond(A~) = sigma_max(W) / sigma_min(W), since W = E R^-1; without R at
+/* The condition number of X with unit-length columns (as the dense
+ * engine): A~ S has them for S = diag(scale / norm), and its E R^-1 is
+ * S^-1 W, so cond = sigma_max(S^-1 W) / sigma_min(S^-1 W). Without R at
  * hand, a rank-deficient design is reported as infinitely ill-conditioned. */
 static int condition(sparse_ws *s, pmm_regress_result *res)
 {
@@ -468,7 +473,8 @@ static int condition(sparse_ws *s, pmm_regress_result *res)
 	if (m && v && sv && work) {
 		for (size_t i = 0; i < p; i++)
 			for (size_t j = 0; j < p; j++)
-				gsl_matrix_set(m, i, j, s->w[i * p + j]);
+				gsl_matrix_set(m, i, j, s->w[i * p + j] *
+					       s->norm[i] / s->scale[i]);
 		status = PMM_EFAILED;
 		if (gsl_linalg_SV_decomp(m, v, sv, work) == GSL_SUCCESS) {
 			double smin = gsl_vector_get(sv, p - 1);
@@ -595,10 +601,11 @@ int pmm_regress_sparse(const pmm_regress_input *in, pmm_regress_result **out,
 	s.p = in->p;
 	pmm_regress_result *res = pmm_regress_result_alloc_(in, &o, PMM_REGRESS_SPARSE);
 	s.scale = malloc(s.p * sizeof *s.scale);
+	s.norm = malloc(s.p * sizeof *s.norm);
 	s.colss = malloc(s.p * sizeof *s.colss);
 	s.w = calloc(s.p * s.p, sizeof *s.w);
 	s.bs = calloc(s.p, sizeof *s.bs);
-	if (!res || !s.scale || !s.colss || !s.w || !s.bs) {
+	if (!res || !s.scale || !s.norm || !s.colss || !s.w || !s.bs) {
 		sparse_ws_free(&s);
 		pmm_regress_result_free(res);
 		return pmm_error_set(err, PMM_ENOMEM, NULL, 0, 0,
