@@ -5,5 +5,7 @@
 #include <pmm/version.h>
 #include <pmm/error.h>
 #include <pmm/regress.h>
+#include <pmm/term.h>
+#include <pmm/model.h>
 
 #endif
