@@ -1,2 +1,303 @@
+/* pmm harmonics: one row per run of a campaign: steady means (modes A, B) or
+ * first-harmonic in-phase and out-of-phase components (modes C-F) of X', Y',
+ * N', with the kinematic amplitudes and quality flags; or, with --linear, the
+ * linear derivatives of pure sway and pure yaw per condition. Runs are
+ * analysed one at a time; the table is written only when every run succeeded
+ * (or, with --keep-going, marked incomplete). */
 #include "commands.h"
-int cmd_harmonics(int argc, char **argv) { (void)argc; (void)argv; return 1; }
+
+#include <pmm/analysis.h>
+#include <pmm/campaign.h>
+#include <pmm/version.h>
+
+#include <getopt.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define DEG (M_PI / 180.0)
+
+static const char usage_text[] =
+	"Usage: pmm harmonics [OPTIONS] CAMPAIGN\n"
+	"Analyse every run of a PMM campaign (an INI file, docs/campaign-format.md):\n"
+	"steady means and standard deviations for modes A and B, first-harmonic\n"
+	"in-phase and out-of-phase components for modes C-F, of X', Y', N' in the\n"
+	"prime system, with the motion amplitudes and a quality verdict per run.\n"
+	"\n"
+	"Options:\n"
+	"  -f, --format FMT   csv (default, full precision, a header with units),\n"
+	"                     text or markdown (for people; coefficients x 1e5)\n"
+	"  -l, --linear       print the linear derivatives from pure sway (Y'v, Y'v.,\n"
+	"                     N'v, N'v.) and pure yaw (Y'r, Y'r., N'r, N'r.) instead\n"
+	"  -r, --run ID       analyse only this run (may be repeated)\n"
+	"  -k, --keep-going   analyse the other runs when one fails; the table is then\n"
+	"                     marked incomplete and the exit code is still 2\n"
+	"  -h, --help         this help\n"
+	"\n"
+	"Conventions (docs/harmonics.md): X' = X/(0.5 rho U^2 L^2), N' = N/(0.5 rho U^2 L^3),\n"
+	"v' = v/U, r' = r L/U with U the mean carriage speed and L = Lpp. Sway and surge\n"
+	"phases refer to the measured displacement y0 = y0a sin(wt) (in-phase = sine),\n"
+	"yaw phases to the measured yaw angle psi = psia cos(wt) (in-phase = cosine).\n"
+	"The header says whether the model's inertia was removed from the forces.\n"
+	"\n"
+	"Exit status: 0 ok, 1 a failed computation or write, 2 bad usage or bad input.\n";
+
+enum fmt { FMT_CSV, FMT_TEXT, FMT_MD };
+
+struct opts {
+	enum fmt fmt;
+	int linear, keep_going;
+	char **only;
+	int nonly;
+};
+
+static int selected(const struct opts *o, const char *id)
+{
+	if (o->nonly == 0)
+		return 1;
+	for (int i = 0; i < o->nonly; i++)
+		if (!strcmp(o->only[i], id))
+			return 1;
+	return 0;
+}
+
+static const char *inertia_text(const pmm_campaign *c)
+{
+	if (!c->forces_include_inertia)
+		return "forces as logged: the log holds hydrodynamic forces (no model inertia in them)";
+	if (c->remove_inertia)
+		return "forces are hydrodynamic: the model's inertia (m, Iz, xG) was removed from the logged forces";
+	return "forces INCLUDE the model's inertia (not removed): dynamic components are hydrodynamic minus rigid-body";
+}
+
+static void preamble(const pmm_campaign *c, const char *lead)
+{
+	printf("%spmm %s harmonics: campaign '%s', model '%s', Lpp = %.6g m, rho = %.6g kg/m^3\n", lead,
+	       pmm_version(), c->name, c->ship.name, c->ship.lpp, c->ship.rho);
+	printf("%sprime system (SNAME): X',Y' = F/(0.5 rho U^2 L^2), N' = N/(0.5 rho U^2 L^3), v' = v/U, "
+	       "r' = r L/U, v.' = v. L/U^2, r.' = r. L^2/U^2; U = mean carriage speed\n", lead);
+	printf("%sphases: sway/surge in-phase = sine of y0 = y0a sin(wt) (eq. 2); yaw in-phase = cosine of "
+	       "psi = psia cos(wt) (eq. 3); steady runs: mean and sd, in = out = 0\n", lead);
+	printf("%s%s\n", lead, inertia_text(c));
+}
+
+static void csv_row(const pmm_run_result *r)
+{
+	char flags[128];
+	const pmm_component *cs[3] = {&r->X, &r->Y, &r->N};
+	printf("%s,%c,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%zu,%.17g,%.17g,%.17g,%.17g,%.17g,"
+	       "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g",
+	       r->id, r->mode, r->h_t, r->U, r->fn, r->omega_nominal, r->omega, r->omega_prime,
+	       r->periods, r->nused, r->beta / DEG, r->delta / DEG, r->eta, r->sway_amp,
+	       r->yaw_amp / DEG, r->v_amp, r->vdot_amp, r->r_amp, r->rdot_amp, r->u_amp, r->udot_amp);
+	for (int j = 0; j < 3; j++)
+		printf(",%.17g,%.17g,%.17g", cs[j]->mean, cs[j]->in, cs[j]->out);
+	for (int j = 0; j < 3; j++)
+		printf(",%.17g,%.17g,%.17g", cs[j]->se_mean, cs[j]->se_in, cs[j]->se_out);
+	for (int j = 0; j < 3; j++)
+		printf(",%.17g", cs[j]->sd);
+	printf(",%.17g,%.17g,%.17g,%s,%s\n", r->Y.snr, r->N.snr,
+	       fmax(r->Y.higher_share, r->N.higher_share),
+	       r->inertia_removed ? "removed" : (r->inertia_included ? "included" : "none"),
+	       pmm_flags_text(r->flags, flags, sizeof flags));
+}
+
+static void csv_table(const pmm_campaign *c, const pmm_run_result *res, size_t n)
+{
+	preamble(c, "# ");
+	printf("run,mode,h_T,U [m/s],Fn,omega_nominal [rad/s],omega [rad/s],omega' [-],periods,samples,"
+	       "beta [deg],delta [deg],eta,y0a [m],psia [deg],v'a,v.'a,r'a,r.'a,u'a,u.'a,"
+	       "X'0,X'in,X'out,Y'0,Y'in,Y'out,N'0,N'in,N'out,"
+	       "se X'0,se X'in,se X'out,se Y'0,se Y'in,se Y'out,se N'0,se N'in,se N'out,"
+	       "sd X',sd Y',sd N',snr Y',snr N',higher share,inertia,flags\n");
+	for (size_t i = 0; i < n; i++)
+		csv_row(&res[i]);
+}
+
+static void people_table(const pmm_campaign *c, const pmm_run_result *res, size_t n, int md)
+{
+	const char *lead = md ? "" : "# ";
+	preamble(c, lead);
+	printf("%scoefficients x 1e5; beta, delta in deg; omega in rad/s\n\n", lead);
+	static const char *const cols[] = {"run", "mode", "h/T", "Fn", "omega", "periods", "beta",
+					   "delta", "v'a", "r'a", "X'0", "Y'0", "Y'in", "Y'out",
+					   "N'0", "N'in", "N'out", "flags"};
+	const int ncol = (int)(sizeof cols / sizeof cols[0]);
+	for (int j = 0; j < ncol; j++)
+		printf(md ? "| %s " : (j < 2 ? "%-9s" : "%10s"), cols[j]);
+	printf(md ? "|\n" : "\n");
+	if (md) {
+		for (int j = 0; j < ncol; j++)
+			printf("|---");
+		printf("|\n");
+	}
+	for (size_t i = 0; i < n; i++) {
+		const pmm_run_result *r = &res[i];
+		char flags[128], mode[2] = {(char)r->mode, 0};
+		double v[] = {r->h_t, r->fn, r->omega, r->periods, r->beta / DEG, r->delta / DEG,
+			      r->v_amp, r->r_amp, 1e5 * r->X.mean, 1e5 * r->Y.mean, 1e5 * r->Y.in,
+			      1e5 * r->Y.out, 1e5 * r->N.mean, 1e5 * r->N.in, 1e5 * r->N.out};
+		printf(md ? "| %s | %s " : "%-9s%-9s", r->id, mode);
+		for (size_t j = 0; j < sizeof v / sizeof v[0]; j++) {
+			if (isnan(v[j]))
+				printf(md ? "| - " : "%10s", "-");
+			else
+				printf(md ? "| %.5g " : "%10.5g", v[j]);
+		}
+		printf(md ? "| %s |\n" : "%10s\n", pmm_flags_text(r->flags, flags, sizeof flags));
+	}
+}
+
+static void linear_table(const pmm_campaign *c, const pmm_linear *lin, size_t n, enum fmt fmt)
+{
+	int inertia = 0;
+	for (size_t i = 0; i < n; i++)
+		inertia |= lin[i].inertia_included;
+	const char *lead = fmt == FMT_MD ? "" : "# ";
+	preamble(c, lead);
+	printf("%slinear derivatives from unflagged pure-sway (C) and zero-drift yaw (D) runs%s\n", lead,
+	       fmt == FMT_CSV ? "" : ", x 1e5");
+	if (inertia)
+		printf("%sWARNING: forces include the inertia: Y'v. is Y'v.-m', Y'r is Y'r-m', N'r. is N'r.-I'z\n", lead);
+	if (fmt != FMT_CSV)
+		printf("\n");
+	static const char *const cols[] = {"h_T", "Fn", "sway runs", "yaw runs", "Y'v", "Y'v.", "N'v",
+					   "N'v.", "Y'r", "Y'r.", "N'r", "N'r."};
+	const int ncol = 12;
+	for (int j = 0; j < ncol; j++)
+		printf(fmt == FMT_CSV ? "%s%s" : fmt == FMT_MD ? "| %s " : "%s%10s",
+		       fmt == FMT_CSV && j ? "," : "", cols[j]);
+	printf(fmt == FMT_MD ? "|\n" : "\n");
+	if (fmt == FMT_MD) {
+		for (int j = 0; j < ncol; j++)
+			printf("|---");
+		printf("|\n");
+	}
+	for (size_t i = 0; i < n; i++) {
+		const pmm_linear *l = &lin[i];
+		double v[] = {l->yv, l->yvd, l->nv, l->nvd, l->yr, l->yrd, l->nr, l->nrd};
+		if (fmt == FMT_CSV) {
+			printf("%.17g,%.17g,%d,%d", l->h_t, l->fn, l->nsway, l->nyaw);
+			for (int j = 0; j < 8; j++)
+				printf(",%.17g", v[j]);
+		} else {
+			printf(fmt == FMT_MD ? "| %g | %g | %d | %d " : "%10g%10g%10d%10d", l->h_t, l->fn,
+			       l->nsway, l->nyaw);
+			for (int j = 0; j < 8; j++)
+				printf(fmt == FMT_MD ? "| %.5g " : "%10.5g", 1e5 * v[j]);
+			if (fmt == FMT_MD)
+				printf("|");
+		}
+		printf("\n");
+	}
+}
+
+static int parse_args(int argc, char **argv, struct opts *o)
+{
+	static const struct option longopts[] = {
+		{"format", required_argument, NULL, 'f'}, {"linear", no_argument, NULL, 'l'},
+		{"run", required_argument, NULL, 'r'},    {"keep-going", no_argument, NULL, 'k'},
+		{"help", no_argument, NULL, 'h'},         {NULL, 0, NULL, 0}};
+	int ch;
+	optind = 1;
+	while ((ch = getopt_long(argc, argv, "f:lr:kh", longopts, NULL)) != -1) {
+		switch (ch) {
+		case 'f':
+			if (!strcmp(optarg, "csv"))
+				o->fmt = FMT_CSV;
+			else if (!strcmp(optarg, "text"))
+				o->fmt = FMT_TEXT;
+			else if (!strcmp(optarg, "markdown") || !strcmp(optarg, "md"))
+				o->fmt = FMT_MD;
+			else
+				return pmm_cli_usage_error("harmonics", "unknown format '%s' (csv, text, markdown)", optarg);
+			break;
+		case 'l':
+			o->linear = 1;
+			break;
+		case 'r':
+			o->only[o->nonly++] = optarg;
+			break;
+		case 'k':
+			o->keep_going = 1;
+			break;
+		case 'h':
+			fputs(usage_text, stdout);
+			return -1;
+		default:
+			return pmm_cli_usage_error("harmonics", "bad option");
+		}
+	}
+	if (optind != argc - 1)
+		return pmm_cli_usage_error("harmonics", optind >= argc ? "missing CAMPAIGN file"
+								       : "expected one CAMPAIGN file");
+	return 0;
+}
+
+int cmd_harmonics(int argc, char **argv)
+{
+	struct opts o = {.fmt = FMT_CSV};
+	o.only = calloc((size_t)argc, sizeof *o.only);
+	if (!o.only)
+		return PMM_EXIT_FAIL;
+	int st = parse_args(argc, argv, &o);
+	if (st != 0) {
+		free(o.only);
+		return st < 0 ? pmm_cli_flush_stdout() : st;
+	}
+	pmm_error err;
+	pmm_campaign *c;
+	st = pmm_campaign_read(argv[optind], &c, &err);
+	if (st != PMM_OK) {
+		free(o.only);
+		return pmm_cli_report("harmonics", st, &err);
+	}
+	for (int i = 0; i < o.nonly; i++)
+		if (!pmm_campaign_find_run(c, o.only[i])) {
+			fprintf(stderr, "pmm harmonics: no run '%s' in %s\n", o.only[i], c->path);
+			free(o.only);
+			pmm_campaign_free(c);
+			return PMM_EXIT_USAGE;
+		}
+	pmm_run_result *res = calloc(c->nrun, sizeof *res);
+	size_t n = 0, failed = 0;
+	int exit_code = PMM_EXIT_OK;
+	for (size_t i = 0; res && i < c->nrun; i++) {
+		if (!selected(&o, c->run[i].id))
+			continue;
+		st = pmm_analyse_run(c, &c->run[i], &res[n], &err);
+		if (st == PMM_OK) {
+			n++;
+			continue;
+		}
+		exit_code = pmm_cli_report("harmonics", st, &err);
+		failed++;
+		if (!o.keep_going)
+			break;
+	}
+	if (!res)
+		exit_code = PMM_EXIT_FAIL;
+	if (res && (failed == 0 || o.keep_going)) {
+		if (o.linear) {
+			pmm_linear lin[64];
+			size_t nlin = 0;
+			if (pmm_linear_quicklook(res, n, lin, 64, &nlin) != PMM_OK) {
+				fprintf(stderr, "pmm harmonics: more than 64 conditions for --linear\n");
+				exit_code = PMM_EXIT_USAGE;
+			} else {
+				linear_table(c, lin, nlin, o.fmt);
+			}
+		} else if (o.fmt == FMT_CSV) {
+			csv_table(c, res, n);
+		} else {
+			people_table(c, res, n, o.fmt == FMT_MD);
+		}
+		if (failed)
+			printf("# INCOMPLETE: %zu run(s) failed, see the messages on stderr\n", failed);
+	}
+	int wr = pmm_cli_flush_stdout();
+	free(res);
+	free(o.only);
+	pmm_campaign_free(c);
+	return exit_code ? exit_code : wr;
+}

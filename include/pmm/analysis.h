@@ -1,0 +1,112 @@
+/* pmm/analysis.h: the analysis of one PMM run: steady means (modes A, B) or
+ * first-harmonic in-phase and out-of-phase components (modes C-F) of X', Y',
+ * N' in the prime system, with the run's kinematic amplitudes and a verdict
+ * on its quality.
+ *
+ * Conventions (docs/harmonics.md):
+ * - Prime system: X' = X / (1/2 rho U^2 L^2), N' = N / (1/2 rho U^2 L^3),
+ *   v' = v/U, r' = r L/U, v.' = v. L/U^2, r.' = r. L^2/U^2, with U the mean
+ *   carriage speed of the analysis window and L = Lpp.
+ * - Phase reference: the measured motion, not the command. Sway (C) and surge
+ *   (F): the time origin makes the measured displacement a pure sine,
+ *   y0 = y0a sin(w t); then F(t) = F0 + A cos(w t) + B sin(w t), with
+ *   B = in-phase, A = out-of-phase (the paper's eq. 2). Yaw (D, E): the origin
+ *   makes the yaw angle a pure cosine, psi = psi_a cos(w t) + psi_0; then
+ *   F(t) = F0 + A sin(w t) + B cos(w t), B = in-phase, A = out-of-phase (eq. 3).
+ * - Forces are hydrodynamic when the inertia was removed (inertia_removed);
+ *   otherwise they include the model's inertia, and the output says so. */
+#ifndef PMM_ANALYSIS_H
+#define PMM_ANALYSIS_H
+
+#include <pmm/campaign.h>
+#include <pmm/harmonics.h>
+#include <pmm/kinematics.h>
+
+/* Quality flags of a run (bits). A flagged run is reported, not dropped:
+ * later stages leave flagged runs out and say so. */
+enum {
+	PMM_FLAG_FREQUENCY = 1 << 0,  /* measured frequency far from the nominal */
+	PMM_FLAG_SNR = 1 << 1,        /* first harmonic of Y' or N' weak against the noise */
+	PMM_FLAG_HARMONICS = 1 << 2,  /* large share of higher harmonics in Y' or N' */
+	PMM_FLAG_TREND = 1 << 3,      /* steady run: the window has a trend */
+	PMM_FLAG_AMPLITUDE = 1 << 4,  /* measured motion amplitude differs from the nominal by > 10 % */
+	PMM_FLAG_IRREGULAR = 1 << 5,  /* sampling steps vary by more than 1 % */
+	PMM_FLAG_SHORT = 1 << 6,      /* fewer than 2 periods (dynamic) analysed */
+	PMM_FLAG_MODE = 1 << 7        /* the motion looks like another dynamic mode */
+};
+
+/* Writes the names of the set flags ("frequency|snr") into buf, or "ok". */
+char *pmm_flags_text(unsigned flags, char *buf, size_t size);
+
+/* One force or moment coefficient of a run, prime system. For steady runs
+ * in = out = 0 and sd is the standard deviation over the window; for dynamic
+ * runs mean/in/out are the harmonic components and sd the residual RMS. */
+typedef struct pmm_component {
+	double mean, in, out;
+	double se_mean, se_in, se_out;
+	double sd;
+	double higher_share;
+	double snr;
+	double trend;        /* steady: change over the window / max(|mean|, sd) */
+} pmm_component;
+
+typedef struct pmm_run_result {
+	char id[PMM_NAME_MAX];
+	int mode;
+	double h_t;
+	double U;            /* mean carriage speed, m/s */
+	double fn;           /* Froude number U / sqrt(g Lpp) */
+	size_t nsamples;     /* in the file */
+	size_t nused;        /* in the analysis window */
+	double t0, t1;       /* window, s */
+	double periods;      /* dynamic: periods analysed */
+	double omega_nominal, omega; /* rad/s; omega is measured (dynamic) */
+	double omega_prime;  /* omega L / U */
+	double beta;         /* mean drift angle, rad (from the yaw channel or nominal) */
+	double delta;        /* mean rudder angle, rad */
+	double eta;          /* mean propulsion ratio */
+	double prop_rate;    /* mean propeller rate, rps (NAN if no channel) */
+	/* measured motion amplitudes */
+	double sway_amp;     /* m */
+	double yaw_amp;      /* rad */
+	double surge_amp;    /* m */
+	double sway_phase;   /* combined mode: phase of sway ahead of yaw, rad */
+	/* prime-system amplitudes of the kinematics */
+	double v_amp, vdot_amp, r_amp, rdot_amp, u_amp, udot_amp;
+	pmm_component X, Y, N;
+	/* the full Fourier fits of X', Y', N' (prime) about the reference origin */
+	pmm_fourier fx, fy, fn_;
+	int inertia_removed;
+	int inertia_included; /* the forces (as output) still include the inertia */
+	unsigned flags;
+	double jitter;       /* max |dt - median dt| / median dt */
+} pmm_run_result;
+
+/* Analyses run r of campaign c: reads its log, checks it, and fills *out.
+ * Errors (bad input, exit code 2 in the CLI): the log's own errors (see
+ * pmm_series_read), time stamps not increasing, gaps in the sampling, a
+ * missing channel, a motion that does not match the declared mode, too short
+ * a record. err says file, line and what was expected. */
+int pmm_analyse_run(const pmm_campaign *c, const pmm_run *r, pmm_run_result *out,
+		    pmm_error *err);
+
+/* Linear derivatives from pure sway and pure yaw (the quick look): per
+ * condition (h/T rounded to 0.01, Fn to 0.0001) the least-squares slope
+ * through the origin of the components against the amplitudes:
+ *   pure sway (C):  Y'v = out / v'a,   Y'v. = -in / v.'a   (N likewise)
+ *   pure yaw (D, zero drift): Y'r = -out / r'a, Y'r. = -in / r.'a
+ * When the forces include the inertia the values are Y'v. - m', Y'r - m',
+ * N'r. - I'z etc.; `inertia_included` says so. Runs with flags are skipped. */
+typedef struct pmm_linear {
+	double h_t, fn;
+	int nsway, nyaw;
+	double yv, yvd, nv, nvd;  /* NAN when no pure-sway run */
+	double yr, yrd, nr, nrd;  /* NAN when no pure-yaw run */
+	int inertia_included;
+} pmm_linear;
+
+/* Fills lin[0..*nlin) (at most maxlin conditions) from results res[0..n). */
+int pmm_linear_quicklook(const pmm_run_result *res, size_t n, pmm_linear *lin, size_t maxlin,
+			 size_t *nlin);
+
+#endif

@@ -1,0 +1,138 @@
+/* pmm/campaign.h: a PMM test campaign: the model's particulars, the channel
+ * map of the run logs, the analysis settings and the list of runs, read from
+ * an INI file (libinih) and optionally a runs CSV. The format is documented in
+ * docs/campaign-format.md. All values are held in SI units (angles in
+ * radians), whatever units the file used. */
+#ifndef PMM_CAMPAIGN_H
+#define PMM_CAMPAIGN_H
+
+#include <pmm/error.h>
+#include <stddef.h>
+
+#define PMM_NAME_MAX 128
+#define PMM_PATH_MAX 1024
+
+/* The six test modes of the paper's Fig. 2. */
+typedef enum pmm_mode {
+	PMM_MODE_A = 'A', /* static drift angle (and speed) */
+	PMM_MODE_B = 'B', /* static rudder angle (and speed) */
+	PMM_MODE_C = 'C', /* pure sway */
+	PMM_MODE_D = 'D', /* yaw, with the heading tangent to the path, optionally with drift */
+	PMM_MODE_E = 'E', /* combined sway and yaw */
+	PMM_MODE_F = 'F'  /* surge */
+} pmm_mode;
+
+/* "static drift", "pure sway", ...; NULL for an unknown mode letter. */
+const char *pmm_mode_name(int mode);
+/* Non-zero for the oscillatory modes C-F. */
+int pmm_mode_is_dynamic(int mode);
+
+/* The model's particulars. Iz is about the origin of the ship axes
+ * (midship, on the centreline), kg m^2. */
+typedef struct pmm_ship {
+	char name[PMM_NAME_MAX];
+	double lpp, beam, draught;  /* m */
+	double mass;                /* kg */
+	double iz;                  /* kg m^2 about the origin */
+	double kzz;                 /* radius of gyration about G, m (0 if Iz was given) */
+	double xg;                  /* centre of gravity forward of the origin, m */
+	double rho;                 /* water density, kg/m^3 (default 1000) */
+	double scale;               /* full scale / model scale (e.g. 40) */
+	int iz_assumed;             /* Iz came from an assumed radius of gyration */
+	int xg_assumed;             /* xG was not given: 0 assumed */
+} pmm_ship;
+
+/* The channels a run log may hold. */
+typedef enum pmm_channel_id {
+	PMM_CH_TIME,        /* s */
+	PMM_CH_SPEED,       /* carriage speed, m/s */
+	PMM_CH_SWAY,        /* sway position of the model (earth-fixed, + to starboard), m */
+	PMM_CH_SWAY_VEL,    /* sway velocity (earth-fixed), m/s, instead of the position */
+	PMM_CH_YAW,         /* yaw angle, + bow to starboard, rad */
+	PMM_CH_YAW_RATE,    /* yaw rate, rad/s, instead of the angle */
+	PMM_CH_RUDDER,      /* rudder angle, rad; + trailing edge to port (Y > 0, N < 0: turns to port) */
+	PMM_CH_PROPELLER,   /* propeller rate, rps */
+	PMM_CH_ETA,         /* propulsion ratio eta, - */
+	PMM_CH_X,           /* surge force, ship axes, + forward, N */
+	PMM_CH_Y,           /* sway force, ship axes, + to starboard, N */
+	PMM_CH_N,           /* yaw moment about the origin, + bow to starboard, N m */
+	PMM_CH_COUNT
+} pmm_channel_id;
+
+/* The INI key of a channel ("time", "speed", "sway", ...). */
+const char *pmm_channel_key(pmm_channel_id id);
+
+/* Where a channel is found in a run log and how to convert it to SI:
+ * value_SI = raw * factor, where factor = unit factor * user factor. */
+typedef struct pmm_channel {
+	int mapped;                  /* given in [channels]; else default names apply */
+	char column[PMM_NAME_MAX];   /* header name in the run CSV */
+	char unit[32];
+	double factor;
+	long line;                   /* line of the definition in the campaign file */
+} pmm_channel;
+
+/* Analysis settings ([analysis]); defaults in docs/campaign-format.md. */
+typedef struct pmm_analysis_opts {
+	int harmonics;               /* K, highest harmonic fitted (default 3) */
+	double skip_periods;         /* start-up transient skipped (default 1) */
+	int whole_periods;           /* use whole periods only (default 1) */
+	double frequency_search;     /* relative half-width of the omega search (0.1) */
+	double max_frequency_error;  /* flag |omega/omega_nominal - 1| above (0.02) */
+	double min_snr;              /* flag when first harmonic / noise is below (20) */
+	double max_higher_share;     /* flag when harmonics >= 2 carry more (0.25) */
+	double max_step_ratio;       /* a time step above this times the median is a gap (1.5) */
+	double steady_skip;          /* steady runs: start of the window, s or fraction */
+	int steady_skip_fraction;    /* steady_skip is a fraction of the record (default 0.1) */
+	double max_trend;            /* steady runs: flag |trend| above this fraction (0.1) */
+	double static_sway_tol;      /* static runs: max sway amplitude, m (0.005 Lpp) */
+	double static_yaw_tol;       /* static runs: max yaw oscillation, rad (0.5 deg) */
+} pmm_analysis_opts;
+
+/* One run of the test programme. Nominal values from the campaign. */
+typedef struct pmm_run {
+	char id[PMM_NAME_MAX];
+	char file[PMM_PATH_MAX];     /* resolved path of the run log */
+	int mode;                    /* 'A'..'F' */
+	double h_t;                  /* water depth / draught */
+	double speed;                /* nominal carriage speed, m/s */
+	double drift;                /* drift angle beta, rad (static or mean) */
+	double rudder;               /* rudder angle, rad */
+	double eta;                  /* propulsion ratio */
+	double sway_amplitude;       /* m */
+	double yaw_amplitude;        /* rad */
+	double surge_amplitude;      /* m */
+	double omega;                /* nominal angular frequency, rad/s */
+	char source[PMM_PATH_MAX];   /* the file that defined the run */
+	long line;                   /* and its line */
+} pmm_run;
+
+typedef struct pmm_campaign {
+	char path[PMM_PATH_MAX];
+	char dir[PMM_PATH_MAX];      /* folder of the campaign file: relative paths start here */
+	char name[PMM_NAME_MAX];
+	pmm_ship ship;
+	pmm_channel channel[PMM_CH_COUNT];
+	int forces_include_inertia;  /* the dynamometer sits between mechanism and model */
+	int remove_inertia;          /* subtract the model's inertia from the forces */
+	pmm_analysis_opts analysis;
+	size_t nrun;
+	pmm_run *run;
+} pmm_campaign;
+
+/* Reads a campaign file (and the runs CSV it names). On success *out is a new
+ * campaign owned by the caller (pmm_campaign_free). Errors: PMM_EIO,
+ * PMM_EPARSE (syntax, unknown section or key, bad number, unknown unit or
+ * mode), PMM_EDATA (missing or inconsistent particulars, no runs, duplicate
+ * run ids), with file, line and column in err. */
+int pmm_campaign_read(const char *path, pmm_campaign **out, pmm_error *err);
+
+void pmm_campaign_free(pmm_campaign *c);
+
+/* Looks a run up by id; NULL if absent. */
+const pmm_run *pmm_campaign_find_run(const pmm_campaign *c, const char *id);
+
+/* Default analysis settings for a model of length lpp. */
+void pmm_analysis_defaults(pmm_analysis_opts *a, double lpp);
+
+#endif

@@ -1,0 +1,52 @@
+/* pmm/kinematics.h: the model's motion in ship axes from the mechanism's
+ * measured motion, and the rigid-body (inertia) forces of the model.
+ *
+ * The mechanism moves the model along the tank at carriage speed U(t) with a
+ * lateral (sway) position y0(t), + to starboard, and a heading psi(t), + bow
+ * to starboard, all earth-fixed. In ship axes (x forward, y to starboard,
+ * origin at midship on the centreline):
+ *     u = U cos psi + y0' sin psi,    v = -U sin psi + y0' cos psi,    r = psi'
+ * and u., v., r. are the time derivatives of these components. The drift
+ * angle is beta = atan2(-v, u) (so a static yaw angle psi gives beta = psi).
+ *
+ * The model's own inertia (rigid-body dynamics about the origin, G at xG):
+ *     X_rb = m (u. - v r - xG r^2)
+ *     Y_rb = m (v. + u r + xG r.)
+ *     N_rb = Iz r. + m xG (v. + u r)
+ * A dynamometer between mechanism and model measures F_hydro - F_rb; pmm
+ * removes the inertia by adding F_rb back (docs/harmonics.md). */
+#ifndef PMM_KINEMATICS_H
+#define PMM_KINEMATICS_H
+
+#include <pmm/campaign.h>
+#include <pmm/harmonics.h>
+
+/* The fitted motion of one dynamic run: each signal is either a Fourier
+ * series (has_* set) or a constant. Times in s, SI units. */
+typedef struct pmm_motion {
+	int has_sway, has_yaw, has_speed;
+	pmm_fourier sway;    /* y0(t), m */
+	pmm_fourier yaw;     /* psi(t), rad */
+	pmm_fourier speed;   /* U(t), m/s */
+	double sway_const, yaw_const, speed_const;
+} pmm_motion;
+
+/* Ship-axis kinematics at one instant, SI. */
+typedef struct pmm_kin {
+	double u, v, r;      /* m/s, m/s, rad/s */
+	double ud, vd, rd;   /* m/s^2, m/s^2, rad/s^2 */
+	double psi;          /* rad */
+} pmm_kin;
+
+/* Evaluates the motion at time t. */
+void pmm_kinematics_at(const pmm_motion *m, double t, pmm_kin *k);
+
+/* The rigid-body forces of the model for kinematics k (see above). */
+void pmm_rigid_body(const pmm_ship *ship, const pmm_kin *k, double *x, double *y, double *n);
+
+/* Converts the Fourier series of a velocity into that of its position
+ * (integration term by term; the mean position is set to 0 and the mean
+ * velocity, which would make the position grow, is returned in *drift). */
+void pmm_fourier_integrate(const pmm_fourier *vel, pmm_fourier *pos, double *drift);
+
+#endif

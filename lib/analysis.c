@@ -1,0 +1,614 @@
+/* The analysis of one PMM run, from its log to prime-system components.
+ *
+ * Steps: resolve the channel map against the log's header (SIMMAN 2014 names
+ * by default), read the needed columns in SI, check the time base, then either
+ * average over the steady window (modes A, B) or fit the motion, measure its
+ * frequency, build ship-axis kinematics from the fitted motion, optionally add
+ * the model's inertia back to the forces, fit the forces' harmonics at the
+ * measured frequency, and refer their phases to the measured motion. */
+#include <pmm/analysis.h>
+#include <pmm/series.h>
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define G_ACCEL 9.80665
+#define DEG (M_PI / 180.0)
+
+/* Default column names: SIMMAN 2014 captive-test files name time, x, y, psi,
+ * u, v, r, X, Y, N; common logger names are accepted too. First match wins. */
+static const char *const default_names[PMM_CH_COUNT][4] = {
+	[PMM_CH_TIME] = {"time", "Time", "t", NULL},
+	[PMM_CH_SPEED] = {"U", "speed", "carriage_speed", NULL},
+	[PMM_CH_SWAY] = {"y", "y0", "sway", NULL},
+	[PMM_CH_SWAY_VEL] = {"ydot", "y0dot", NULL, NULL},
+	[PMM_CH_YAW] = {"psi", "yaw", NULL, NULL},
+	[PMM_CH_YAW_RATE] = {"r", "psidot", NULL, NULL},
+	[PMM_CH_RUDDER] = {"delta", "rudder", NULL, NULL},
+	[PMM_CH_PROPELLER] = {"n", "rps", NULL, NULL},
+	[PMM_CH_ETA] = {"eta", NULL, NULL, NULL},
+	[PMM_CH_X] = {"X", "Fx", NULL, NULL},
+	[PMM_CH_Y] = {"Y", "Fy", NULL, NULL},
+	[PMM_CH_N] = {"N", "Mz", NULL, NULL},
+};
+
+char *pmm_flags_text(unsigned flags, char *buf, size_t size)
+{
+	static const char *const names[] = {"frequency", "snr", "harmonics", "trend",
+					    "amplitude", "irregular", "short", "mode"};
+	size_t n = 0;
+	buf[0] = '\0';
+	for (unsigned i = 0; i < sizeof names / sizeof names[0]; i++)
+		if (flags & (1u << i)) {
+			int k = snprintf(buf + n, size > n ? size - n : 0, "%s%s", n ? "|" : "", names[i]);
+			n += k > 0 ? (size_t)k : 0;
+		}
+	if (!flags)
+		snprintf(buf, size, "ok");
+	return buf;
+}
+
+/* ---- reading the channels ---- */
+
+struct columns {
+	int idx[PMM_CH_COUNT];          /* column index in the series, or -1 */
+	const char *name[PMM_CH_COUNT];
+	double factor[PMM_CH_COUNT];
+};
+
+static int pick_columns(const pmm_campaign *c, const pmm_run *r, char **hdr, size_t nhdr,
+			struct columns *cols, const char **names, size_t *nnames, pmm_error *err)
+{
+	*nnames = 0;
+	for (int id = 0; id < PMM_CH_COUNT; id++) {
+		cols->idx[id] = -1;
+		const pmm_channel *ch = &c->channel[id];
+		const char *found = NULL;
+		if (ch->mapped) {
+			for (size_t f = 0; f < nhdr && !found; f++)
+				if (!strcmp(hdr[f], ch->column))
+					found = hdr[f];
+			if (!found)
+				return pmm_error_set(err, PMM_ENOTFOUND, r->file, 1, 0,
+						     "no column '%s' for channel '%s' (mapped in %s line %ld)",
+						     ch->column, pmm_channel_key(id), c->path, ch->line);
+			cols->factor[id] = ch->factor;
+		} else {
+			for (int k = 0; k < 4 && default_names[id][k] && !found; k++)
+				for (size_t f = 0; f < nhdr && !found; f++)
+					if (!strcmp(hdr[f], default_names[id][k]))
+						found = hdr[f];
+			cols->factor[id] = 1.0;
+		}
+		if (found) {
+			cols->idx[id] = (int)*nnames;
+			cols->name[id] = found;
+			names[(*nnames)++] = found;
+		}
+	}
+	return PMM_OK;
+}
+
+static int require(const struct columns *cols, const pmm_run *r, int id, int alt, const char *why,
+		   pmm_error *err)
+{
+	if (cols->idx[id] >= 0 || (alt >= 0 && cols->idx[alt] >= 0))
+		return PMM_OK;
+	if (alt >= 0)
+		return pmm_error_set(err, PMM_ENOTFOUND, r->file, 1, 0,
+				     "missing channel: run '%s' (%s) needs '%s' or '%s' (%s)", r->id,
+				     pmm_mode_name(r->mode), pmm_channel_key(id), pmm_channel_key(alt), why);
+	return pmm_error_set(err, PMM_ENOTFOUND, r->file, 1, 0,
+			     "missing channel: run '%s' (%s) needs '%s' (%s)", r->id, pmm_mode_name(r->mode),
+			     pmm_channel_key(id), why);
+}
+
+static int required_channels(const struct columns *cols, const pmm_run *r, pmm_error *err)
+{
+	int st = require(cols, r, PMM_CH_TIME, -1, "the time stamps", err);
+	if (!st)
+		st = require(cols, r, PMM_CH_X, -1, "the surge force", err);
+	if (!st)
+		st = require(cols, r, PMM_CH_Y, -1, "the sway force", err);
+	if (!st)
+		st = require(cols, r, PMM_CH_N, -1, "the yaw moment", err);
+	if (!st && (r->mode == 'C' || r->mode == 'E'))
+		st = require(cols, r, PMM_CH_SWAY, PMM_CH_SWAY_VEL, "the sway motion", err);
+	if (!st && (r->mode == 'D' || r->mode == 'E'))
+		st = require(cols, r, PMM_CH_YAW, PMM_CH_YAW_RATE, "the yaw motion", err);
+	if (!st && r->mode == 'F')
+		st = require(cols, r, PMM_CH_SPEED, -1, "the surge motion", err);
+	return st;
+}
+
+static int read_channels(const pmm_campaign *c, const pmm_run *r, pmm_series **s,
+			 struct columns *cols, pmm_error *err)
+{
+	char **hdr;
+	size_t nhdr;
+	int st = pmm_series_header(r->file, &hdr, &nhdr, err);
+	if (st != PMM_OK)
+		return st;
+	const char *names[PMM_CH_COUNT];
+	size_t nnames;
+	st = pick_columns(c, r, hdr, nhdr, cols, names, &nnames, err);
+	if (st == PMM_OK)
+		st = required_channels(cols, r, err);
+	if (st == PMM_OK)
+		st = pmm_series_read(r->file, names, nnames, s, err);
+	pmm_series_names_free(hdr, nhdr);
+	if (st != PMM_OK)
+		return st;
+	for (int id = 0; id < PMM_CH_COUNT; id++) {
+		if (cols->idx[id] < 0 || cols->factor[id] == 1.0)
+			continue;
+		double *x = (*s)->col[cols->idx[id]], f = cols->factor[id];
+		for (size_t i = 0; i < (*s)->nrow; i++)
+			x[i] *= f;
+	}
+	return PMM_OK;
+}
+
+static double *channel(const pmm_series *s, const struct columns *cols, int id)
+{
+	return cols->idx[id] >= 0 ? s->col[cols->idx[id]] : NULL;
+}
+
+/* ---- the time base ---- */
+
+static int cmp_double(const void *a, const void *b)
+{
+	double x = *(const double *)a, y = *(const double *)b;
+	return (x > y) - (x < y);
+}
+
+static int check_time(const pmm_campaign *c, const pmm_run *r, const pmm_series *s,
+		      const double *t, double *jitter, pmm_error *err)
+{
+	size_t n = s->nrow;
+	if (n < 8)
+		return pmm_error_set(err, PMM_EDATA, r->file, 0, 0,
+				     "only %zu samples: too short a record to analyse", n);
+	for (size_t i = 1; i < n; i++)
+		if (!(t[i] > t[i - 1]))
+			return pmm_error_set(err, PMM_EDATA, r->file, s->line[i], (long)1,
+					     "time %s: %.9g after %.9g on line %u (time stamps must increase)",
+					     t[i] == t[i - 1] ? "repeats" : "goes backwards", t[i], t[i - 1],
+					     s->line[i - 1]);
+	double *dt = malloc((n - 1) * sizeof *dt);
+	if (!dt)
+		return pmm_error_set(err, PMM_ENOMEM, r->file, 0, 0, "out of memory");
+	for (size_t i = 1; i < n; i++)
+		dt[i - 1] = t[i] - t[i - 1];
+	qsort(dt, n - 1, sizeof *dt, cmp_double);
+	double med = dt[(n - 1) / 2];
+	free(dt);
+	double worst = 0;
+	for (size_t i = 1; i < n; i++) {
+		double step = t[i] - t[i - 1];
+		if (step > c->analysis.max_step_ratio * med)
+			return pmm_error_set(err, PMM_EDATA, r->file, s->line[i], 1,
+					     "gap in the sampling: a step of %.6g s before this line where the "
+					     "median step is %.6g s (samples missing; max_step_ratio = %g)",
+					     step, med, c->analysis.max_step_ratio);
+		double dev = fabs(step - med) / med;
+		if (dev > worst)
+			worst = dev;
+	}
+	*jitter = worst;
+	return PMM_OK;
+}
+
+/* ---- steady runs (A, B) ---- */
+
+struct stats {
+	double mean, sd, trend;
+};
+
+/* Mean, standard deviation and least-squares change over [i0, i1). */
+static struct stats window_stats(const double *t, const double *x, size_t i0, size_t i1)
+{
+	struct stats st = {0, 0, 0};
+	size_t n = i1 - i0;
+	double tm = 0, xm = 0;
+	for (size_t i = i0; i < i1; i++) {
+		tm += t[i];
+		xm += x[i];
+	}
+	tm /= n;
+	xm /= n;
+	double stt = 0, stx = 0, sxx = 0;
+	for (size_t i = i0; i < i1; i++) {
+		double dt = t[i] - tm, dx = x[i] - xm;
+		stt += dt * dt;
+		stx += dt * dx;
+		sxx += dx * dx;
+	}
+	st.mean = xm;
+	st.sd = n > 1 ? sqrt(sxx / (n - 1)) : 0;
+	st.trend = stt > 0 ? stx / stt * (t[i1 - 1] - t[i0]) : 0;
+	return st;
+}
+
+static double safe_mean(const double *t, const double *x, size_t i0, size_t i1, double dflt)
+{
+	return x ? window_stats(t, x, i0, i1).mean : dflt;
+}
+
+static void fill_steady_component(pmm_component *c, struct stats st, double scale, size_t n)
+{
+	c->mean = st.mean * scale;
+	c->sd = st.sd * scale;
+	c->se_mean = c->sd / sqrt((double)n);
+	c->in = c->out = 0;
+	c->se_in = c->se_out = 0;
+	c->higher_share = 0;
+	c->snr = NAN;
+	double ref = fmax(fabs(st.mean), st.sd);
+	c->trend = ref > 0 ? st.trend / ref : 0;
+}
+
+static int analyse_steady(const pmm_campaign *c, const pmm_run *r, const pmm_series *s,
+			  const struct columns *cols, pmm_run_result *res, pmm_error *err)
+{
+	const double *t = channel(s, cols, PMM_CH_TIME);
+	size_t n = s->nrow;
+	double skip = c->analysis.steady_skip_fraction ? c->analysis.steady_skip * (t[n - 1] - t[0])
+						       : c->analysis.steady_skip;
+	size_t i0 = 0;
+	while (i0 < n && t[i0] < t[0] + skip)
+		i0++;
+	if (n - i0 < 8)
+		return pmm_error_set(err, PMM_EDATA, r->file, 0, 0,
+				     "steady window empty: steady_skip leaves %zu samples", n - i0);
+	const double *y = channel(s, cols, PMM_CH_SWAY), *psi = channel(s, cols, PMM_CH_YAW);
+	if (y) {
+		struct stats sy = window_stats(t, y, i0, n);
+		if (sy.sd * M_SQRT2 > c->analysis.static_sway_tol)
+			return pmm_error_set(err, PMM_EDATA, r->file, 0, 0,
+					     "run '%s' is declared mode %c (%s) but its sway position moves "
+					     "(amplitude about %.4g m > static_sway_tolerance %.4g m)",
+					     r->id, r->mode, pmm_mode_name(r->mode), sy.sd * M_SQRT2,
+					     c->analysis.static_sway_tol);
+	}
+	if (psi) {
+		struct stats sp = window_stats(t, psi, i0, n);
+		if (sp.sd * M_SQRT2 > c->analysis.static_yaw_tol)
+			return pmm_error_set(err, PMM_EDATA, r->file, 0, 0,
+					     "run '%s' is declared mode %c (%s) but its yaw angle oscillates "
+					     "(amplitude about %.3g deg > static_yaw_tolerance %.3g deg)",
+					     r->id, r->mode, pmm_mode_name(r->mode), sp.sd * M_SQRT2 / DEG,
+					     c->analysis.static_yaw_tol / DEG);
+	}
+	res->U = safe_mean(t, channel(s, cols, PMM_CH_SPEED), i0, n, r->speed);
+	res->beta = safe_mean(t, psi, i0, n, r->drift);
+	res->delta = safe_mean(t, channel(s, cols, PMM_CH_RUDDER), i0, n, r->rudder);
+	res->eta = safe_mean(t, channel(s, cols, PMM_CH_ETA), i0, n, r->eta);
+	res->prop_rate = safe_mean(t, channel(s, cols, PMM_CH_PROPELLER), i0, n, NAN);
+	res->nused = n - i0;
+	res->t0 = t[i0];
+	res->t1 = t[n - 1];
+	const pmm_ship *sh = &c->ship;
+	double q = 0.5 * sh->rho * res->U * res->U;
+	double fscale = 1.0 / (q * sh->lpp * sh->lpp), mscale = fscale / sh->lpp;
+	fill_steady_component(&res->X, window_stats(t, channel(s, cols, PMM_CH_X), i0, n), fscale, res->nused);
+	fill_steady_component(&res->Y, window_stats(t, channel(s, cols, PMM_CH_Y), i0, n), fscale, res->nused);
+	fill_steady_component(&res->N, window_stats(t, channel(s, cols, PMM_CH_N), i0, n), mscale, res->nused);
+	double mt = c->analysis.max_trend;
+	if (fabs(res->X.trend) > mt || fabs(res->Y.trend) > mt || fabs(res->N.trend) > mt)
+		res->flags |= PMM_FLAG_TREND;
+	return PMM_OK;
+}
+
+/* ---- dynamic runs (C-F) ---- */
+
+/* The motion channel that carries the phase reference of a mode. */
+static int reference_channel(int mode, const struct columns *cols)
+{
+	switch (mode) {
+	case 'C':
+		return cols->idx[PMM_CH_SWAY] >= 0 ? PMM_CH_SWAY : PMM_CH_SWAY_VEL;
+	case 'D':
+	case 'E':
+		return cols->idx[PMM_CH_YAW] >= 0 ? PMM_CH_YAW : PMM_CH_YAW_RATE;
+	default:
+		return PMM_CH_SPEED;
+	}
+}
+
+/* Fits a motion signal given as a position (pos) or as a rate (rate), and
+ * returns the position series. */
+static int fit_motion(const double *t, size_t i0, size_t n, const double *pos, const double *rate,
+		      double omega, int K, pmm_fourier *out)
+{
+	const double *x = pos ? pos + i0 : rate + i0;
+	int st = pmm_harmonic_fit(t + i0, n, &x, 1, omega, 0.0, K, out);
+	if (st != PMM_OK || pos)
+		return st;
+	pmm_fourier vel = *out;
+	double drift;
+	pmm_fourier_integrate(&vel, out, &drift);
+	return PMM_OK;
+}
+
+/* The time origin that makes the reference motion a pure sine (sway, surge)
+ * or a pure cosine (yaw) at the fundamental. */
+static double reference_origin(const pmm_fourier *f, int yaw)
+{
+	double a = f->a[1], b = f->b[1];
+	/* a cos(wt) + b sin(wt) = R sin(w t + phi), phi = atan2(a, b): sine origin
+	 * at t = -phi/w; as a cosine R cos(w t - th), th = atan2(b, a): t = th/w */
+	double ph = yaw ? atan2(b, a) : -atan2(a, b);
+	return f->t0 + ph / f->omega;
+}
+
+static int motion_mismatch(const pmm_campaign *c, const pmm_run *r, const char *what, double amp,
+			   const char *unit, double tol, pmm_error *err)
+{
+	return pmm_error_set(err, PMM_EDATA, r->file, 0, 0,
+			     "run '%s' is declared mode %c (%s) but its %s amplitude is %.4g %s "
+			     "(threshold %.4g %s): the motion does not match the mode",
+			     r->id, r->mode, pmm_mode_name(r->mode), what, amp, unit, tol, unit);
+}
+
+static int check_mode_motion(const pmm_campaign *c, const pmm_run *r, const pmm_run_result *res,
+			     pmm_error *err)
+{
+	const pmm_analysis_opts *a = &c->analysis;
+	double ytol = a->static_sway_tol, ptol = a->static_yaw_tol;
+	int wants_sway = r->mode == 'C' || r->mode == 'E';
+	int wants_yaw = r->mode == 'D' || r->mode == 'E';
+	if (wants_sway && res->sway_amp < ytol)
+		return motion_mismatch(c, r, "sway", res->sway_amp, "m", ytol, err);
+	if (wants_yaw && res->yaw_amp < ptol)
+		return motion_mismatch(c, r, "yaw", res->yaw_amp / DEG, "deg", ptol / DEG, err);
+	if (r->mode == 'C' && res->yaw_amp > ptol)
+		return pmm_error_set(err, PMM_EDATA, r->file, 0, 0,
+				     "run '%s' is declared mode C (pure sway) but its yaw angle oscillates "
+				     "with %.3g deg (threshold %.3g deg): the motion does not match the mode",
+				     r->id, res->yaw_amp / DEG, ptol / DEG);
+	if (r->mode == 'F' && (res->sway_amp > ytol || res->yaw_amp > ptol))
+		return pmm_error_set(err, PMM_EDATA, r->file, 0, 0,
+				     "run '%s' is declared mode F (surge) but it sways or yaws: the motion "
+				     "does not match the mode", r->id);
+	if (r->mode == 'F' && res->surge_amp < ytol)
+		return motion_mismatch(c, r, "surge", res->surge_amp, "m", ytol, err);
+	return PMM_OK;
+}
+
+static void nominal_amplitude_check(const pmm_run *r, pmm_run_result *res)
+{
+	const double pairs[3][2] = {{r->sway_amplitude, res->sway_amp},
+				    {r->yaw_amplitude, res->yaw_amp},
+				    {r->surge_amplitude, res->surge_amp}};
+	for (int i = 0; i < 3; i++)
+		if (pairs[i][0] > 0 && fabs(pairs[i][1] / pairs[i][0] - 1) > 0.1)
+			res->flags |= PMM_FLAG_AMPLITUDE;
+}
+
+static void fill_dynamic_component(pmm_component *c, const pmm_fourier *f, int yaw_ref)
+{
+	c->mean = f->c0;
+	c->se_mean = f->se_c0;
+	/* sway reference: A cos + B sin, B in-phase; yaw reference: A sin + B cos, B in-phase */
+	if (yaw_ref) {
+		c->in = f->a[1];
+		c->se_in = f->se_a[1];
+		c->out = f->b[1];
+		c->se_out = f->se_b[1];
+	} else {
+		c->in = f->b[1];
+		c->se_in = f->se_b[1];
+		c->out = f->a[1];
+		c->se_out = f->se_a[1];
+	}
+	c->sd = f->rms_residual;
+	c->higher_share = f->higher_share;
+	c->snr = f->snr;
+	c->trend = 0;
+}
+
+static void scale_fourier(pmm_fourier *f, double s)
+{
+	f->c0 *= s;
+	f->se_c0 *= s;
+	for (int k = 1; k <= f->K; k++) {
+		f->a[k] *= s;
+		f->b[k] *= s;
+		f->se_a[k] *= s;
+		f->se_b[k] *= s;
+	}
+	f->rms_residual *= s;
+	f->rms_signal *= s;
+}
+
+static int analyse_dynamic(const pmm_campaign *c, const pmm_run *r, pmm_series *s,
+			   const struct columns *cols, pmm_run_result *res, pmm_error *err)
+{
+	const pmm_analysis_opts *a = &c->analysis;
+	const double *t = channel(s, cols, PMM_CH_TIME);
+	const int K = a->harmonics;
+	size_t n = s->nrow, i0, i1;
+	double periods;
+	int ref = reference_channel(r->mode, cols);
+	const double *refx = channel(s, cols, ref);
+
+	/* window at the nominal frequency, measure the frequency, window again */
+	int st = pmm_harmonic_window(t, n, r->omega, a->skip_periods, a->whole_periods, K, &i0, &i1, &periods);
+	if (st != PMM_OK)
+		return pmm_error_set(err, PMM_EDATA, r->file, 0, 0,
+				     "run '%s': the record (%.4g s) is too short for %g skipped period(s) "
+				     "and one analysed period at omega = %.4g rad/s",
+				     r->id, t[n - 1] - t[0], a->skip_periods, r->omega);
+	double omega;
+	st = pmm_harmonic_estimate_omega(t + i0, i1 - i0, refx + i0, r->omega, a->frequency_search, K, &omega);
+	if (st != PMM_OK)
+		return pmm_error_set(err, PMM_EDATA, r->file, 0, 0,
+				     "run '%s': no frequency of the %s channel within %g %% of the nominal "
+				     "%.4g rad/s (is the frequency right?)",
+				     r->id, pmm_channel_key(ref), 100 * a->frequency_search, r->omega);
+	st = pmm_harmonic_window(t, n, omega, a->skip_periods, a->whole_periods, K, &i0, &i1, &periods);
+	if (st != PMM_OK)
+		return pmm_error_set(err, PMM_EDATA, r->file, 0, 0, "run '%s': record too short", r->id);
+	size_t m = i1 - i0;
+
+	/* the motion */
+	pmm_motion mo = {0};
+	const double *speed = channel(s, cols, PMM_CH_SPEED);
+	const double *sway = channel(s, cols, PMM_CH_SWAY), *swayv = channel(s, cols, PMM_CH_SWAY_VEL);
+	const double *yaw = channel(s, cols, PMM_CH_YAW), *yawr = channel(s, cols, PMM_CH_YAW_RATE);
+	if (speed) {
+		st = pmm_harmonic_fit(t + i0, m, (const double *const[]){speed + i0}, 1, omega, 0.0, K, &mo.speed);
+		mo.has_speed = (st == PMM_OK);
+	} else {
+		mo.speed_const = r->speed;
+	}
+	if (st == PMM_OK && (sway || swayv)) {
+		st = fit_motion(t, i0, m, sway, swayv, omega, K, &mo.sway);
+		mo.has_sway = (st == PMM_OK);
+	}
+	if (st == PMM_OK && (yaw || yawr)) {
+		st = fit_motion(t, i0, m, yaw, yawr, omega, K, &mo.yaw);
+		mo.has_yaw = (st == PMM_OK);
+	}
+	if (st == PMM_OK && !yaw && !yawr)
+		mo.yaw_const = r->drift;
+	if (st != PMM_OK)
+		return pmm_error_set(err, PMM_EDATA, r->file, 0, 0,
+				     "run '%s': the motion channels cannot be fitted (%s)", r->id, pmm_strerror(st));
+
+	res->U = mo.has_speed ? mo.speed.c0 : mo.speed_const;
+	res->sway_amp = mo.has_sway ? pmm_fourier_amplitude(&mo.sway, 1) : 0;
+	res->yaw_amp = mo.has_yaw ? pmm_fourier_amplitude(&mo.yaw, 1) : 0;
+	res->surge_amp = mo.has_speed ? pmm_fourier_amplitude(&mo.speed, 1) / omega : 0;
+	st = check_mode_motion(c, r, res, err);
+	if (st != PMM_OK)
+		return st;
+
+	/* ship-axis kinematics and, if asked, the inertia added back */
+	double *X = channel(s, cols, PMM_CH_X) + i0, *Y = channel(s, cols, PMM_CH_Y) + i0;
+	double *N = channel(s, cols, PMM_CH_N) + i0;
+	double vmax = 0;
+	for (size_t i = 0; i < m; i++) {
+		pmm_kin k;
+		pmm_kinematics_at(&mo, t[i0 + i], &k);
+		if (fabs(k.v + mo.yaw.c0 * k.u) > vmax)  /* v oscillation about the mean drift */
+			vmax = fabs(k.v + mo.yaw.c0 * k.u);
+		if (c->remove_inertia) {
+			double xr, yr, nr;
+			pmm_rigid_body(&c->ship, &k, &xr, &yr, &nr);
+			X[i] += xr;
+			Y[i] += yr;
+			N[i] += nr;
+		}
+	}
+	res->inertia_removed = c->remove_inertia;
+	res->inertia_included = c->forces_include_inertia && !c->remove_inertia;
+
+	/* the forces' harmonics, referred to the measured motion */
+	const double *fx[3] = {X, Y, N};
+	pmm_fourier ff[3];
+	st = pmm_harmonic_fit(t + i0, m, fx, 3, omega, 0.0, K, ff);
+	if (st != PMM_OK)
+		return pmm_error_set(err, PMM_EDATA, r->file, 0, 0,
+				     "run '%s': the force channels cannot be fitted (%s)", r->id, pmm_strerror(st));
+	int yaw_ref = (r->mode == 'D' || r->mode == 'E');
+	const pmm_fourier *rf = yaw_ref ? &mo.yaw : (r->mode == 'F' ? &mo.speed : &mo.sway);
+	/* surge: the displacement is a pure sine when the speed is a pure cosine */
+	double t_ref = reference_origin(rf, yaw_ref || r->mode == 'F');
+	for (int j = 0; j < 3; j++)
+		pmm_fourier_shift(&ff[j], t_ref);
+	if (mo.has_sway && mo.has_yaw) {
+		pmm_fourier sw = mo.sway;
+		pmm_fourier_shift(&sw, t_ref);
+		/* yaw is cos(wt) at t_ref; sway = A sin(wt + phase) */
+		res->sway_phase = atan2(sw.a[1], sw.b[1]);
+	}
+
+	const pmm_ship *sh = &c->ship;
+	const double U = res->U, L = sh->lpp;
+	double q = 0.5 * sh->rho * U * U;
+	scale_fourier(&ff[0], 1.0 / (q * L * L));
+	scale_fourier(&ff[1], 1.0 / (q * L * L));
+	scale_fourier(&ff[2], 1.0 / (q * L * L * L));
+	res->fx = ff[0];
+	res->fy = ff[1];
+	res->fn_ = ff[2];
+	fill_dynamic_component(&res->X, &ff[0], yaw_ref);
+	fill_dynamic_component(&res->Y, &ff[1], yaw_ref);
+	fill_dynamic_component(&res->N, &ff[2], yaw_ref);
+
+	res->omega = omega;
+	res->omega_prime = omega * L / U;
+	res->periods = periods;
+	res->nused = m;
+	res->t0 = t[i0];
+	res->t1 = t[i1 - 1];
+	res->beta = mo.has_yaw ? mo.yaw.c0 : r->drift;
+	res->delta = safe_mean(t, channel(s, cols, PMM_CH_RUDDER), i0, i1, r->rudder);
+	res->eta = safe_mean(t, channel(s, cols, PMM_CH_ETA), i0, i1, r->eta);
+	res->prop_rate = safe_mean(t, channel(s, cols, PMM_CH_PROPELLER), i0, i1, NAN);
+	res->v_amp = res->sway_amp * omega / U;
+	res->vdot_amp = res->sway_amp * omega * omega * L / (U * U);
+	res->r_amp = res->yaw_amp * omega * L / U;
+	res->rdot_amp = res->yaw_amp * omega * omega * L * L / (U * U);
+	res->u_amp = res->surge_amp * omega / U;
+	res->udot_amp = res->surge_amp * omega * omega * L / (U * U);
+
+	/* quality */
+	if (fabs(omega / r->omega - 1) > a->max_frequency_error)
+		res->flags |= PMM_FLAG_FREQUENCY;
+	if (fmin(res->Y.snr, res->N.snr) < a->min_snr)
+		res->flags |= PMM_FLAG_SNR;
+	if (fmax(res->Y.higher_share, res->N.higher_share) > a->max_higher_share)
+		res->flags |= PMM_FLAG_HARMONICS;
+	if (periods < 2)
+		res->flags |= PMM_FLAG_SHORT;
+	if (r->mode == 'D' && vmax / U > 0.25 * res->yaw_amp)
+		res->flags |= PMM_FLAG_MODE;  /* the heading is not tangent to the path */
+	if (r->mode == 'E' && vmax / U < 0.05 * res->yaw_amp)
+		res->flags |= PMM_FLAG_MODE;  /* looks like pure yaw */
+	nominal_amplitude_check(r, res);
+	return PMM_OK;
+}
+
+int pmm_analyse_run(const pmm_campaign *c, const pmm_run *r, pmm_run_result *res, pmm_error *err)
+{
+	if (!c || !r || !res)
+		return pmm_error_set(err, PMM_EINVAL, NULL, 0, 0, "invalid arguments");
+	pmm_gsl_quiet();
+	memset(res, 0, sizeof *res);
+	snprintf(res->id, sizeof res->id, "%s", r->id);
+	res->mode = r->mode;
+	res->h_t = r->h_t;
+	res->omega_nominal = pmm_mode_is_dynamic(r->mode) ? r->omega : NAN;
+	res->omega = res->omega_prime = res->periods = NAN;
+	res->sway_phase = NAN;
+	pmm_series *s = NULL;
+	struct columns cols;
+	int st = read_channels(c, r, &s, &cols, err);
+	if (st != PMM_OK)
+		return st;
+	res->nsamples = s->nrow;
+	st = check_time(c, r, s, channel(s, &cols, PMM_CH_TIME), &res->jitter, err);
+	if (st == PMM_OK && res->jitter > 0.01)
+		res->flags |= PMM_FLAG_IRREGULAR;
+	if (st == PMM_OK)
+		st = pmm_mode_is_dynamic(r->mode) ? analyse_dynamic(c, r, s, &cols, res, err)
+						   : analyse_steady(c, r, s, &cols, res, err);
+	if (st == PMM_OK && !(res->U > 0))
+		st = pmm_error_set(err, PMM_EDATA, r->file, 0, 0,
+				   "run '%s': the mean carriage speed is %.4g m/s; the prime system needs U > 0",
+				   r->id, res->U);
+	if (st == PMM_OK) {
+		res->fn = res->U / sqrt(G_ACCEL * c->ship.lpp);
+		if (!pmm_mode_is_dynamic(r->mode)) {
+			res->inertia_removed = 0;
+			res->inertia_included = 0; /* no accelerations in a steady run */
+		}
+	}
+	pmm_series_free(s);
+	return st;
+}

@@ -1,0 +1,60 @@
+/* Ship-axis kinematics from the mechanism's fitted motion, and the model's
+ * rigid-body forces. Differentiating the fitted Fourier series, not the raw
+ * samples, gives smooth accelerations: the raw position log differentiated
+ * twice would turn sensor noise into large acceleration noise and, through
+ * the inertia terms, into the forces. */
+#include <pmm/kinematics.h>
+
+#include <math.h>
+
+static void signal_at(int has, const pmm_fourier *f, double c, double t, double *x, double *d,
+		      double *dd)
+{
+	if (has) {
+		pmm_fourier_eval(f, t, x, d, dd);
+	} else {
+		*x = c;
+		*d = 0.0;
+		*dd = 0.0;
+	}
+}
+
+void pmm_kinematics_at(const pmm_motion *m, double t, pmm_kin *k)
+{
+	double y, yd, ydd, psi, psid, psidd, U, Ud, Udd;
+	signal_at(m->has_sway, &m->sway, m->sway_const, t, &y, &yd, &ydd);
+	signal_at(m->has_yaw, &m->yaw, m->yaw_const, t, &psi, &psid, &psidd);
+	signal_at(m->has_speed, &m->speed, m->speed_const, t, &U, &Ud, &Udd);
+	double c = cos(psi), s = sin(psi);
+	k->psi = psi;
+	k->u = U * c + yd * s;
+	k->v = -U * s + yd * c;
+	k->r = psid;
+	k->ud = Ud * c - U * s * psid + ydd * s + yd * c * psid;
+	k->vd = -Ud * s - U * c * psid + ydd * c - yd * s * psid;
+	k->rd = psidd;
+}
+
+void pmm_rigid_body(const pmm_ship *ship, const pmm_kin *k, double *x, double *y, double *n)
+{
+	const double m = ship->mass, xg = ship->xg;
+	*x = m * (k->ud - k->v * k->r - xg * k->r * k->r);
+	*y = m * (k->vd + k->u * k->r + xg * k->rd);
+	*n = ship->iz * k->rd + m * xg * (k->vd + k->u * k->r);
+}
+
+void pmm_fourier_integrate(const pmm_fourier *vel, pmm_fourier *pos, double *drift)
+{
+	*pos = *vel;
+	*drift = vel->c0;
+	pos->c0 = 0.0;
+	pos->se_c0 = 0.0;
+	/* integral of a cos(kwt) + b sin(kwt) is (a sin(kwt) - b cos(kwt)) / (kw) */
+	for (int k = 1; k <= vel->K; k++) {
+		double kw = k * vel->omega;
+		pos->a[k] = -vel->b[k] / kw;
+		pos->b[k] = vel->a[k] / kw;
+		pos->se_a[k] = vel->se_b[k] / kw;
+		pos->se_b[k] = vel->se_a[k] / kw;
+	}
+}

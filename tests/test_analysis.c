@@ -1,0 +1,275 @@
+/* The run analysis against analytic PMM logs with known answers.
+ *
+ * Logs are written for a linear model with chosen derivatives: pure sway
+ * y0 = ya sin(wt) gives v' = v'a cos(wt), v.' = -v.'a sin(wt), so the
+ * hydrodynamic Y' = Y'v v' + Y'v. v.' has out-of-phase (cosine) component
+ * Y'v v'a and in-phase (sine) component -Y'v. v.'a (eq. 2); pure yaw with the
+ * heading tangent to the path, psi = atan(y0'/U), gives r' and r.' whose first
+ * harmonics follow from psi's, so Y'r, Y'r. come back exactly (eq. 3). The
+ * dynamometer is taken to sit between mechanism and model, so the logged
+ * forces include the model's inertia, which the analysis must remove. The
+ * same run logged in other units and with a sign flip must give the same
+ * answer. */
+#include "check.h"
+
+#include <pmm/analysis.h>
+#include <pmm/campaign.h>
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+/* the Esso Osaka model at 1:40 and the paper's V1 and omega */
+static const double L = 8.125, B = 1.325, T = 0.545, M = 4875.7, RHO = 1000, U = 0.5848,
+		    W = 0.3768, KZZ = 0.25 * 8.125;
+/* chosen "true" linear derivatives (deep-water values of Tables 4-5) */
+static const double YV = -2090e-5, YVD = -1694e-5, NV = -910e-5, NVD = -28.2e-5;
+static const double YR = 816.4e-5, YRD = -87.9e-5, NR = -338.5e-5, NRD = -90.6e-5;
+
+static char dir[256];
+
+static double gauss(unsigned long *s)
+{
+	/* Box-Muller on a 64-bit LCG: deterministic and independent of libc */
+	double u1, u2;
+	*s = *s * 6364136223846793005ul + 1442695040888963407ul;
+	u1 = ((*s >> 11) + 0.5) / 9007199254740992.0;
+	*s = *s * 6364136223846793005ul + 1442695040888963407ul;
+	u2 = ((*s >> 11) + 0.5) / 9007199254740992.0;
+	return sqrt(-2 * log(u1)) * cos(2 * M_PI * u2);
+}
+
+struct logspec {
+	const char *name;
+	char mode;
+	double ya, drift, noise;   /* noise: force sd, N */
+	double len_f, ang_f, force_f, moment_f, ysign; /* units of the log: SI value / factor */
+	double duration, rate, speed_amp;
+};
+
+/* Writes one log. Forces: hydrodynamic linear model minus the rigid-body
+ * inertia m v., m u r, Iz r. (the dynamometer measures what the mechanism
+ * must supply beyond the inertia). */
+static void write_log(const struct logspec *g)
+{
+	char path[512];
+	snprintf(path, sizeof path, "%s/%s.csv", dir, g->name);
+	FILE *f = fopen(path, "w");
+	fprintf(f, "# analytic %c run\ntime,U,y,psi,X,Y,N\n", g->mode);
+	unsigned long seed = 12345;
+	double q = 0.5 * RHO * U * U;
+	double iz = M * KZZ * KZZ;
+	size_t n = (size_t)(g->duration * g->rate);
+	for (size_t i = 0; i < n; i++) {
+		double t = i / g->rate;
+		double y = 0, yd = 0, ydd = 0, psi = g->drift, r = 0, rd = 0;
+		if (g->mode == 'C' || g->mode == 'D') {
+			y = g->ya * sin(W * t);
+			yd = g->ya * W * cos(W * t);
+			ydd = -g->ya * W * W * sin(W * t);
+		}
+		double X = -0.01 * q * L * L, Y = 0, N = 0;
+		if (g->mode == 'C') {
+			double v = yd, vd = ydd;
+			Y = q * L * L * (YV * v / U + YVD * vd * L / (U * U)) - M * vd;
+			N = q * L * L * L * (NV * v / U + NVD * vd * L / (U * U));
+		} else if (g->mode == 'D') {
+			/* heading tangent to the path: psi = atan(y'/U), v = 0 */
+			psi = atan(yd / U);
+			double c2 = 1.0 / (1.0 + (yd / U) * (yd / U));
+			r = c2 * ydd / U;
+			double yddd = -g->ya * W * W * W * cos(W * t);
+			rd = c2 * yddd / U - 2 * c2 * c2 * (yd / U) * (ydd / U) * (ydd / U);
+			double u = sqrt(U * U + yd * yd);
+			Y = q * L * L * (YR * r * L / U + YRD * rd * L * L / (U * U)) - M * u * r;
+			N = q * L * L * L * (NR * r * L / U + NRD * rd * L * L / (U * U)) - iz * rd;
+			X += M * 0; /* u. - v r = u. : even in time; left in X */
+		} else {
+			Y = q * L * L * (-YV * sin(g->drift));  /* v = -U sin(beta) */
+			N = q * L * L * L * (-NV * sin(g->drift));
+		}
+		Y += g->noise * gauss(&seed);
+		N += g->noise * L * gauss(&seed);
+		X += g->noise * gauss(&seed);
+		fprintf(f, "%.6f,%.9g,%.10g,%.10g,%.10g,%.10g,%.10g\n", t,
+			(U + g->speed_amp * cos(W * t)), y / g->len_f, psi / g->ang_f, X / g->force_f,
+			g->ysign * Y / g->force_f, N / g->moment_f);
+	}
+	fclose(f);
+}
+
+static void write_campaign(const char *name, const char *channels, const char *runs)
+{
+	char path[512];
+	snprintf(path, sizeof path, "%s/%s", dir, name);
+	FILE *f = fopen(path, "w");
+	fprintf(f, "[campaign]\nname = analytic\nforces_include_inertia = yes\n\n"
+		   "[ship]\nlpp = %.17g\nbeam = %.17g\ndraught = %.17g\nmass = %.17g\n"
+		   "radius_of_gyration = %.17g\nxg = 0\nscale = 40\n\n[channels]\n%s\n[analysis]\n"
+		   "harmonics = 5\n\n%s", L, B, T, M, KZZ, channels, runs);
+	fclose(f);
+}
+
+static pmm_campaign *load(const char *name)
+{
+	char path[512];
+	snprintf(path, sizeof path, "%s/%s", dir, name);
+	pmm_campaign *c = NULL;
+	pmm_error e;
+	int st = pmm_campaign_read(path, &c, &e);
+	CHECK(st == PMM_OK, "campaign %s: %s (line %ld)", name, e.text, e.line);
+	return c;
+}
+
+static int analyse(pmm_campaign *c, const char *id, pmm_run_result *r)
+{
+	pmm_error e;
+	const pmm_run *run = pmm_campaign_find_run(c, id);
+	CHECK(run != NULL, "run %s", id);
+	if (!run)
+		return -1;
+	int st = pmm_analyse_run(c, run, r, &e);
+	CHECK(st == PMM_OK, "run %s: %s", id, e.text);
+	return st;
+}
+
+/* Pure sway and pure yaw without noise: the linear derivatives come back to
+ * the accuracy of the K = 5 fit of the tangent-path heading (about 1e-7). */
+static void exact_linear(void)
+{
+	struct logspec sway = {"sway", 'C', 0.2, 0, 0, 1, 1, 1, 1, 1, 120, 20, 0};
+	struct logspec yaw = {"yaw", 'D', 0.2, 0, 0, 1, 1, 1, 1, 1, 120, 20, 0};
+	write_log(&sway);
+	write_log(&yaw);
+	write_campaign("exact.ini", "yaw = psi rad\n",
+		       "[run S1]\nfile = sway.csv\nmode = C\nh_T = 11.9\nspeed = 0.5848\nfrequency = 0.3768\n"
+		       "sway_amplitude = 0.2\n\n"
+		       "[run Y1]\nfile = yaw.csv\nmode = D\nh_T = 11.9\nspeed = 0.5848\nfrequency = 0.3768\n");
+	pmm_campaign *c = load("exact.ini");
+	if (!c)
+		return;
+	pmm_run_result res[2];
+	if (analyse(c, "S1", &res[0]) || analyse(c, "Y1", &res[1])) {
+		pmm_campaign_free(c);
+		return;
+	}
+	CHECK_REL(res[0].omega, W, 1e-9);
+	CHECK_REL(res[0].sway_amp, 0.2, 1e-9);
+	CHECK_REL(res[0].v_amp, 0.2 * W / U, 1e-9);
+	CHECK(res[0].inertia_removed == 1, "inertia removed");
+	CHECK_NEAR(res[0].periods, floor((120 - 2 * M_PI / W) / (2 * M_PI / W)), 0);
+	pmm_linear lin[4];
+	size_t nlin;
+	CHECK(pmm_linear_quicklook(res, 2, lin, 4, &nlin) == PMM_OK && nlin == 1, "one condition");
+	CHECK(lin[0].nsway == 1 && lin[0].nyaw == 1, "runs %d %d", lin[0].nsway, lin[0].nyaw);
+	CHECK_REL(lin[0].yv, YV, 1e-7);
+	CHECK_REL(lin[0].yvd, YVD, 1e-7);
+	CHECK_REL(lin[0].nv, NV, 1e-7);
+	CHECK_REL(lin[0].nvd, NVD, 1e-6);
+	CHECK_REL(lin[0].yr, YR, 1e-6);
+	CHECK_REL(lin[0].yrd, YRD, 1e-5);
+	CHECK_REL(lin[0].nr, NR, 1e-6);
+	CHECK_REL(lin[0].nrd, NRD, 1e-5);
+	CHECK(res[0].flags == 0, "sway flags %u", res[0].flags);
+	CHECK(res[1].flags == 0, "yaw flags %u", res[1].flags);
+	pmm_campaign_free(c);
+}
+
+/* The same pure-sway run logged in mm, deg, kN and kN*m with the sway force
+ * sign flipped in the log: the channel map's units and factor undo it. */
+static void units_and_signs(void)
+{
+	struct logspec g = {"sway_units", 'C', 0.2, 0, 0, 1e-3, M_PI / 180, 1e3, 1e3, -1, 120, 20, 0};
+	write_log(&g);
+	write_campaign("units.ini", "sway = y mm\nyaw = psi deg\nX = X kN\nY = Y kN -1\nN = N kNm\n",
+		       "[run S2]\nfile = sway_units.csv\nmode = C\nh_T = 11.9\nspeed = 1.1368 kn\n"
+		       "frequency = 0.059969 Hz\n");
+	pmm_campaign *c = load("units.ini");
+	if (!c)
+		return;
+	CHECK_REL(c->run[0].speed, 1.1368 * 1852 / 3600, 1e-12);
+	CHECK_REL(c->run[0].omega, 0.059969 * 2 * M_PI, 1e-12);
+	pmm_run_result r;
+	if (analyse(c, "S2", &r) == PMM_OK) {
+		CHECK_REL(r.sway_amp, 0.2, 1e-7);
+		CHECK_REL(r.Y.out / r.v_amp, YV, 1e-6);
+		CHECK_REL(-r.Y.in / r.vdot_amp, YVD, 1e-6);
+		CHECK_REL(r.N.out / r.v_amp, NV, 1e-6);
+	}
+	pmm_campaign_free(c);
+}
+
+/* With noise of sd sigma on each force sample, the components scatter with
+ * standard error sigma sqrt(2/n); the recovered values must lie within 5 of
+ * the reported standard errors, and those must match the theory within 20 %. */
+static void noisy(void)
+{
+	const double sigma = 2.0; /* N, on forces of about 10 N */
+	struct logspec g = {"sway_noisy", 'C', 0.2, 0, sigma, 1, 1, 1, 1, 1, 160, 20, 0};
+	write_log(&g);
+	write_campaign("noisy.ini", "yaw = psi rad\n",
+		       "[run S3]\nfile = sway_noisy.csv\nmode = C\nh_T = 11.9\nspeed = 0.5848\nfrequency = 0.3768\n");
+	pmm_campaign *c = load("noisy.ini");
+	if (!c)
+		return;
+	pmm_run_result r;
+	if (analyse(c, "S3", &r) == PMM_OK) {
+		double q = 0.5 * RHO * U * U * L * L;
+		double se_theory = sigma / q * sqrt(2.0 / r.nused);
+		CHECK(fabs(r.Y.se_out / se_theory - 1) < 0.2, "se %.3g vs theory %.3g", r.Y.se_out, se_theory);
+		CHECK(fabs(r.Y.out - YV * r.v_amp) < 5 * r.Y.se_out, "Y'out %.6g vs %.6g (se %.2g)", r.Y.out,
+		      YV * r.v_amp, r.Y.se_out);
+		CHECK(fabs(r.Y.in + YVD * r.vdot_amp) < 5 * r.Y.se_in, "Y'in %.6g vs %.6g (se %.2g)", r.Y.in,
+		      -YVD * r.vdot_amp, r.Y.se_in);
+		CHECK(r.Y.snr > 1 && r.Y.snr < 1e6, "snr %g", r.Y.snr);
+	}
+	pmm_campaign_free(c);
+}
+
+/* Static drift: the mean of Y' is -Y'v sin(beta), the drift comes from the
+ * yaw channel; and a run declared static that sways is refused. */
+static void static_drift(void)
+{
+	struct logspec g = {"drift", 'A', 0, -6 * M_PI / 180, 0.5, 1, M_PI / 180, 1, 1, 1, 60, 20, 0};
+	write_log(&g);
+	write_campaign("static.ini", "yaw = psi deg\n",
+		       "[run A1]\nfile = drift.csv\nmode = A\nh_T = 11.9\nspeed = 0.5848\ndrift = -6\n"
+		       "[run A2]\nfile = sway.csv\nmode = A\nh_T = 11.9\nspeed = 0.5848\n");
+	pmm_campaign *c = load("static.ini");
+	if (!c)
+		return;
+	pmm_run_result r;
+	if (analyse(c, "A1", &r) == PMM_OK) {
+		CHECK_REL(r.beta, -6 * M_PI / 180, 1e-9);
+		double q = 0.5 * RHO * U * U * L * L;
+		CHECK(fabs(r.Y.mean - (-YV * sin(-6 * M_PI / 180))) < 5 * 0.5 / q / sqrt(r.nused),
+		      "Y' mean %.6g", r.Y.mean);
+		CHECK(r.nused == 1080, "steady window %zu samples (10 %% skipped)", r.nused);
+		CHECK(r.flags == 0, "flags %u", r.flags);
+	}
+	pmm_error e;
+	int st = pmm_analyse_run(c, pmm_campaign_find_run(c, "A2"), &r, &e);
+	CHECK(st == PMM_EDATA && strstr(e.text, "sway position moves"), "static that sways: %d %s", st, e.text);
+	pmm_campaign_free(c);
+}
+
+int main(void)
+{
+	snprintf(dir, sizeof dir, "%s/pmm_test_analysis_XXXXXX", P_tmpdir);
+	if (!mkdtemp(dir)) {
+		perror("mkdtemp");
+		return 1;
+	}
+	exact_linear();
+	units_and_signs();
+	noisy();
+	static_drift();
+	if (getenv("PMM_KEEP_TMP")) { printf("kept %s\n", dir); return CHECK_DONE(); }
+	char cmd[600];
+	snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
+	if (system(cmd) != 0)
+		fprintf(stderr, "could not remove %s\n", dir);
+	return CHECK_DONE();
+}
