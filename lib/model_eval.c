@@ -6,7 +6,7 @@
  * into that table with the coefficients. An evaluation is then one multiply
  * per monomial and one multiply-add per term, with no parsing, no pow() and
  * no branches on term shape; Y and N, which share most terms, share their
- * monomials. The sums run in two interleaved accumulators to halve the
+ * monomials. The sums run in four interleaved accumulators to cut the
  * floating-point add latency chain. The overlay merge (the astern X block
  * replacing its terms of the ahead condition) happens here, at compile
  * time. */
@@ -17,7 +17,7 @@
 #include <string.h>
 
 #define MAX_MONO 1024
-#define MAX_TERMS 1024 /* per equation, after padding to an even count */
+#define MAX_TERMS 1024 /* per equation, after padding to a multiple of 4 */
 
 typedef struct acc_term {
 	int eq, acc;           /* equation, acceleration 0 u. 1 v. 2 r. */
@@ -63,7 +63,7 @@ static long mono_index(pmm_model_compiled *c, const pmm_term *t)
 static int add_term(pmm_model_compiled *c, int eq, const pmm_term *t,
 		    double coef)
 {
-	if (c->nterm[eq] + 2 > MAX_TERMS)
+	if (c->nterm[eq] + 4 > MAX_TERMS)
 		return PMM_ERANGE;
 	long k = mono_index(c, t);
 	if (k < 0)
@@ -141,7 +141,7 @@ static int compile_equation(pmm_model_compiled *c, int eq,
 		if (!in_condition(base, eq, &cf->term))
 			st = add_both(c, eq, &cf->term, cf->value);
 	}
-	if (!st && c->nterm[eq] % 2) /* pad: 0 * mono[0] = 0 */
+	while (!st && c->nterm[eq] % 4) /* pad: 0 * mono[0] = 0 */
 		st = add_term(c, eq, &c->mono[0], 0.0);
 	return st;
 }
@@ -199,12 +199,14 @@ static double dot(const pmm_model_compiled *c, int eq, const double *m)
 {
 	const unsigned short *idx = c->idx[eq];
 	const double *coef = c->coef[eq];
-	double a0 = 0.0, a1 = 0.0;
-	for (size_t k = 0; k < c->nterm[eq]; k += 2) {
+	double a0 = 0.0, a1 = 0.0, a2 = 0.0, a3 = 0.0;
+	for (size_t k = 0; k < c->nterm[eq]; k += 4) {
 		a0 += coef[k] * m[idx[k]];
 		a1 += coef[k + 1] * m[idx[k + 1]];
+		a2 += coef[k + 2] * m[idx[k + 2]];
+		a3 += coef[k + 3] * m[idx[k + 3]];
 	}
-	return a0 + a1;
+	return (a0 + a1) + (a2 + a3);
 }
 
 void pmm_model_eval(const pmm_model_compiled *c, const pmm_state *s,
