@@ -435,6 +435,19 @@ static int analyse_dynamic(const pmm_campaign *c, const pmm_run *r, pmm_series *
 	int ref = reference_channel(r->mode, cols);
 	const double *refx = channel(s, cols, ref);
 
+	/* a motion channel that does not move cannot give the frequency: say
+	 * that the mode is wrong rather than that the frequency is */
+	int yaw_ref = (r->mode == 'D' || r->mode == 'E');
+	if (r->mode != 'F') {
+		struct stats sr = window_stats(t, refx, 0, n);
+		int rate = (ref == PMM_CH_SWAY_VEL || ref == PMM_CH_YAW_RATE);
+		double amp = sr.sd * M_SQRT2 / (rate ? r->omega : 1.0);
+		double tol = yaw_ref ? a->static_yaw_tol : a->static_sway_tol;
+		if (amp < tol)
+			return yaw_ref ? motion_mismatch(c, r, "yaw", amp / DEG, "deg", tol / DEG, err)
+				       : motion_mismatch(c, r, "sway", amp, "m", tol, err);
+	}
+
 	/* window at the nominal frequency, measure the frequency, window again */
 	int st = pmm_harmonic_window(t, n, r->omega, a->skip_periods, a->whole_periods, K, &i0, &i1, &periods);
 	if (st != PMM_OK)
@@ -514,7 +527,6 @@ static int analyse_dynamic(const pmm_campaign *c, const pmm_run *r, pmm_series *
 	if (st != PMM_OK)
 		return pmm_error_set(err, PMM_EDATA, r->file, 0, 0,
 				     "run '%s': the force channels cannot be fitted (%s)", r->id, pmm_strerror(st));
-	int yaw_ref = (r->mode == 'D' || r->mode == 'E');
 	const pmm_fourier *rf = yaw_ref ? &mo.yaw : (r->mode == 'F' ? &mo.speed : &mo.sway);
 	/* surge: the displacement is a pure sine when the speed is a pure cosine */
 	double t_ref = reference_origin(rf, yaw_ref || r->mode == 'F');

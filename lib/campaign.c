@@ -86,6 +86,7 @@ struct parse {
 	long line;            /* line being parsed */
 	long ini_line_max;    /* longest accepted line */
 	int too_long;
+	int new_section;      /* the reader just passed a [section] line */
 	char runs_file[PMM_PATH_MAX];
 	long runs_line;
 	struct ship_in ship;
@@ -106,6 +107,11 @@ static char *counting_reader(char *str, int num, void *stream)
 	if (!s)
 		return NULL;
 	p->line++;
+	const char *b = s;
+	while (*b == ' ' || *b == '\t')
+		b++;
+	if (*b == '[')
+		p->new_section = 1;
 	size_t len = strlen(s);
 	if (len + 1 >= (size_t)num && s[len - 1] != '\n' && !feof(p->fp) && !p->too_long) {
 		p->too_long = 1;
@@ -473,7 +479,8 @@ static int handler(void *user, const char *section, const char *name, const char
 	struct parse *p = user;
 	if (p->status != PMM_OK)
 		return 0;
-	if (strcmp(section, p->cur_section) != 0) {
+	if (p->new_section || strcmp(section, p->cur_section) != 0) {
+		p->new_section = 0;
 		snprintf(p->cur_section, sizeof p->cur_section, "%s", section);
 		p->cur = NULL;
 		if (!strncmp(section, "run ", 4)) {

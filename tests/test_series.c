@@ -40,6 +40,24 @@ static void read_good(void)
 	pmm_series_free(s);
 }
 
+/* Lines with quotes go through libcsv, plain lines through the fast path:
+ * both must give the same numbers (and libcsv's trimming of blanks). */
+static void quoted_and_plain(void)
+{
+	pmm_series *s;
+	pmm_error e;
+	int st = pmm_series_read("testdata/series/quoted.csv", want3, 3, &s, &e);
+	CHECK(st == PMM_OK, "status %d: %s", st, e.text);
+	if (st != PMM_OK)
+		return;
+	CHECK(s->nrow == 4, "nrow %zu", s->nrow);
+	CHECK_NEAR(s->col[0][1], 0.1, 0);
+	CHECK_NEAR(s->col[1][1], -300, 0);
+	CHECK_NEAR(s->col[2][2], 8, 0);
+	CHECK_NEAR(s->col[1][3], 9, 0);
+	pmm_series_free(s);
+}
+
 static void read_bad(const char *file, int code, long line, long column, const char *needle)
 {
 	pmm_series *s = (pmm_series *)1;
@@ -126,6 +144,7 @@ static void number_parser(void)
 int main(void)
 {
 	read_good();
+	quoted_and_plain();
 	bad_files();
 	number_parser();
 	return CHECK_DONE();

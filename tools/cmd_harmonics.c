@@ -124,7 +124,7 @@ static void people_table(const pmm_campaign *c, const pmm_run_result *res, size_
 					   "N'0", "N'in", "N'out", "flags"};
 	const int ncol = (int)(sizeof cols / sizeof cols[0]);
 	for (int j = 0; j < ncol; j++)
-		printf(md ? "| %s " : (j < 2 ? "%-9s" : "%10s"), cols[j]);
+		printf(md ? "| %s " : (j < 2 ? "%-9s" : " %10s"), cols[j]);
 	printf(md ? "|\n" : "\n");
 	if (md) {
 		for (int j = 0; j < ncol; j++)
@@ -140,11 +140,11 @@ static void people_table(const pmm_campaign *c, const pmm_run_result *res, size_
 		printf(md ? "| %s | %s " : "%-9s%-9s", r->id, mode);
 		for (size_t j = 0; j < sizeof v / sizeof v[0]; j++) {
 			if (isnan(v[j]))
-				printf(md ? "| - " : "%10s", "-");
+				printf(md ? "| - " : " %10s", "-");
 			else
-				printf(md ? "| %.5g " : "%10.5g", v[j]);
+				printf(md ? "| %.5g " : " %10.5g", v[j]);
 		}
-		printf(md ? "| %s |\n" : "%10s\n", pmm_flags_text(r->flags, flags, sizeof flags));
+		printf(md ? "| %s |\n" : " %10s\n", pmm_flags_text(r->flags, flags, sizeof flags));
 	}
 }
 

@@ -1,0 +1,126 @@
+#!/usr/bin/env python3
+"""Writes the bad-input corpus: one folder per case, each with a campaign.ini,
+its run logs and an `expect` file (first line: the exit code; each further
+line: a text the error message must contain). Run from this folder; only
+needed to regenerate the corpus (the files are committed)."""
+import math, os, shutil
+
+W, U, L = 0.3768, 0.5848, 8.125
+
+SHIP = """[ship]
+name = Esso Osaka 1:40
+lpp = 8.125
+beam = 1.325
+draught = 0.545
+mass = 4875.7
+radius_of_gyration = 2.03
+"""
+
+def sway_rows(n=240, rate=4.0, ya=0.2, yaw_amp=0.0):
+    rows = []
+    for i in range(n):
+        t = i / rate
+        y = ya * math.sin(W * t)
+        psi = yaw_amp * math.cos(W * t)
+        v = ya * W * math.cos(W * t)
+        Y = -12.0 * v / U * 10 + 0.3 * math.sin(W * t)
+        N = -40.0 * v / U + 0.2 * math.sin(W * t)
+        rows.append([t, U, y, psi, -1.5, Y, N])
+    return rows
+
+def fmt(rows):
+    return "".join(",".join("%.6g" % x for x in r) + "\n" for r in rows)
+
+HEADER = "time,U,y,psi,X,Y,N\n"
+
+def case(name, expect, campaign, logs):
+    d = name
+    if os.path.isdir(d):
+        shutil.rmtree(d)
+    os.makedirs(d)
+    with open(os.path.join(d, "campaign.ini"), "w") as f:
+        f.write(campaign)
+    for fn, text in logs.items():
+        with open(os.path.join(d, fn), "w") as f:
+            f.write(text)
+    with open(os.path.join(d, "expect"), "w") as f:
+        f.write("\n".join(expect) + "\n")
+
+def campaign(runs, extra="", channels=""):
+    return "[campaign]\nname = bad input case\n" + extra + "\n" + SHIP + "\n[channels]\n" + channels + "\n" + runs
+
+RUN_C = "[run C1]\nfile = run.csv\nmode = C\nh_T = 11.9\nspeed = 0.5848\nfrequency = 0.3768\n"
+good = HEADER + fmt(sway_rows())
+
+rows = sway_rows()
+lines = good.splitlines(True)
+
+# ---- run logs ----
+case("ragged_row", ["2", "run.csv:12:7:", "ragged row: 6 fields where the header has 7"],
+     campaign(RUN_C), {"run.csv": "".join(lines[:11]) + lines[11].rsplit(",", 1)[0] + "\n" + "".join(lines[12:])})
+case("text_in_number", ["2", "run.csv:21:6:", "column 'Y': expected a finite decimal number, found '1.2.3'"],
+     campaign(RUN_C), {"run.csv": "".join(lines[:20]) + ",".join(lines[20].split(",")[:5] + ["1.2.3"] + lines[20].split(",")[6:]) + "".join(lines[21:])})
+case("nan_value", ["2", "run.csv:31:7:", "found 'NaN'"],
+     campaign(RUN_C), {"run.csv": "".join(lines[:30]) + ",".join(lines[30].split(",")[:6] + ["NaN\n"]) + "".join(lines[31:])})
+case("inf_value", ["2", "run.csv:41:5:", "found 'inf'"],
+     campaign(RUN_C), {"run.csv": "".join(lines[:40]) + ",".join(lines[40].split(",")[:4] + ["inf"] + lines[40].split(",")[5:]) + "".join(lines[41:])})
+case("empty_field", ["2", "run.csv:9:3:", "empty field in column 'y'"],
+     campaign(RUN_C), {"run.csv": "".join(lines[:8]) + ",".join(lines[8].split(",")[:2] + [""] + lines[8].split(",")[3:]) + "".join(lines[9:])})
+r = [list(x) for x in rows]; r[50][0] = r[49][0] - 0.1
+case("time_backwards", ["2", "run.csv:52:1:", "time goes backwards", "time stamps must increase"],
+     campaign(RUN_C), {"run.csv": HEADER + fmt(r)})
+r = [list(x) for x in rows]; r[60][0] = r[59][0]
+case("time_repeats", ["2", "run.csv:62:1:", "time repeats"],
+     campaign(RUN_C), {"run.csv": HEADER + fmt(r)})
+r = [x for i, x in enumerate(rows) if not (100 <= i < 104)]
+case("gap_in_sampling", ["2", "run.csv:102:1:", "gap in the sampling", "samples missing"],
+     campaign(RUN_C), {"run.csv": HEADER + fmt(r)})
+case("empty_log", ["2", "run.csv:", "empty file: no header row"], campaign(RUN_C), {"run.csv": ""})
+case("header_only_log", ["2", "run.csv:1:", "no data rows"], campaign(RUN_C), {"run.csv": HEADER})
+case("missing_log_file", ["2", "run.csv:", "cannot open"], campaign(RUN_C), {})
+case("missing_channel", ["2", "run.csv:1:", "missing channel", "needs 'Y' (the sway force)"],
+     campaign(RUN_C), {"run.csv": "time,U,y,psi,X,N\n" + fmt([[x[0], x[1], x[2], x[3], x[4], x[6]] for x in rows])})
+case("missing_mapped_channel", ["2", "run.csv:1:", "no column 'Fy' for channel 'Y'"],
+     campaign(RUN_C, channels="Y = Fy N\n"), {"run.csv": good})
+case("duplicated_channel", ["2", "run.csv:1:8:", "column 'Y' appears twice"],
+     campaign(RUN_C), {"run.csv": "time,U,y,psi,X,Y,N,Y\n" + fmt([x + [x[5]] for x in rows])})
+case("too_short_record", ["2", "too short", "skipped period"],
+     campaign(RUN_C), {"run.csv": HEADER + fmt(sway_rows(n=80))})
+case("wrong_frequency", ["2", "no frequency of the sway channel", "is the frequency right?"],
+     campaign(RUN_C.replace("0.3768", "0.25")), {"run.csv": good})
+case("mode_mismatch_yaw_in_sway", ["2", "declared mode C (pure sway)", "yaw angle oscillates", "does not match the mode"],
+     campaign(RUN_C), {"run.csv": HEADER + fmt(sway_rows(yaw_amp=0.1))})
+case("mode_mismatch_static_sways", ["2", "declared mode A (static drift)", "sway position moves"],
+     campaign(RUN_C.replace("mode = C", "mode = A")), {"run.csv": good})
+case("mode_mismatch_no_yaw", ["2", "declared mode D (yaw)", "yaw amplitude", "does not match the mode"],
+     campaign(RUN_C.replace("mode = C", "mode = D")), {"run.csv": good})
+
+# ---- campaign files ----
+case("unknown_mode", ["2", "campaign.ini:16:8:", "unknown mode 'G'"],
+     campaign(RUN_C.replace("mode = C", "mode = G")), {"run.csv": good})
+case("unknown_unit", ["2", "campaign.ini:13:8:", "unknown length unit 'inch'"],
+     campaign(RUN_C, channels="sway = y inch\n"), {"run.csv": good})
+case("unknown_key", ["2", "campaign.ini:6:", "unknown key 'lengt' in [ship]"],
+     campaign(RUN_C).replace("lpp = 8.125", "lengt = 8.125"), {"run.csv": good})
+case("unknown_section", ["2", "campaign.ini:", "unknown section [shipp]"],
+     campaign(RUN_C).replace("[ship]", "[shipp]"), {"run.csv": good})
+case("bad_number_in_campaign", ["2", "campaign.ini:6:7:", "[ship] lpp: expected a finite number, found '8.1x'"],
+     campaign(RUN_C).replace("lpp = 8.125", "lpp = 8.1x"), {"run.csv": good})
+case("missing_ship_particular", ["2", "[ship] needs a positive mass"],
+     campaign(RUN_C).replace("mass = 4875.7\n", ""), {"run.csv": good})
+case("no_runs", ["2", "no runs"], campaign(""), {})
+case("duplicate_run", ["2", "run 'C1' is defined twice"], campaign(RUN_C + "\n" + RUN_C), {"run.csv": good})
+case("run_without_frequency", ["2", "run 'C1' is dynamic and needs a positive frequency"],
+     campaign(RUN_C.replace("frequency = 0.3768\n", "")), {"run.csv": good})
+case("syntax_error", ["2", "campaign.ini:3:1:", "expected '[section]', 'key = value'"],
+     campaign(RUN_C).replace("name = bad input case\n", "name = bad input case\nthis line is not ini\n"), {"run.csv": good})
+case("runs_csv_ragged", ["2", "runs.csv:3:", "ragged row"],
+     campaign("", extra="runs = runs.csv\n"),
+     {"runs.csv": "id,file,mode,h_T,speed,frequency [rad/s]\nC1,run.csv,C,11.9,0.5848,0.3768\nC2,run.csv,C,11.9\n", "run.csv": good})
+case("runs_csv_bad_unit", ["2", "runs.csv:2:6:", "unknown angular frequency unit 'rpm'"],
+     campaign("", extra="runs = runs.csv\n"),
+     {"runs.csv": "id,file,mode,h_T,speed,frequency [rpm]\nC1,run.csv,C,11.9,0.5848,0.3768\n", "run.csv": good})
+case("missing_campaign_file", ["2", "nothing-here.ini", "cannot open the campaign file"], "", {})
+os.remove("missing_campaign_file/campaign.ini")
+with open("missing_campaign_file/args", "w") as f:
+    f.write("nothing-here.ini\n")
