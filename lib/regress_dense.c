@@ -296,16 +296,24 @@ static int refine(dense_ws *w, const pmm_regress_input *in,
 }
 
 /* h_ii = ||row i of Q1||^2, accumulating one column Q e_k at a time so
- * that Q1 (n x rank) is never stored. */
+ * that Q1 (n x rank) is never stored. Q e_k = H_0 ... H_k e_k, since the
+ * later reflectors leave e_k alone: half the work of a full Q v. */
 static int leverages(dense_ws *w, pmm_regress_result *res)
 {
 	if (!res->leverage)
 		return PMM_OK;
+	size_t n = w->n;
 	for (size_t k = 0; k < w->rank; k++) {
 		gsl_vector_set_basis(w->qty, k);
-		if (gsl_linalg_QR_Qvec(w->qr, w->tau, w->qty) != GSL_SUCCESS)
-			return PMM_EFAILED;
-		for (size_t i = 0; i < w->n; i++) {
+		for (size_t j = k + 1; j-- > 0;) {
+			gsl_vector_const_view h =
+				gsl_matrix_const_subcolumn(w->qr, j, j, n - j);
+			gsl_vector_view v = gsl_vector_subvector(w->qty, j, n - j);
+			if (gsl_linalg_householder_hv(gsl_vector_get(w->tau, j),
+						      &h.vector, &v.vector) != GSL_SUCCESS)
+				return PMM_EFAILED;
+		}
+		for (size_t i = 0; i < n; i++) {
 			double q = gsl_vector_get(w->qty, i);
 			res->leverage[i] += q * q;
 		}
