@@ -7,6 +7,7 @@
  * the model's inertia back to the forces, fit the forces' harmonics at the
  * measured frequency, and refer their phases to the measured motion. */
 #include <pmm/analysis.h>
+#include <pmm/design.h>
 #include <pmm/series.h>
 
 #include <math.h>
@@ -250,8 +251,24 @@ static void fill_steady_component(pmm_component *c, struct stats st, double scal
 	c->trend = ref > 0 ? st.trend / ref : 0;
 }
 
+/* Hands every window sample to fn in the prime system. */
+static void emit_samples(const pmm_run_result *res, const double *t, const double *X,
+			 const double *Y, const double *N, size_t i0, size_t i1, pmm_sample_fn fn,
+			 void *user)
+{
+	const double q = 0.5 * res->rho * res->U * res->U, L = res->lpp;
+	const double fs = 1.0 / (q * L * L), ms = fs / L;
+	for (size_t i = i0; i < i1; i++) {
+		pmm_state st;
+		pmm_design_state(res, t[i], &st);
+		double f[3] = {X[i] * fs, Y[i] * fs, N[i] * ms};
+		fn(user, t[i], &st, f);
+	}
+}
+
 static int analyse_steady(const pmm_campaign *c, const pmm_run *r, const pmm_series *s,
-			  const struct columns *cols, pmm_run_result *res, pmm_error *err)
+			  const struct columns *cols, pmm_run_result *res, pmm_sample_fn fn,
+			  void *user, pmm_error *err)
 {
 	const double *t = channel(s, cols, PMM_CH_TIME);
 	size_t n = s->nrow;
@@ -288,6 +305,8 @@ static int analyse_steady(const pmm_campaign *c, const pmm_run *r, const pmm_ser
 	res->eta = safe_mean(t, channel(s, cols, PMM_CH_ETA), i0, n, r->eta);
 	res->prop_rate = safe_mean(t, channel(s, cols, PMM_CH_PROPELLER), i0, n, NAN);
 	res->nused = n - i0;
+	res->motion.speed_const = res->U;
+	res->motion.yaw_const = res->beta;
 	res->t0 = t[i0];
 	res->t1 = t[n - 1];
 	const pmm_ship *sh = &c->ship;
@@ -296,6 +315,9 @@ static int analyse_steady(const pmm_campaign *c, const pmm_run *r, const pmm_ser
 	fill_steady_component(&res->X, window_stats(t, channel(s, cols, PMM_CH_X), i0, n), fscale, res->nused);
 	fill_steady_component(&res->Y, window_stats(t, channel(s, cols, PMM_CH_Y), i0, n), fscale, res->nused);
 	fill_steady_component(&res->N, window_stats(t, channel(s, cols, PMM_CH_N), i0, n), mscale, res->nused);
+	if (fn)
+		emit_samples(res, t, channel(s, cols, PMM_CH_X), channel(s, cols, PMM_CH_Y),
+			     channel(s, cols, PMM_CH_N), i0, n, fn, user);
 	double mt = c->analysis.max_trend;
 	if (fabs(res->X.trend) > mt || fabs(res->Y.trend) > mt || fabs(res->N.trend) > mt)
 		res->flags |= PMM_FLAG_TREND;
@@ -425,7 +447,8 @@ static void scale_fourier(pmm_fourier *f, double s)
 }
 
 static int analyse_dynamic(const pmm_campaign *c, const pmm_run *r, pmm_series *s,
-			   const struct columns *cols, pmm_run_result *res, pmm_error *err)
+			   const struct columns *cols, pmm_run_result *res, pmm_sample_fn fn,
+			   void *user, pmm_error *err)
 {
 	const pmm_analysis_opts *a = &c->analysis;
 	const double *t = channel(s, cols, PMM_CH_TIME);
@@ -532,6 +555,13 @@ static int analyse_dynamic(const pmm_campaign *c, const pmm_run *r, pmm_series *
 	double t_ref = reference_origin(rf, yaw_ref || r->mode == 'F');
 	for (int j = 0; j < 3; j++)
 		pmm_fourier_shift(&ff[j], t_ref);
+	res->motion = mo;
+	if (mo.has_sway)
+		pmm_fourier_shift(&res->motion.sway, t_ref);
+	if (mo.has_yaw)
+		pmm_fourier_shift(&res->motion.yaw, t_ref);
+	if (mo.has_speed)
+		pmm_fourier_shift(&res->motion.speed, t_ref);
 	if (mo.has_sway && mo.has_yaw) {
 		pmm_fourier sw = mo.sway;
 		pmm_fourier_shift(&sw, t_ref);
@@ -583,10 +613,18 @@ static int analyse_dynamic(const pmm_campaign *c, const pmm_run *r, pmm_series *
 	if (r->mode == 'E' && vmax / U < 0.05 * res->yaw_amp)
 		res->flags |= PMM_FLAG_MODE;  /* looks like pure yaw */
 	nominal_amplitude_check(r, res);
+	if (fn)
+		emit_samples(res, t, X - i0, Y - i0, N - i0, i0, i1, fn, user);
 	return PMM_OK;
 }
 
 int pmm_analyse_run(const pmm_campaign *c, const pmm_run *r, pmm_run_result *res, pmm_error *err)
+{
+	return pmm_analyse_run_samples(c, r, res, NULL, NULL, err);
+}
+
+int pmm_analyse_run_samples(const pmm_campaign *c, const pmm_run *r, pmm_run_result *res,
+			    pmm_sample_fn fn, void *user, pmm_error *err)
 {
 	if (!c || !r || !res)
 		return pmm_error_set(err, PMM_EINVAL, NULL, 0, 0, "invalid arguments");
@@ -598,6 +636,8 @@ int pmm_analyse_run(const pmm_campaign *c, const pmm_run *r, pmm_run_result *res
 	res->omega_nominal = pmm_mode_is_dynamic(r->mode) ? r->omega : NAN;
 	res->omega = res->omega_prime = res->periods = NAN;
 	res->sway_phase = NAN;
+	res->lpp = c->ship.lpp;
+	res->rho = c->ship.rho;
 	pmm_series *s = NULL;
 	struct columns cols;
 	int st = read_channels(c, r, &s, &cols, err);
@@ -608,14 +648,15 @@ int pmm_analyse_run(const pmm_campaign *c, const pmm_run *r, pmm_run_result *res
 	if (st == PMM_OK && res->jitter > 0.01)
 		res->flags |= PMM_FLAG_IRREGULAR;
 	if (st == PMM_OK)
-		st = pmm_mode_is_dynamic(r->mode) ? analyse_dynamic(c, r, s, &cols, res, err)
-						   : analyse_steady(c, r, s, &cols, res, err);
+		st = pmm_mode_is_dynamic(r->mode) ? analyse_dynamic(c, r, s, &cols, res, fn, user, err)
+						   : analyse_steady(c, r, s, &cols, res, fn, user, err);
 	if (st == PMM_OK && !(res->U > 0))
 		st = pmm_error_set(err, PMM_EDATA, r->file, 0, 0,
 				   "run '%s': the mean carriage speed is %.4g m/s; the prime system needs U > 0",
 				   r->id, res->U);
 	if (st == PMM_OK) {
 		res->fn = res->U / sqrt(G_ACCEL * c->ship.lpp);
+		res->lpp = c->ship.lpp;
 		if (!pmm_mode_is_dynamic(r->mode)) {
 			res->inertia_removed = 0;
 			res->inertia_included = 0; /* no accelerations in a steady run */

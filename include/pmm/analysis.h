@@ -21,6 +21,7 @@
 #include <pmm/campaign.h>
 #include <pmm/harmonics.h>
 #include <pmm/kinematics.h>
+#include <pmm/term.h>
 
 /* Quality flags of a run (bits). A flagged run is reported, not dropped:
  * later stages leave flagged runs out and say so. */
@@ -76,6 +77,12 @@ typedef struct pmm_run_result {
 	pmm_component X, Y, N;
 	/* the full Fourier fits of X', Y', N' (prime) about the reference origin */
 	pmm_fourier fx, fy, fn_;
+	/* the fitted motion, with the same time origin as fx, fy, fn_ (dynamic
+	 * runs); steady runs hold constants. With lpp it rebuilds the state of
+	 * any instant of the cycle (lib/design.c). */
+	pmm_motion motion;
+	double lpp;          /* m */
+	double rho;          /* kg/m^3 */
 	int inertia_removed;
 	int inertia_included; /* the forces (as output) still include the inertia */
 	unsigned flags;
@@ -89,6 +96,16 @@ typedef struct pmm_run_result {
  * a record. err says file, line and what was expected. */
 int pmm_analyse_run(const pmm_campaign *c, const pmm_run *r, pmm_run_result *out,
 		    pmm_error *err);
+
+/* Called for every sample of the analysis window with its time (s), its
+ * prime-system state (pmm_design_state's convention; kinematics from the
+ * fitted motion) and the logged X', Y', N' of that sample (inertia removed
+ * when the campaign says so). */
+typedef void (*pmm_sample_fn)(void *user, double t, const pmm_state *s, const double f[3]);
+
+/* pmm_analyse_run, and then fn for every sample of the window. */
+int pmm_analyse_run_samples(const pmm_campaign *c, const pmm_run *r, pmm_run_result *out,
+			    pmm_sample_fn fn, void *user, pmm_error *err);
 
 /* Linear derivatives from pure sway and pure yaw (the quick look): per
  * condition (h/T rounded to 0.01, Fn to 0.0001) the least-squares slope

@@ -1,0 +1,87 @@
+/* pmm/design.h: design matrices of the PMM test modes A-F.
+ *
+ * For one equation (X, Y or N) and a list of terms of the term algebra, the
+ * observations of runs become rows: one column per term, the response the
+ * measured X', Y' or N' (prime system, as pmm_analyse_run gives them).
+ * Three kinds of rows (docs/design-matrices.md):
+ * - steady rows (modes A, B, and the mean of any run): one row per run, the
+ *   terms at the run's mean state against the mean force;
+ * - harmonic rows (modes C-F): per run the mean, cos(k wt) and sin(k wt)
+ *   components (k = 1..K) of each term over the measured cycle, against the
+ *   same components of the force. The components of a term are computed by
+ *   quadrature of the term over the cycle rebuilt from the fitted motion
+ *   (a numerical describing function: the first harmonic of v'^3 is
+ *   3/4 v'a^3, that of v'|v'| is 8/(3 pi) v'a^2, and so on for any term);
+ * - time rows: one row per sample, the terms at the sample's kinematics
+ *   against the logged force (inertia removed as the campaign says), or the
+ *   force rebuilt from its first K harmonics on an even grid of the cycle.
+ * The matrix is row-major, n rows by p columns, grown as rows are added. */
+#ifndef PMM_DESIGN_H
+#define PMM_DESIGN_H
+
+#include <pmm/analysis.h>
+#include <pmm/campaign.h>
+#include <pmm/term.h>
+
+/* Quadrature points per cycle for the harmonic components of a term. The
+ * trapezoidal rule is exact for trigonometric polynomials of degree below
+ * this; a term with a kink (a bare |v|) converges as J^-2 (about 1e-6
+ * relative here), one with a jump in its second derivative (v|v|) as J^-3
+ * (about 1e-9). */
+#define PMM_DESIGN_QUADRATURE 2048
+
+/* What a row is. */
+typedef struct pmm_row_info {
+	int run;        /* index of the run result it came from */
+	char kind;      /* 'm' mean/steady, 'c' cosine, 's' sine, 't' time sample */
+	int harmonic;   /* k for 'c' and 's' */
+	double t;       /* time of a 't' row, s */
+} pmm_row_info;
+
+typedef struct pmm_design {
+	int eq;                /* PMM_EQ_X, PMM_EQ_Y or PMM_EQ_N */
+	size_t p;              /* columns */
+	pmm_term *term;        /* term[j] of column j */
+	char **name;           /* canonical term strings */
+	size_t n, cap;         /* rows, allocated rows */
+	double *X;             /* n x p, row-major */
+	double *y;             /* n */
+	pmm_row_info *row;     /* n */
+} pmm_design;
+
+/* A new, empty design for equation eq and terms[0..p). Returns NULL when out
+ * of memory or p == 0. Free with pmm_design_free. */
+pmm_design *pmm_design_alloc(int eq, const pmm_term *terms, size_t p);
+void pmm_design_free(pmm_design *d);
+
+/* The prime-system state of a run at time t (s) of its fitted motion (for
+ * steady runs: the constant state). u is the term algebra's surge
+ * perturbation u/U - 1 against the run's mean carriage speed U. */
+void pmm_design_state(const pmm_run_result *r, double t, pmm_state *s);
+
+/* One steady row: the terms at the run's mean state, the mean force. For
+ * dynamic runs this is the mean row of the harmonic rows. */
+int pmm_design_add_steady(pmm_design *d, const pmm_run_result *r, int run_index);
+
+/* Harmonic rows of a dynamic run: the mean row when with_mean, then cos and
+ * sin rows of harmonics 1..K (K at most the run's fitted K). */
+int pmm_design_add_harmonic(pmm_design *d, const pmm_run_result *r, int run_index, int K,
+			    int with_mean);
+
+/* Time rows rebuilt from the fits: npp evenly spaced instants per cycle, the
+ * force from its first K harmonics (and mean). */
+int pmm_design_add_rebuilt(pmm_design *d, const pmm_run_result *r, int run_index, int K,
+			   int npp);
+
+/* Time rows from the log itself: re-reads and re-analyses run r of campaign
+ * c (pmm_analyse_run_samples) and adds one row per sample of the analysis
+ * window. res receives the run's result. */
+int pmm_design_add_samples(pmm_design *d, const pmm_campaign *c, const pmm_run *r,
+			   int run_index, pmm_run_result *res, pmm_error *err);
+
+/* The harmonic components of one term over the cycle of run r: mean, a[k]
+ * (cos) and b[k] (sin) for k = 1..K. */
+void pmm_design_term_harmonics(const pmm_run_result *r, const pmm_term *t, int K, double *mean,
+			       double *a, double *b);
+
+#endif

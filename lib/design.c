@@ -1,0 +1,234 @@
+/* Design matrices of the test modes: rows of term values against forces, for
+ * steady runs, for the harmonic components of dynamic runs, and for time
+ * samples. One state builder (pmm_design_state) serves all three, so a term
+ * means the same thing in every kind of row, and the same as in pmm synth
+ * and pmm sim (the term algebra's state definition). */
+#include <pmm/design.h>
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+pmm_design *pmm_design_alloc(int eq, const pmm_term *terms, size_t p)
+{
+	if (p == 0 || !terms)
+		return NULL;
+	pmm_design *d = calloc(1, sizeof *d);
+	if (!d)
+		return NULL;
+	d->eq = eq;
+	d->p = p;
+	d->term = malloc(p * sizeof *d->term);
+	d->name = calloc(p, sizeof *d->name);
+	if (!d->term || !d->name) {
+		pmm_design_free(d);
+		return NULL;
+	}
+	for (size_t j = 0; j < p; j++) {
+		d->term[j] = terms[j];
+		char buf[PMM_TERM_TEXT_MAX];
+		pmm_term_string(&terms[j], buf, sizeof buf);
+		d->name[j] = strdup(buf);
+		if (!d->name[j]) {
+			pmm_design_free(d);
+			return NULL;
+		}
+	}
+	return d;
+}
+
+void pmm_design_free(pmm_design *d)
+{
+	if (!d)
+		return;
+	if (d->name)
+		for (size_t j = 0; j < d->p; j++)
+			free(d->name[j]);
+	free(d->name);
+	free(d->term);
+	free(d->X);
+	free(d->y);
+	free(d->row);
+	free(d);
+}
+
+/* Room for one more row; returns its index or -1. */
+static long new_row(pmm_design *d)
+{
+	if (d->n == d->cap) {
+		size_t cap = d->cap ? 2 * d->cap : 64;
+		double *X = realloc(d->X, cap * d->p * sizeof *X);
+		if (!X)
+			return -1;
+		d->X = X;
+		double *y = realloc(d->y, cap * sizeof *y);
+		if (!y)
+			return -1;
+		d->y = y;
+		pmm_row_info *ri = realloc(d->row, cap * sizeof *ri);
+		if (!ri)
+			return -1;
+		d->row = ri;
+		d->cap = cap;
+	}
+	return (long)d->n++;
+}
+
+static int add_row(pmm_design *d, const pmm_state *s, double y, pmm_row_info info)
+{
+	long i = new_row(d);
+	if (i < 0)
+		return PMM_ENOMEM;
+	double *x = d->X + (size_t)i * d->p;
+	for (size_t j = 0; j < d->p; j++)
+		x[j] = pmm_term_value(&d->term[j], s);
+	d->y[i] = y;
+	d->row[i] = info;
+	return PMM_OK;
+}
+
+void pmm_design_state(const pmm_run_result *r, double t, pmm_state *s)
+{
+	pmm_kin k;
+	pmm_kinematics_at(&r->motion, t, &k);
+	const double U = r->U, L = r->lpp;
+	s->u = k.u / U - 1.0;
+	s->v = k.v / U;
+	s->r = k.r * L / U;
+	s->ud = k.ud * L / (U * U);
+	s->vd = k.vd * L / (U * U);
+	s->rd = k.rd * L * L / (U * U);
+	s->d = r->delta;
+	s->n = r->eta;
+}
+
+static const pmm_fourier *force_fit(const pmm_run_result *r, int eq)
+{
+	return eq == PMM_EQ_X ? &r->fx : eq == PMM_EQ_Y ? &r->fy : &r->fn_;
+}
+
+static double force_mean(const pmm_run_result *r, int eq)
+{
+	return eq == PMM_EQ_X ? r->X.mean : eq == PMM_EQ_Y ? r->Y.mean : r->N.mean;
+}
+
+int pmm_design_add_steady(pmm_design *d, const pmm_run_result *r, int run_index)
+{
+	pmm_state s;
+	if (pmm_mode_is_dynamic(r->mode)) {
+		/* the mean of each term over the cycle, not the term at the mean state */
+		long i = new_row(d);
+		if (i < 0)
+			return PMM_ENOMEM;
+		for (size_t j = 0; j < d->p; j++)
+			pmm_design_term_harmonics(r, &d->term[j], 0, &d->X[(size_t)i * d->p + j], NULL, NULL);
+		d->y[i] = force_mean(r, d->eq);
+		d->row[i] = (pmm_row_info){run_index, 'm', 0, 0};
+		return PMM_OK;
+	}
+	pmm_design_state(r, 0.0, &s);
+	return add_row(d, &s, force_mean(r, d->eq), (pmm_row_info){run_index, 'm', 0, 0});
+}
+
+void pmm_design_term_harmonics(const pmm_run_result *r, const pmm_term *t, int K, double *mean,
+			       double *a, double *b)
+{
+	const int J = PMM_DESIGN_QUADRATURE;
+	double sum = 0;
+	double ca[PMM_HARMONICS_MAX + 1] = {0}, sb[PMM_HARMONICS_MAX + 1] = {0};
+	const double w = r->omega, t0 = r->fy.t0;
+	for (int j = 0; j < J; j++) {
+		double th = 2 * M_PI * j / J;
+		pmm_state s;
+		pmm_design_state(r, t0 + th / w, &s);
+		double v = pmm_term_value(t, &s);
+		sum += v;
+		for (int k = 1; k <= K; k++) {
+			ca[k] += v * cos(k * th);
+			sb[k] += v * sin(k * th);
+		}
+	}
+	*mean = sum / J;
+	for (int k = 1; k <= K; k++) {
+		a[k] = 2 * ca[k] / J;
+		b[k] = 2 * sb[k] / J;
+	}
+}
+
+int pmm_design_add_harmonic(pmm_design *d, const pmm_run_result *r, int run_index, int K,
+			    int with_mean)
+{
+	const pmm_fourier *f = force_fit(r, d->eq);
+	if (!pmm_mode_is_dynamic(r->mode) || K < 0 || K > f->K)
+		return PMM_EINVAL;
+	size_t first = d->n, nrows = (size_t)(2 * K + (with_mean ? 1 : 0));
+	for (size_t i = 0; i < nrows; i++)
+		if (new_row(d) < 0)
+			return PMM_ENOMEM;
+	double a[PMM_HARMONICS_MAX + 1], b[PMM_HARMONICS_MAX + 1], mean;
+	for (size_t j = 0; j < d->p; j++) {
+		pmm_design_term_harmonics(r, &d->term[j], K, &mean, a, b);
+		size_t i = first;
+		if (with_mean)
+			d->X[i++ * d->p + j] = mean;
+		for (int k = 1; k <= K; k++) {
+			d->X[i++ * d->p + j] = a[k];
+			d->X[i++ * d->p + j] = b[k];
+		}
+	}
+	size_t i = first;
+	if (with_mean) {
+		d->y[i] = f->c0;
+		d->row[i++] = (pmm_row_info){run_index, 'm', 0, 0};
+	}
+	for (int k = 1; k <= K; k++) {
+		d->y[i] = f->a[k];
+		d->row[i++] = (pmm_row_info){run_index, 'c', k, 0};
+		d->y[i] = f->b[k];
+		d->row[i++] = (pmm_row_info){run_index, 's', k, 0};
+	}
+	return PMM_OK;
+}
+
+int pmm_design_add_rebuilt(pmm_design *d, const pmm_run_result *r, int run_index, int K, int npp)
+{
+	const pmm_fourier *f = force_fit(r, d->eq);
+	if (!pmm_mode_is_dynamic(r->mode) || K < 0 || K > f->K || npp < 1)
+		return PMM_EINVAL;
+	pmm_fourier g = *f;
+	g.K = K;
+	for (int j = 0; j < npp; j++) {
+		double t = f->t0 + 2 * M_PI * j / (npp * r->omega);
+		double y;
+		pmm_fourier_eval(&g, t, &y, NULL, NULL);
+		pmm_state s;
+		pmm_design_state(r, t, &s);
+		int st = add_row(d, &s, y, (pmm_row_info){run_index, 't', 0, t});
+		if (st != PMM_OK)
+			return st;
+	}
+	return PMM_OK;
+}
+
+struct sample_ctx {
+	pmm_design *d;
+	int run_index;
+	int status;
+};
+
+static void on_sample(void *user, double t, const pmm_state *s, const double f[3])
+{
+	struct sample_ctx *c = user;
+	if (c->status == PMM_OK)
+		c->status = add_row(c->d, s, f[c->d->eq], (pmm_row_info){c->run_index, 't', 0, t});
+}
+
+int pmm_design_add_samples(pmm_design *d, const pmm_campaign *c, const pmm_run *r, int run_index,
+			   pmm_run_result *res, pmm_error *err)
+{
+	struct sample_ctx ctx = {d, run_index, PMM_OK};
+	int st = pmm_analyse_run_samples(c, r, res, on_sample, &ctx, err);
+	if (st == PMM_OK && ctx.status != PMM_OK)
+		st = pmm_error_set(err, ctx.status, r->file, 0, 0, "out of memory building time rows");
+	return st;
+}
