@@ -1,0 +1,127 @@
+/* Benchmark: throughput of pmm_harmonic_fit (K = 3) on 8 channels and on one
+ * channel of 2 million samples each, and the time of pmm_harmonic_estimate_omega.
+ * Usage: bench_harmonics [million samples] [repeats]. Each figure is the best
+ * of the repeats (CLOCK_MONOTONIC). "Samples/s per channel" counts channel
+ * samples: n * nch / time, so 8 channels sharing one time base count 8 times;
+ * the time-base rate n / time is printed beside it. */
+#include <pmm/error.h>
+#include <pmm/harmonics.h>
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <time.h>
+
+#define NCH 8
+#define TWO_PI 6.283185307179586
+
+static double now(void)
+{
+	struct timespec ts;
+	clock_gettime(CLOCK_MONOTONIC, &ts);
+	return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+/* A PMM-like record: 50 Hz, a 16.7 s period, each channel a mean, three
+ * harmonics and a little deterministic "noise". */
+static void fill(double *t, double **x, size_t n, double omega)
+{
+	unsigned long long s = 0x9E3779B97F4A7C15ull;
+	for (size_t i = 0; i < n; i++) {
+		t[i] = 0.02 * (double)i;
+		double th = omega * t[i];
+		for (int c = 0; c < NCH; c++) {
+			s ^= s << 13;
+			s ^= s >> 7;
+			s ^= s << 17;
+			double u = (double)(s >> 11) * 0x1p-53 - 0.5;
+			x[c][i] = 10.0 * c + (1.0 + c) * cos(th + 0.3 * c) +
+				  0.2 * sin(2.0 * th) + 0.05 * cos(3.0 * th - c) + 0.01 * u;
+		}
+	}
+}
+
+/* Best wall time of `reps` fits of nch channels. */
+static double time_fit(const double *t, size_t n, double *const *x, size_t nch,
+		       double omega, int reps, pmm_fourier *out)
+{
+	double best = INFINITY;
+	for (int r = 0; r < reps; r++) {
+		double t0 = now();
+		int rc = pmm_harmonic_fit(t, n, (const double *const *)x, nch, omega, 0.0, 3, out);
+		double dt = now() - t0;
+		if (rc != PMM_OK) {
+			fprintf(stderr, "bench_harmonics: fit failed: %s\n", pmm_strerror(rc));
+			exit(1);
+		}
+		if (dt < best)
+			best = dt;
+	}
+	return best;
+}
+
+static double time_omega(const double *t, size_t n, const double *x, double omega0,
+			 int reps, double *omega)
+{
+	double best = INFINITY;
+	for (int r = 0; r < reps; r++) {
+		double t0 = now();
+		int rc = pmm_harmonic_estimate_omega(t, n, x, omega0, 0.1, 3, omega);
+		double dt = now() - t0;
+		if (rc != PMM_OK) {
+			fprintf(stderr, "bench_harmonics: omega failed: %s\n", pmm_strerror(rc));
+			exit(1);
+		}
+		if (dt < best)
+			best = dt;
+	}
+	return best;
+}
+
+int main(int argc, char **argv)
+{
+	double mega = argc > 1 ? atof(argv[1]) : 2.0;
+	int reps = argc > 2 ? atoi(argv[2]) : 5;
+	if (!(mega > 0.0) || reps < 1) {
+		fprintf(stderr, "usage: bench_harmonics [million samples] [repeats]\n");
+		return 2;
+	}
+	size_t n = (size_t)(mega * 1e6);
+	const double omega = TWO_PI / 16.7;
+	double *t = malloc(n * sizeof *t);
+	double *x[NCH];
+	int ok = t != NULL;
+	for (int c = 0; c < NCH; c++)
+		ok &= (x[c] = malloc(n * sizeof *x[c])) != NULL;
+	if (!ok) {
+		fprintf(stderr, "bench_harmonics: out of memory\n");
+		return 1;
+	}
+	fill(t, x, n, omega);
+	pmm_fourier out[NCH];
+
+	double t8 = time_fit(t, n, x, NCH, omega, reps, out);
+	printf("harmonic fit: %.1f million samples/s per channel (K=3, %d channels; "
+	       "%.1f million time samples/s, %.1f ms per fit)\n",
+	       (double)n * NCH / t8 / 1e6, NCH, (double)n / t8 / 1e6, 1e3 * t8);
+	double t1 = time_fit(t, n, x, 1, omega, reps, out);
+	printf("harmonic fit: %.1f million samples/s per channel (K=3, 1 channel; %.1f ms per fit)\n",
+	       (double)n / t1 / 1e6, 1e3 * t1);
+	printf("check: channel 0 a1 = %.6f (expected %.6f), b1 = %.6f (expected %.6f)\n",
+	       out[0].a[1], 1.0, out[0].b[1], 0.0);
+
+	/* The frequency estimate on a typical run length and on the long record. */
+	size_t n_run = n < 20000 ? n : 20000;
+	double w;
+	double to = time_omega(t, n_run, x[1], omega * 1.05, reps, &w);
+	printf("estimate omega: %.2f ms for %zu samples (K=3, range +-10%%; "
+	       "relative error %.1e)\n", 1e3 * to, n_run, fabs(w / omega - 1.0));
+	to = time_omega(t, n, x[1], omega * 1.05, 1, &w);
+	printf("estimate omega: %.2f ms for %zu samples (K=3, range +-10%%; "
+	       "relative error %.1e)\n", 1e3 * to, n, fabs(w / omega - 1.0));
+
+	for (int c = 0; c < NCH; c++)
+		free(x[c]);
+	free(t);
+	return 0;
+}
