@@ -1,0 +1,82 @@
+/* pmm/select.h: term selection for one equation's regression, as the paper
+ * does it (backward elimination by t) and as statistics tools do (forward and
+ * bidirectional by partial F, all subsets by a criterion), under the parity
+ * and, optionally, the hierarchy rules of the term algebra.
+ *
+ * Every procedure works on a design (pmm/design.h) whose columns are the
+ * candidate terms, and is deterministic: ties are broken by column index, a
+ * revisited model stops the search, and the path of models visited is
+ * returned so that a Table-2 report can show it. Conventions (F-to-enter with
+ * the larger model's MSE, F-to-remove, p-values, PEnter <= PRemove) are those
+ * of reference-notes.md and docs/selection.md. */
+#ifndef PMM_SELECT_H
+#define PMM_SELECT_H
+
+#include <pmm/design.h>
+#include <pmm/regress.h>
+
+typedef enum pmm_select_method {
+	PMM_SELECT_NONE = 0,     /* fit the candidates as given */
+	PMM_SELECT_BACKWARD,     /* drop the term with the smallest |t| while |t| < tT (the paper) */
+	PMM_SELECT_FORWARD,      /* add the term with the largest F-to-enter while p < p_enter */
+	PMM_SELECT_STEPWISE,     /* bidirectional (Efroymson): remove above p_remove, then add below p_enter */
+	PMM_SELECT_SUBSETS       /* all subsets: the best models of each size by a criterion */
+} pmm_select_method;
+
+typedef enum pmm_select_criterion {
+	PMM_CRIT_ADJ_R2 = 0,
+	PMM_CRIT_AIC,
+	PMM_CRIT_BIC,
+	PMM_CRIT_CP,             /* Mallows Cp with s^2 of the full candidate model */
+	PMM_CRIT_PRESS
+} pmm_select_criterion;
+
+typedef struct pmm_select_opts {
+	pmm_select_method method;
+	pmm_select_criterion criterion; /* subsets: ranking across sizes */
+	double alpha;            /* tT and FT; default 0.05 */
+	double p_enter;          /* forward/stepwise; default 0.05 */
+	double p_remove;         /* stepwise; default 0.10; must be >= p_enter */
+	int hierarchy;           /* no term without its admissible one-factor-fewer parents among the candidates */
+	int parity;              /* refuse candidates that break the parity rule (default on) */
+	const unsigned char *force_in;  /* per column: always in the model (may be NULL) */
+	const unsigned char *force_out; /* per column: never in the model (may be NULL) */
+	int intercept_col;       /* the column of the constant term `0`, or -1 */
+	size_t best_per_size;    /* subsets: models kept per size (default 3) */
+	size_t max_steps;        /* safety bound on steps (default 1000) */
+} pmm_select_opts;
+
+/* Fills o with the defaults above (method BACKWARD, criterion BIC). */
+void pmm_select_defaults(pmm_select_opts *o);
+
+/* One model visited: which columns, its fit, and why the search moved on. */
+typedef struct pmm_select_step {
+	unsigned char *in;       /* per column: in the model */
+	size_t k;                /* number of columns in */
+	pmm_regress_result *fit; /* dense fit of that model (owned) */
+	double criterion;        /* subsets: the criterion value; else NAN */
+	int changed;             /* column added or removed to reach this model, -1 for the first */
+	int added;               /* 1 added, 0 removed */
+	char why[160];           /* e.g. "removed N'vnn: |t| = 0.47 < tT = 2.056" */
+} pmm_select_step;
+
+typedef struct pmm_select_result {
+	size_t p;                /* candidate columns */
+	size_t nstep;
+	pmm_select_step *step;   /* the path (backward/forward/stepwise), or the best models by size (subsets) */
+	size_t chosen;           /* index into step of the selected model */
+	char why[240];           /* why the chosen model was chosen */
+} pmm_select_result;
+
+/* Runs the selection on design d. On success *out is owned by the caller
+ * (pmm_select_result_free). Errors: PMM_EINVAL (options inconsistent, e.g.
+ * p_remove < p_enter, a term forced both in and out), PMM_EDATA (a candidate
+ * breaks parity while parity is on; too few rows for the forced model), with
+ * err text naming the terms. A rank-deficient candidate set is not an error
+ * for the searches (aliased terms are dropped first, and said so); for
+ * PMM_SELECT_NONE it is PMM_ESINGULAR with the fit still returned. */
+int pmm_select(const pmm_design *d, const pmm_select_opts *o, pmm_select_result **out,
+	       pmm_error *err);
+void pmm_select_result_free(pmm_select_result *r);
+
+#endif

@@ -1,0 +1,36 @@
+/* pmm/structure.h: the equation structure of the paper's eq. (5), and which
+ * of its terms each test mode can identify.
+ *
+ * Eq. (5), hydrodynamic terms only (the rigid-body terms m' u., m' v'r',
+ * m' r', I'z r. come from the mass properties; docs/design-matrices.md):
+ *   X: u.  0  n  nn  vv  rr  dd  vr  vvn  ddn
+ *   Y: v.  r.  0  n  v  r  d  vn  dn  v|v|  r|r|  d|d|  ddd  vvr  vrr
+ *   N: v.  r.  0  n  v  r  d  vn  dn  v|v|  r|r|  d|d|  ddd  vvr  vrr
+ * The terms a mode identifies (the default candidates of `pmm fit`):
+ *   A static drift (and eta):  X: 0 n nn vv vvn        Y, N: 0 n v vn v|v|
+ *   B static rudder (and eta): X: 0 n nn dd ddn        Y, N: 0 n d dn d|d| ddd
+ *   C pure sway:               X: vv                   Y, N: v v. v|v|
+ *   D yaw (with drift):        X: rr vr                Y, N: r r. r|r| vrr vvr
+ *   E combined sway and yaw:   X: vv rr vr             Y, N: v r v. r. v|v| r|r| vrr vvr
+ *   F surge:                   X: u.                   Y, N: (none)
+ */
+#ifndef PMM_STRUCTURE_H
+#define PMM_STRUCTURE_H
+
+#include <pmm/term.h>
+#include <stddef.h>
+
+/* The terms of equation eq in eq. (5) (mode 0), or those mode ('A'..'F')
+ * identifies; up to max terms into out, the count in *n. Returns PMM_OK,
+ * PMM_EINVAL (bad equation or mode) or PMM_ERANGE (max too small). */
+int pmm_structure_terms(int eq, int mode, pmm_term *out, size_t max, size_t *n);
+
+/* The same as a space-separated string of canonical terms. */
+const char *pmm_structure_text(int eq, int mode);
+
+/* Parses a space- or comma-separated term list ("v vn v|v|"). Returns PMM_OK
+ * or the parse error of the first bad term, with err's column pointing into
+ * the whole list. */
+int pmm_terms_parse_list(const char *list, pmm_term *out, size_t max, size_t *n, pmm_error *err);
+
+#endif

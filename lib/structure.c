@@ -1,0 +1,73 @@
+/* The equation structure of eq. (5) and the terms each test mode identifies,
+ * as text tables parsed on demand: the table is what docs/design-matrices.md
+ * shows, so the code cannot drift from the documentation's list. */
+#include <pmm/structure.h>
+
+#include <string.h>
+
+static const char *const eq5[3] = {
+	"u. 0 n nn vv rr dd vr vvn ddn",
+	"v. r. 0 n v r d vn dn v|v| r|r| d|d| ddd vvr vrr",
+	"v. r. 0 n v r d vn dn v|v| r|r| d|d| ddd vvr vrr",
+};
+
+/* [mode A..F][equation X, Y/N] */
+static const char *const by_mode[6][2] = {
+	{"0 n nn vv vvn", "0 n v vn v|v|"},
+	{"0 n nn dd ddn", "0 n d dn d|d| ddd"},
+	{"vv", "v v. v|v|"},
+	{"rr vr", "r r. r|r| vrr vvr"},
+	{"vv rr vr", "v r v. r. v|v| r|r| vrr vvr"},
+	{"u.", ""},
+};
+
+const char *pmm_structure_text(int eq, int mode)
+{
+	if (eq < PMM_EQ_X || eq > PMM_EQ_N)
+		return NULL;
+	if (mode == 0)
+		return eq5[eq];
+	if (mode < 'A' || mode > 'F')
+		return NULL;
+	return by_mode[mode - 'A'][eq == PMM_EQ_X ? 0 : 1];
+}
+
+int pmm_terms_parse_list(const char *list, pmm_term *out, size_t max, size_t *n, pmm_error *err)
+{
+	*n = 0;
+	const char *p = list;
+	for (;;) {
+		while (*p == ' ' || *p == ',' || *p == '\t')
+			p++;
+		if (!*p)
+			return PMM_OK;
+		const char *e = p;
+		while (*e && *e != ' ' && *e != ',' && *e != '\t')
+			e++;
+		char buf[64];
+		size_t len = (size_t)(e - p);
+		if (len >= sizeof buf)
+			return pmm_error_set(err, PMM_EPARSE, NULL, 0, (long)(p - list) + 1,
+					     "term too long in '%s'", list);
+		memcpy(buf, p, len);
+		buf[len] = '\0';
+		if (*n == max)
+			return pmm_error_set(err, PMM_ERANGE, NULL, 0, (long)(p - list) + 1,
+					     "more than %zu terms", max);
+		pmm_error e1;
+		int st = pmm_term_parse(buf, &out[*n], &e1);
+		if (st != PMM_OK)
+			return pmm_error_set(err, st, NULL, 0, (long)(p - list) + e1.column,
+					     "in '%s': %s", list, e1.text);
+		(*n)++;
+		p = e;
+	}
+}
+
+int pmm_structure_terms(int eq, int mode, pmm_term *out, size_t max, size_t *n)
+{
+	const char *s = pmm_structure_text(eq, mode);
+	if (!s)
+		return PMM_EINVAL;
+	return pmm_terms_parse_list(s, out, max, n, NULL);
+}
