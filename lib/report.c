@@ -147,13 +147,8 @@ static void model_rows(FILE *f, const pmm_design *d, const pmm_select_step *s, s
 	const int nrows = o->show_vif ? 3 : 2;
 	for (int row = 0; row < nrows; row++) {
 		fputs(e->begin, f);
-		if (row == 0)
-			snprintf(label, sizeof label, "%zu%s", number, chosen ? (csv ? "" : "<") : "");
-		else
-			snprintf(label, sizeof label, "%s", csv ? label : "");
-		if (row == 0 || csv)
-			snprintf(buf, sizeof buf, "%zu", number);
-		cell(f, e, 1, text ? 6 : 0, csv ? buf : (row == 0 ? label : (row == 1 ? "t" : "VIF")));
+		snprintf(label, sizeof label, "%zu%s", number, chosen && !csv ? "<" : "");
+		cell(f, e, 1, text ? 6 : 0, row == 0 || csv ? label : (row == 1 ? "t" : "VIF"));
 		if (csv)
 			cell(f, e, 0, 0, row == 0 ? "coef" : row == 1 ? "t" : "vif");
 		for (size_t j = 0; j < d->p; j++) {
