@@ -7,6 +7,7 @@
 
 static const struct pmm_command commands[] = {
 	{"harmonics", "first-harmonic and steady analysis of a PMM campaign", cmd_harmonics},
+	{"synth", "simulate a PMM campaign (modes A-F) on a model, with known truth", cmd_synth},
 };
 
 static void usage(FILE *f)

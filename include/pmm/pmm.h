@@ -5,7 +5,9 @@
 #include <pmm/version.h>
 #include <pmm/error.h>
 #include <pmm/regress.h>
+#include <pmm/select.h>
 #include <pmm/term.h>
 #include <pmm/model.h>
+#include <pmm/synth.h>
 
 #endif
