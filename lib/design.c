@@ -87,6 +87,17 @@ static int add_row(pmm_design *d, const pmm_state *s, double y, pmm_row_info inf
 	return PMM_OK;
 }
 
+int pmm_design_add_row(pmm_design *d, const double *x, double y, pmm_row_info info)
+{
+	long i = new_row(d);
+	if (i < 0)
+		return PMM_ENOMEM;
+	memcpy(d->X + (size_t)i * d->p, x, d->p * sizeof *x);
+	d->y[i] = y;
+	d->row[i] = info;
+	return PMM_OK;
+}
+
 void pmm_design_state(const pmm_run_result *r, double t, pmm_state *s)
 {
 	pmm_kin k;

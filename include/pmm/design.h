@@ -79,6 +79,9 @@ int pmm_design_add_rebuilt(pmm_design *d, const pmm_run_result *r, int run_index
 int pmm_design_add_samples(pmm_design *d, const pmm_campaign *c, const pmm_run *r,
 			   int run_index, pmm_run_result *res, pmm_error *err);
 
+/* Appends a row given directly: x[0..p) against y. */
+int pmm_design_add_row(pmm_design *d, const double *x, double y, pmm_row_info info);
+
 /* The harmonic components of one term over the cycle of run r: mean, a[k]
  * (cos) and b[k] (sin) for k = 1..K. */
 void pmm_design_term_harmonics(const pmm_run_result *r, const pmm_term *t, int K, double *mean,

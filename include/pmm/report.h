@@ -8,6 +8,7 @@
 #define PMM_REPORT_H
 
 #include <pmm/design.h>
+#include <pmm/model.h>
 #include <pmm/select.h>
 #include <stdio.h>
 
@@ -40,5 +41,17 @@ int pmm_report_table2(FILE *f, const pmm_design *d, const pmm_select_result *sel
  * significant (the paper's model 1): writes a sentence into buf, or an empty
  * string when the model is not in that state. Returns buf. */
 char *pmm_report_collinearity(const pmm_regress_result *fit, char *buf, size_t size);
+
+/* What a coefficient table shows under each value. */
+enum { PMM_TABLE_VALUES = 0, PMM_TABLE_SE = 1, PMM_TABLE_T = 2 };
+
+/* Writes the coefficient table of equation eq of model m, like the paper's
+ * Tables 3-5: one row per term in the paper's notation (in the order of
+ * eq. (5), other terms after), one column per condition (h/T, Fn, regime),
+ * values times o->scale, and (show) the standard errors or t ratios in
+ * brackets where the model has them; the mass property m' (Y, N) or nothing
+ * (X) closes the table as in the paper. Terms a condition lacks print "-". */
+int pmm_report_coefficients(FILE *f, const struct pmm_model *m, int eq, int show,
+			    const pmm_report_opts *o);
 
 #endif

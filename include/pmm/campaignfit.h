@@ -1,0 +1,78 @@
+/* pmm/campaignfit.h: the whole-campaign fit: X, Y and N for every condition
+ * (h/T, Fn) of a campaign from all its modes, with term selection, giving the
+ * model file the simulators read (pmm/model.h).
+ *
+ * Two procedures (docs/campaign-fit.md):
+ * - sequential (the paper's): the static modes A and B give the terms without
+ *   accelerations or yaw rate (velocity, rudder and propeller terms); those
+ *   are then held fixed and the dynamic modes C-F give the rest (added mass,
+ *   yaw-rate and cross-coupling terms) from their harmonic rows, with the
+ *   static terms' contribution subtracted from the responses;
+ * - joint: the steady rows of A, B and the harmonic rows of C-F of a
+ *   condition stacked into one design, all terms selected together, and the
+ *   chosen model solved by the sparse path (SuiteSparseQR).
+ * Runs flagged by the harmonic analysis are left out and listed. */
+#ifndef PMM_CAMPAIGNFIT_H
+#define PMM_CAMPAIGNFIT_H
+
+#include <pmm/analysis.h>
+#include <pmm/campaign.h>
+#include <pmm/design.h>
+#include <pmm/model.h>
+#include <pmm/select.h>
+
+enum { PMM_FIT_SEQUENTIAL = 0, PMM_FIT_JOINT = 1 };
+
+#define PMM_FIT_MAX_TERMS 64
+
+typedef struct pmm_campaign_fit_opts {
+	int procedure;              /* PMM_FIT_SEQUENTIAL (default) or PMM_FIT_JOINT */
+	pmm_select_opts sel;        /* selection, applied per equation and stage */
+	const pmm_term *terms[3];   /* candidate terms per equation, NULL: eq. (5) */
+	size_t nterms[3];
+	int K[3];                   /* harmonics of the dynamic rows per equation (2, 3, 3) */
+} pmm_campaign_fit_opts;
+
+void pmm_campaign_fit_defaults(pmm_campaign_fit_opts *o);
+
+/* One regression of the procedure. */
+typedef struct pmm_fit_stage {
+	int eq;
+	char name[16];              /* "static", "dynamic" or "joint" */
+	pmm_design *design;
+	pmm_select_result *sel;
+	pmm_regress_result *final;  /* the chosen model's fit (joint: sparse path) */
+	unsigned char *chosen;      /* per design column: in the chosen model */
+} pmm_fit_stage;
+
+typedef struct pmm_fit_condition {
+	double h_t, fn, U;
+	size_t nruns;
+	pmm_fit_stage stage[3][2];  /* per equation, up to two stages */
+	int nstage[3];
+	size_t model_index;         /* condition index in the model */
+} pmm_fit_condition;
+
+typedef struct pmm_left_out {
+	char id[PMM_NAME_MAX];
+	unsigned flags;
+} pmm_left_out;
+
+typedef struct pmm_campaign_fit {
+	size_t ncond;
+	pmm_fit_condition *cond;
+	size_t nleft;
+	pmm_left_out *left;
+	pmm_model *model;           /* owned; one condition per (h/T, Fn) */
+} pmm_campaign_fit;
+
+/* Fits campaign c. *out is owned by the caller (pmm_campaign_fit_free).
+ * Errors: those of the run analysis (bad input), PMM_EDATA when a stage has
+ * too few observations for its terms or the forces still include the inertia
+ * (a model file needs hydrodynamic coefficients), PMM_ESINGULAR for collinear
+ * terms without selection; err says which condition, equation and stage. */
+int pmm_campaign_fit_run(const pmm_campaign *c, const pmm_campaign_fit_opts *o,
+			 pmm_campaign_fit **out, pmm_error *err);
+void pmm_campaign_fit_free(pmm_campaign_fit *f);
+
+#endif

@@ -1,0 +1,21 @@
+/* pmm/interp.h: a model for a water depth between the tested ones, by
+ * interpolating every coefficient and mass property linearly in T/h (the
+ * reciprocal depth ratio: deep water is T/h -> 0, and shallow-water effects
+ * grow roughly with T/h, so deep and shallow conditions interpolate evenly).
+ * A term absent from one bracketing condition counts as zero there (it was not
+ * significant). Outside the tested range the two nearest conditions are
+ * extrapolated linearly, and *outside says so: the caller must warn. */
+#ifndef PMM_INTERP_H
+#define PMM_INTERP_H
+
+#include <pmm/model.h>
+
+/* Builds a new model (caller frees) with one condition at h/T = h_t, from
+ * the conditions of m with the same regime and a Froude number within 5e-4
+ * of fn. A tested h/T is reproduced exactly. Returns PMM_OK, PMM_ENOTFOUND
+ * (no condition at that Fn and regime), PMM_EDATA (one condition only and
+ * h_t is not it), PMM_EINVAL, PMM_ENOMEM. */
+int pmm_model_interpolate(const pmm_model *m, double h_t, double fn, int regime,
+			  pmm_model **out, int *outside, pmm_error *err);
+
+#endif

@@ -1,0 +1,398 @@
+/* The whole-campaign fit: every equation of every condition, sequentially
+ * (static modes first, their terms then held fixed for the dynamic modes) or
+ * jointly (one stacked design per condition, solved by the sparse path), and
+ * the model file that results. */
+#include <pmm/campaignfit.h>
+#include <pmm/structure.h>
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+void pmm_campaign_fit_defaults(pmm_campaign_fit_opts *o)
+{
+	memset(o, 0, sizeof *o);
+	o->procedure = PMM_FIT_SEQUENTIAL;
+	pmm_select_defaults(&o->sel);
+	o->K[PMM_EQ_X] = 2;  /* X oscillates at 2w in sway and yaw */
+	o->K[PMM_EQ_Y] = 3;  /* cubic terms reach 3w */
+	o->K[PMM_EQ_N] = 3;
+}
+
+static void stage_free(pmm_fit_stage *s)
+{
+	pmm_design_free(s->design);
+	pmm_select_result_free(s->sel);
+	pmm_regress_result_free(s->final);
+	free(s->chosen);
+	memset(s, 0, sizeof *s);
+}
+
+void pmm_campaign_fit_free(pmm_campaign_fit *f)
+{
+	if (!f)
+		return;
+	for (size_t k = 0; k < f->ncond; k++)
+		for (int e = 0; e < 3; e++)
+			for (int s = 0; s < f->cond[k].nstage[e]; s++)
+				stage_free(&f->cond[k].stage[e][s]);
+	free(f->cond);
+	free(f->left);
+	pmm_model_free(f->model);
+	free(f);
+}
+
+/* Static terms: no acceleration, no yaw rate, no surge perturbation: what
+ * modes A and B can identify. */
+static int is_static_term(const pmm_term *t)
+{
+	return t->e[PMM_F_R] == 0 && t->e[PMM_F_AR] == 0 && t->e[PMM_F_U] == 0 && t->e[PMM_F_AU] == 0 &&
+	       pmm_term_accel_degree(t) == 0;
+}
+
+static int same_condition(const pmm_run_result *r, double h_t, double fn)
+{
+	return fabs(r->h_t - h_t) < 0.005 && fabs(r->fn - fn) < 5e-4;
+}
+
+struct ctx {
+	const pmm_campaign *c;
+	const pmm_campaign_fit_opts *o;
+	const pmm_run_result *res;
+	size_t nres;
+	pmm_error *err;
+};
+
+/* Adds the rows of the condition's runs of the given kinds to d. */
+static int add_rows(const struct ctx *x, pmm_design *d, const pmm_fit_condition *fc, int steady,
+		    int dynamic)
+{
+	for (size_t i = 0; i < x->nres; i++) {
+		const pmm_run_result *r = &x->res[i];
+		if (r->flags || !same_condition(r, fc->h_t, fc->fn))
+			continue;
+		int dyn = pmm_mode_is_dynamic(r->mode);
+		int st = PMM_OK;
+		if (!dyn && steady)
+			st = pmm_design_add_steady(d, r, (int)i);
+		else if (dyn && dynamic) {
+			int K = x->o->K[d->eq];
+			if (K > r->fx.K)
+				K = r->fx.K;
+			st = pmm_design_add_harmonic(d, r, (int)i, K, 1);
+		}
+		if (st != PMM_OK)
+			return st;
+	}
+	return PMM_OK;
+}
+
+static const char *eq_name(int eq)
+{
+	return eq == PMM_EQ_X ? "X" : eq == PMM_EQ_Y ? "Y" : "N";
+}
+
+/* Selects and fits one stage; fills final and chosen. */
+static int run_stage(const struct ctx *x, pmm_fit_stage *s, const pmm_fit_condition *fc, int sparse)
+{
+	pmm_design *d = s->design;
+	if (d->n <= d->p && x->o->sel.method == PMM_SELECT_NONE)
+		return pmm_error_set(x->err, PMM_EDATA, x->c->path, 0, 0,
+				     "h/T %g, Fn %.4f, equation %s, %s stage: %zu observation rows for %zu terms: "
+				     "too few runs for the model", fc->h_t, fc->fn, eq_name(s->eq), s->name, d->n, d->p);
+	pmm_select_opts so = x->o->sel;
+	so.intercept_col = -1;
+	for (size_t j = 0; j < d->p; j++)
+		if (pmm_term_degree(&d->term[j]) == 0)
+			so.intercept_col = (int)j;
+	pmm_error e;
+	int st = pmm_select(d, &so, &s->sel, &e);
+	if (st != PMM_OK && !(st == PMM_ESINGULAR && s->sel))
+		return pmm_error_set(x->err, st, x->c->path, 0, 0, "h/T %g, Fn %.4f, equation %s, %s stage: %s",
+				     fc->h_t, fc->fn, eq_name(s->eq), s->name, e.text);
+	if (st == PMM_ESINGULAR) {
+		char buf[400];
+		pmm_regress_aliased_text(s->sel->step[0].fit, buf, sizeof buf);
+		return pmm_error_set(x->err, PMM_ESINGULAR, x->c->path, 0, 0,
+				     "h/T %g, Fn %.4f, equation %s, %s stage: collinear terms: %s", fc->h_t, fc->fn,
+				     eq_name(s->eq), s->name, buf);
+	}
+	const pmm_select_step *ch = &s->sel->step[s->sel->chosen];
+	s->chosen = malloc(d->p);
+	if (!s->chosen)
+		return PMM_ENOMEM;
+	memcpy(s->chosen, ch->in, d->p);
+	if (!sparse || ch->k == 0)
+		return PMM_OK;
+	/* the joint fit's chosen model, solved again by the sparse path */
+	double *X = malloc(d->n * ch->k * sizeof *X);
+	const char **names = malloc(ch->k * sizeof *names);
+	if (!X || !names) {
+		free(X);
+		free(names);
+		return PMM_ENOMEM;
+	}
+	size_t q = 0;
+	for (size_t j = 0; j < d->p; j++) {
+		if (!ch->in[j])
+			continue;
+		names[q] = d->name[j];
+		for (size_t i = 0; i < d->n; i++)
+			X[i * ch->k + q] = d->X[i * d->p + j];
+		q++;
+	}
+	pmm_regress_csc *A = NULL;
+	st = pmm_regress_csc_from_dense(X, d->n, ch->k, &A);
+	if (st == PMM_OK) {
+		pmm_regress_input in = {.n = d->n, .p = ch->k, .A = A, .y = d->y, .names = names,
+					.alpha = so.alpha};
+		for (size_t j = 0, k = 0; j < d->p; j++)
+			if (ch->in[j]) {
+				if ((int)j == so.intercept_col) {
+					in.has_intercept = 1;
+					in.intercept_col = k;
+				}
+				k++;
+			}
+		st = pmm_regress_sparse(&in, &s->final, &e);
+		if (st != PMM_OK)
+			st = pmm_error_set(x->err, st, x->c->path, 0, 0, "joint sparse fit: %s", e.text);
+	}
+	pmm_regress_csc_free(A);
+	free(X);
+	free(names);
+	return st;
+}
+
+static const pmm_regress_result *stage_fit(const pmm_fit_stage *s)
+{
+	return s->final ? s->final : s->sel->step[s->sel->chosen].fit;
+}
+
+/* The dynamic stage's design: the dynamic candidate terms on the dynamic
+ * rows, with the contribution of the chosen static terms (held fixed at
+ * their static-stage values) subtracted from each response. */
+static int dynamic_design(const struct ctx *x, const pmm_fit_condition *fc, int eq,
+			  const pmm_term *dterms, size_t nd, const pmm_fit_stage *st, pmm_design **out)
+{
+	pmm_term terms[2 * PMM_FIT_MAX_TERMS];
+	double b[PMM_FIT_MAX_TERMS];
+	size_t k = 0;
+	if (st) {
+		const pmm_regress_result *fit = stage_fit(st);
+		for (size_t j = 0, idx = 0; j < st->design->p; j++) {
+			if (!st->chosen[j])
+				continue;
+			terms[k] = st->design->term[j];
+			b[k++] = fit->coef[idx++].value;
+		}
+	}
+	memcpy(terms + k, dterms, nd * sizeof *dterms);
+	pmm_design *full = pmm_design_alloc(eq, terms, k + nd);
+	pmm_design *d = pmm_design_alloc(eq, dterms, nd);
+	int rc = full && d ? add_rows(x, full, fc, 0, 1) : PMM_ENOMEM;
+	for (size_t i = 0; rc == PMM_OK && i < full->n; i++) {
+		const double *row = full->X + i * full->p;
+		double y = full->y[i];
+		for (size_t j = 0; j < k; j++)
+			y -= b[j] * row[j];
+		rc = pmm_design_add_row(d, row + k, y, full->row[i]);
+	}
+	pmm_design_free(full);
+	if (rc != PMM_OK) {
+		pmm_design_free(d);
+		return rc;
+	}
+	*out = d;
+	return PMM_OK;
+}
+
+static int count_runs(const struct ctx *x, const pmm_fit_condition *fc, int dynamic)
+{
+	int n = 0;
+	for (size_t i = 0; i < x->nres; i++)
+		if (!x->res[i].flags && same_condition(&x->res[i], fc->h_t, fc->fn) &&
+		    pmm_mode_is_dynamic(x->res[i].mode) == dynamic)
+			n++;
+	return n;
+}
+
+static int fit_equation(const struct ctx *x, pmm_fit_condition *fc, int eq)
+{
+	pmm_term cand[PMM_FIT_MAX_TERMS];
+	size_t nc = 0;
+	if (x->o->terms[eq]) {
+		nc = x->o->nterms[eq] < PMM_FIT_MAX_TERMS ? x->o->nterms[eq] : PMM_FIT_MAX_TERMS;
+		memcpy(cand, x->o->terms[eq], nc * sizeof *cand);
+	} else {
+		pmm_structure_terms(eq, 0, cand, PMM_FIT_MAX_TERMS, &nc);
+	}
+	int nstat = count_runs(x, fc, 0), ndyn = count_runs(x, fc, 1);
+	if (x->o->procedure == PMM_FIT_JOINT) {
+		pmm_fit_stage *s = &fc->stage[eq][fc->nstage[eq]++];
+		s->eq = eq;
+		snprintf(s->name, sizeof s->name, "joint");
+		s->design = pmm_design_alloc(eq, cand, nc);
+		if (!s->design)
+			return PMM_ENOMEM;
+		int st = add_rows(x, s->design, fc, 1, 1);
+		return st == PMM_OK ? run_stage(x, s, fc, 1) : st;
+	}
+	pmm_term sterms[PMM_FIT_MAX_TERMS], dterms[PMM_FIT_MAX_TERMS];
+	size_t ns = 0, nd = 0;
+	for (size_t j = 0; j < nc; j++) {
+		if (nstat > 0 && is_static_term(&cand[j]))
+			sterms[ns++] = cand[j];
+		else
+			dterms[nd++] = cand[j];
+	}
+	pmm_fit_stage *ss = NULL;
+	if (ns > 0) {
+		ss = &fc->stage[eq][fc->nstage[eq]++];
+		ss->eq = eq;
+		snprintf(ss->name, sizeof ss->name, "static");
+		ss->design = pmm_design_alloc(eq, sterms, ns);
+		if (!ss->design)
+			return PMM_ENOMEM;
+		int st = add_rows(x, ss->design, fc, 1, 0);
+		if (st == PMM_OK)
+			st = run_stage(x, ss, fc, 0);
+		if (st != PMM_OK)
+			return st;
+	}
+	if (nd > 0 && ndyn > 0) {
+		pmm_fit_stage *ds = &fc->stage[eq][fc->nstage[eq]++];
+		ds->eq = eq;
+		snprintf(ds->name, sizeof ds->name, "dynamic");
+		int st = dynamic_design(x, fc, eq, dterms, nd, ss, &ds->design);
+		if (st == PMM_OK)
+			st = run_stage(x, ds, fc, 0);
+		if (st != PMM_OK)
+			return st;
+	}
+	return PMM_OK;
+}
+
+/* ---- the model ---- */
+
+static int store_stage(pmm_model *m, size_t ci, const pmm_fit_stage *s)
+{
+	const pmm_regress_result *fit = stage_fit(s);
+	for (size_t j = 0, idx = 0; j < s->design->p; j++) {
+		if (!s->chosen[j])
+			continue;
+		const pmm_regress_coef *c = &fit->coef[idx++];
+		if (c->aliased)
+			continue;
+		pmm_coef pc = {.term = s->design->term[j], .value = c->value, .se = c->se, .t = c->t,
+			       .source = PMM_SOURCE_FITTED};
+		int st = pmm_model_set_coef(m, ci, s->eq, &pc);
+		if (st != PMM_OK)
+			return st;
+	}
+	return PMM_OK;
+}
+
+static int build_model(const pmm_campaign *c, pmm_campaign_fit *f)
+{
+	f->model = pmm_model_alloc();
+	if (!f->model)
+		return PMM_ENOMEM;
+	const pmm_ship *sh = &c->ship;
+	const double L = sh->lpp, q = 0.5 * sh->rho;
+	pmm_model_set_ship(f->model, PMM_SHIP_LPP, L, PMM_SOURCE_MEASURED, NULL, 0);
+	pmm_model_set_ship(f->model, PMM_SHIP_SCALE, sh->scale, PMM_SOURCE_MEASURED, NULL, 0);
+	pmm_model_set_ship(f->model, PMM_SHIP_RHO, sh->rho, PMM_SOURCE_MEASURED, NULL, 0);
+	for (size_t k = 0; k < f->ncond; k++) {
+		pmm_fit_condition *fc = &f->cond[k];
+		int st = pmm_model_add_condition(f->model, fc->h_t, fc->fn, PMM_REGIME_AHEAD, &fc->model_index);
+		if (st != PMM_OK)
+			return st;
+		size_t ci = fc->model_index;
+		pmm_model_set_speed(f->model, ci, fc->U, PMM_SOURCE_MEASURED, "mean carriage speed of the runs", 0);
+		pmm_model_set_mass(f->model, ci, PMM_MASS_M, sh->mass / (q * L * L * L), PMM_SOURCE_MEASURED,
+				   "campaign mass / (rho/2 Lpp^3)", 0);
+		pmm_model_set_mass(f->model, ci, PMM_MASS_IZ, sh->iz / (q * L * L * L * L * L),
+				   sh->iz_assumed ? PMM_SOURCE_ASSUMED : PMM_SOURCE_MEASURED,
+				   sh->iz_assumed ? "radius of gyration 0.25 Lpp assumed" : "campaign Iz", 0);
+		pmm_model_set_mass(f->model, ci, PMM_MASS_XG, sh->xg / L,
+				   sh->xg_assumed ? PMM_SOURCE_ASSUMED : PMM_SOURCE_MEASURED,
+				   sh->xg_assumed ? "xG not given: 0 assumed" : "campaign xG", 0);
+		for (int e = 0; e < 3; e++)
+			for (int s = 0; s < fc->nstage[e]; s++)
+				if ((st = store_stage(f->model, ci, &fc->stage[e][s])) != PMM_OK)
+					return st;
+	}
+	return PMM_OK;
+}
+
+/* ---- the whole ---- */
+
+static int analyse_all(const pmm_campaign *c, pmm_run_result *res, pmm_campaign_fit *f, pmm_error *err)
+{
+	for (size_t i = 0; i < c->nrun; i++) {
+		int st = pmm_analyse_run(c, &c->run[i], &res[i], err);
+		if (st != PMM_OK)
+			return st;
+		if (res[i].inertia_included)
+			return pmm_error_set(err, PMM_EDATA, c->path, 0, 0,
+					     "run '%s': the forces include the model's inertia; a model file needs "
+					     "hydrodynamic coefficients: set remove_inertia = yes in [campaign]",
+					     res[i].id);
+		if (res[i].flags) {
+			pmm_left_out *l = &f->left[f->nleft++];
+			snprintf(l->id, sizeof l->id, "%s", res[i].id);
+			l->flags = res[i].flags;
+			continue;
+		}
+		size_t k = 0;
+		while (k < f->ncond && !same_condition(&res[i], f->cond[k].h_t, f->cond[k].fn))
+			k++;
+		if (k == f->ncond) {
+			f->cond[k].h_t = round(res[i].h_t * 100) / 100;
+			f->cond[k].fn = round(res[i].fn * 1e4) / 1e4;
+			f->ncond++;
+		}
+		f->cond[k].U += res[i].U;
+		f->cond[k].nruns++;
+	}
+	for (size_t k = 0; k < f->ncond; k++)
+		f->cond[k].U /= (double)f->cond[k].nruns;
+	return PMM_OK;
+}
+
+int pmm_campaign_fit_run(const pmm_campaign *c, const pmm_campaign_fit_opts *o,
+			 pmm_campaign_fit **out, pmm_error *err)
+{
+	if (!c || !o || !out)
+		return pmm_error_set(err, PMM_EINVAL, NULL, 0, 0, "invalid arguments");
+	*out = NULL;
+	pmm_campaign_fit *f = calloc(1, sizeof *f);
+	pmm_run_result *res = calloc(c->nrun ? c->nrun : 1, sizeof *res);
+	if (f) {
+		f->cond = calloc(c->nrun ? c->nrun : 1, sizeof *f->cond);
+		f->left = calloc(c->nrun ? c->nrun : 1, sizeof *f->left);
+	}
+	if (!f || !res || !f->cond || !f->left) {
+		free(res);
+		pmm_campaign_fit_free(f);
+		return pmm_error_set(err, PMM_ENOMEM, NULL, 0, 0, "out of memory");
+	}
+	int st = analyse_all(c, res, f, err);
+	struct ctx x = {c, o, res, c->nrun, err};
+	for (size_t k = 0; st == PMM_OK && k < f->ncond; k++)
+		for (int e = 0; st == PMM_OK && e < 3; e++)
+			st = fit_equation(&x, &f->cond[k], e);
+	if (st == PMM_OK)
+		st = build_model(c, f);
+	free(res);
+	if (st != PMM_OK) {
+		if (st == PMM_ENOMEM)
+			pmm_error_set(err, PMM_ENOMEM, NULL, 0, 0, "out of memory");
+		pmm_campaign_fit_free(f);
+		return st;
+	}
+	*out = f;
+	return PMM_OK;
+}

@@ -1,0 +1,150 @@
+/* Coefficient tables in the layout of the paper's Tables 3-5: terms down,
+ * conditions across, values times 1e5, optionally with standard errors or
+ * t ratios. Works on any model file, fitted or read from the paper. */
+#include <pmm/report.h>
+#include <pmm/structure.h>
+
+#include <math.h>
+#include <string.h>
+
+#define MAXROWS 96
+
+/* The rows: eq. (5)'s terms first (those present somewhere), then any other
+ * term in order of first appearance. */
+static size_t table_rows(const pmm_model *m, int eq, pmm_term *rows)
+{
+	pmm_term eq5[64];
+	size_t n5 = 0, n = 0, nc = pmm_model_condition_count(m);
+	pmm_structure_terms(eq, 0, eq5, 64, &n5);
+	for (size_t i = 0; i < n5; i++)
+		for (size_t k = 0; k < nc; k++)
+			if (pmm_model_find_coef(m, k, eq, &eq5[i])) {
+				rows[n++] = eq5[i];
+				break;
+			}
+	for (size_t k = 0; k < nc; k++) {
+		const pmm_condition *c = pmm_model_condition(m, k);
+		for (size_t j = 0; j < c->ncoef[eq] && n < MAXROWS; j++) {
+			int seen = 0;
+			for (size_t i = 0; i < n && !seen; i++)
+				seen = pmm_term_equal(&rows[i], &c->coef[eq][j].term);
+			if (!seen)
+				rows[n++] = c->coef[eq][j].term;
+		}
+	}
+	return n;
+}
+
+static void sep(FILE *f, pmm_report_format fmt, int first)
+{
+	if (first)
+		fputs(fmt == PMM_REPORT_MARKDOWN ? "| " : "", f);
+	else
+		fputs(fmt == PMM_REPORT_CSV ? "," : fmt == PMM_REPORT_MARKDOWN ? " | " : fmt == PMM_REPORT_LATEX ? " & " : " ", f);
+}
+
+static void end(FILE *f, pmm_report_format fmt)
+{
+	fputs(fmt == PMM_REPORT_MARKDOWN ? " |\n" : fmt == PMM_REPORT_LATEX ? " \\\\\n" : "\n", f);
+}
+
+static void value_cell(FILE *f, const pmm_report_opts *o, const pmm_coef *c, int show)
+{
+	char buf[80];
+	const int w = o->format == PMM_REPORT_TEXT ? 22 : 0;
+	if (!c) {
+		fprintf(f, "%*s", w, "-");
+		return;
+	}
+	if (o->format == PMM_REPORT_CSV) {
+		fprintf(f, "%.10g", c->value * o->scale);
+		if (show)
+			fprintf(f, ",%.6g", show == PMM_TABLE_SE ? c->se * o->scale : c->t);
+		return;
+	}
+	double extra = show == PMM_TABLE_SE ? c->se * o->scale : c->t;
+	if (show && isfinite(extra))
+		snprintf(buf, sizeof buf, show == PMM_TABLE_SE ? "%.1f (%.1f)" : "%.1f (%.2f)", c->value * o->scale,
+			 show == PMM_TABLE_SE ? extra : fabs(extra));
+	else
+		snprintf(buf, sizeof buf, "%.1f", c->value * o->scale);
+	fprintf(f, "%*s", w, buf);
+}
+
+int pmm_report_coefficients(FILE *f, const pmm_model *m, int eq, int show, const pmm_report_opts *o)
+{
+	if (!f || !m || !o || eq < PMM_EQ_X || eq > PMM_EQ_N)
+		return PMM_EINVAL;
+	pmm_term rows[MAXROWS];
+	size_t nr = table_rows(m, eq, rows), nc = pmm_model_condition_count(m);
+	const int style = o->format == PMM_REPORT_MARKDOWN ? PMM_TERM_MARKDOWN
+			  : o->format == PMM_REPORT_LATEX  ? PMM_TERM_LATEX
+			  : o->format == PMM_REPORT_CSV    ? PMM_TERM_CANON
+							   : PMM_TERM_TEXT;
+	const char *lead = o->format == PMM_REPORT_CSV ? "# " : o->format == PMM_REPORT_LATEX ? "% " : "";
+	const int text = o->format == PMM_REPORT_TEXT;
+	fprintf(f, "%s%sTable %d: non-dimensional coefficients in equation %c, x %g%s\n", lead,
+		o->format == PMM_REPORT_MARKDOWN ? "### " : "", 3 + eq, "XYN"[eq], o->scale,
+		show == PMM_TABLE_SE ? " (standard errors in brackets)" : show == PMM_TABLE_T ? " (|t| in brackets)" : "");
+	if (o->note)
+		fprintf(f, "%s%s\n", lead, o->note);
+	if (o->format == PMM_REPORT_LATEX) {
+		fprintf(f, "\\begin{tabular}{l");
+		for (size_t k = 0; k < nc; k++)
+			fputc('r', f);
+		fprintf(f, "}\n\\hline\n");
+	}
+	sep(f, o->format, 1);
+	fprintf(f, text ? "%-14s" : "%s", "term");
+	for (size_t k = 0; k < nc; k++) {
+		const pmm_condition *c = pmm_model_condition(m, k);
+		char h[96];
+		snprintf(h, sizeof h, "h/T %g Fn %.4g%s", c->h_T, c->Fn, c->regime == PMM_REGIME_ASTERN ? " astern" : "");
+		sep(f, o->format, 0);
+		fprintf(f, text ? "%22s" : "%s", h);
+		if (o->format == PMM_REPORT_CSV && show)
+			fprintf(f, ",%s", show == PMM_TABLE_SE ? "se" : "t");
+	}
+	end(f, o->format);
+	if (o->format == PMM_REPORT_MARKDOWN) {
+		fputs("|---", f);
+		for (size_t k = 0; k < nc; k++)
+			fputs("|---", f);
+		fputs("|\n", f);
+	}
+	if (o->format == PMM_REPORT_LATEX)
+		fputs("\\hline\n", f);
+	for (size_t i = 0; i < nr; i++) {
+		char name[PMM_TERM_TEXT_MAX];
+		pmm_term_format(&rows[i], o->format == PMM_REPORT_CSV ? PMM_EQ_NONE : eq, style, name, sizeof name);
+		sep(f, o->format, 1);
+		if (o->format == PMM_REPORT_LATEX)
+			fprintf(f, "$%s$", name);
+		else
+			fprintf(f, text ? "%-14s" : "%s", name);
+		for (size_t k = 0; k < nc; k++) {
+			sep(f, o->format, 0);
+			value_cell(f, o, pmm_model_find_coef(m, k, eq, &rows[i]), show);
+		}
+		end(f, o->format);
+	}
+	if (eq != PMM_EQ_X) {
+		sep(f, o->format, 1);
+		fprintf(f, text ? "%-14s" : "%s", o->format == PMM_REPORT_LATEX ? "$m'$" : o->format == PMM_REPORT_CSV ? "m" : "m'");
+		for (size_t k = 0; k < nc; k++) {
+			const pmm_condition *c = pmm_model_condition(m, k);
+			sep(f, o->format, 0);
+			if (c->mass[PMM_MASS_M].source == PMM_SOURCE_NONE)
+				fprintf(f, text ? "%22s" : "%s", "-");
+			else
+				fprintf(f, text ? "%22.1f" : (o->format == PMM_REPORT_CSV ? "%.10g" : "%.1f"),
+					c->mass[PMM_MASS_M].value * o->scale);
+			if (o->format == PMM_REPORT_CSV && show)
+				fputs(",", f);
+		}
+		end(f, o->format);
+	}
+	if (o->format == PMM_REPORT_LATEX)
+		fputs("\\hline\n\\end{tabular}\n", f);
+	return ferror(f) ? PMM_EIO : PMM_OK;
+}
