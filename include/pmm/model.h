@@ -84,7 +84,9 @@ typedef struct pmm_coef {
 
 /* One condition. Read-only for callers: change it through pmm_model_set_*
  * (they keep the internal bookkeeping). speed is U0 in m/s at model scale
- * (NaN if unknown); its note is the condition's free-text note. */
+ * (NaN if unknown); its note is the condition's free-text note and its line
+ * the line of the condition row. coef[eq][0..ncoef[eq]) keep insertion
+ * (file) order. */
 typedef struct pmm_condition {
 	double h_T;
 	double Fn;
@@ -219,7 +221,8 @@ typedef struct pmm_model_compiled pmm_model_compiled;
  * base's coefficients on the same terms, and its other terms are added; the
  * mass properties stay those of base. *out is owned by the caller (free with
  * pmm_model_compiled_free). Returns PMM_OK, PMM_EINVAL (bad index),
- * PMM_ERANGE (more than 1024 distinct monomials), PMM_ENOMEM. */
+ * PMM_ERANGE (more than 1024 distinct monomials or 256 acceleration
+ * terms), PMM_ENOMEM. */
 int pmm_model_compile(const pmm_model *m, size_t base, size_t overlay,
 		      pmm_model_compiled **out);
 void pmm_model_compiled_free(pmm_model_compiled *c);
