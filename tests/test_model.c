@@ -268,10 +268,33 @@ static void test_overlay(void)
 	}
 	pmm_model_compiled_free(a);
 	pmm_model_compiled_free(b);
+	pmm_model_free(m);
+
+	/* Overlay terms the base lacks are added; shared ones replaced. */
+	m = pmm_model_alloc();
+	size_t i, j;
+	pmm_model_add_condition(m, 2.0, 0.0655, PMM_REGIME_AHEAD, &i);
+	pmm_model_add_condition(m, 2.0, 0.0319, PMM_REGIME_ASTERN, &j);
+	pmm_model_set(m, i, PMM_EQ_X, "nn", -2e-4, 0);
+	pmm_model_set(m, i, PMM_EQ_Y, "v", -0.02, 0);
+	pmm_model_set(m, j, PMM_EQ_X, "nn", -5e-4, 0);
+	pmm_model_set(m, j, PMM_EQ_X, "n|n|", 3e-4, 0);
+	pmm_model_set(m, j, PMM_EQ_N, "v", 0.01, 0);
+	pmm_model_compiled *o = NULL;
+	CHECK(pmm_model_compile(m, i, j, &o) == PMM_OK, "compile overlay");
+	if (o) {
+		double f[3];
+		pmm_model_eval(o, &state1, f);
+		double n = state1.n;
+		CHECK_NEAR(f[0], -5e-4 * n * n + 3e-4 * n * fabs(n), 1e-18);
+		CHECK_NEAR(f[1], -0.02 * state1.v, 1e-18);
+		CHECK_NEAR(f[2], 0.01 * state1.v, 1e-18);
+	}
+	pmm_model_compiled_free(o);
 	pmm_model_compiled *bad = NULL;
 	CHECK(pmm_model_compile(m, 99, PMM_MODEL_NO_OVERLAY, &bad) == PMM_EINVAL,
 	      "bad index");
-	CHECK(pmm_model_compile(m, ahead, 99, &bad) == PMM_EINVAL && !bad,
+	CHECK(pmm_model_compile(m, i, 99, &bad) == PMM_EINVAL && !bad,
 	      "bad overlay");
 	pmm_model_free(m);
 }
