@@ -44,12 +44,31 @@ typedef struct pmm_select_opts {
 	int intercept_col;       /* the column of the constant term `0`, or -1 */
 	size_t best_per_size;    /* subsets: models kept per size (default 3) */
 	size_t max_steps;        /* safety bound on steps (default 1000) */
+	/* Added after the first version of this header: */
+	size_t max_size;         /* subsets: largest model size searched (0: all) */
 } pmm_select_opts;
+
+/* Defaults. A zero alpha, p_enter, p_remove, best_per_size or max_steps in
+ * the options also means the default, as in pmm_regress_input. */
+#define PMM_SELECT_ALPHA_DEFAULT 0.05
+#define PMM_SELECT_P_ENTER_DEFAULT 0.05
+#define PMM_SELECT_P_REMOVE_DEFAULT 0.10
+#define PMM_SELECT_BEST_PER_SIZE_DEFAULT 3
+#define PMM_SELECT_MAX_STEPS_DEFAULT 1000
+/* All subsets: at most this many free (neither forced nor aliased)
+ * candidates, i.e. about 10^12 subsets; more is PMM_ERANGE. */
+#define PMM_SELECT_SUBSETS_MAX_FREE 40
 
 /* Fills o with the defaults above (method BACKWARD, criterion BIC). */
 void pmm_select_defaults(pmm_select_opts *o);
 
-/* One model visited: which columns, its fit, and why the search moved on. */
+/* One model visited: which columns, its fit, and why the search moved on.
+ * fit->coef[] lists the columns in (in[j] != 0) in increasing column order.
+ * The empty model (k == 0: where forward and stepwise searches start when
+ * nothing is forced in) has a fit too, with ncol 0, no coefficients,
+ * rss = tss = sum y^2 (uncentred), R^2 0, and F, t_crit, f_crit NaN. A
+ * model holding the column o->intercept_col is fitted with that column as
+ * its intercept (centred R^2, F and VIF), any other without (uncentred). */
 typedef struct pmm_select_step {
 	unsigned char *in;       /* per column: in the model */
 	size_t k;                /* number of columns in */
@@ -57,7 +76,11 @@ typedef struct pmm_select_step {
 	double criterion;        /* subsets: the criterion value; else NAN */
 	int changed;             /* column added or removed to reach this model, -1 for the first */
 	int added;               /* 1 added, 0 removed */
-	char why[160];           /* e.g. "removed N'vnn: |t| = 0.47 < tT = 2.056" */
+	char why[160];           /* e.g. "removed vnn: |t| = 0.47 < tT = 2.056" */
+	/* Added after the first version of this header: */
+	double stat;             /* the statistic that decided the move: |t| (backward),
+				    F-to-enter or F-to-remove (forward, stepwise); else NAN */
+	double p_value;          /* its p-value (two-sided t, or Q_F(F; 1, df)); else NAN */
 } pmm_select_step;
 
 typedef struct pmm_select_result {
@@ -66,6 +89,10 @@ typedef struct pmm_select_result {
 	pmm_select_step *step;   /* the path (backward/forward/stepwise), or the best models by size (subsets) */
 	size_t chosen;           /* index into step of the selected model */
 	char why[240];           /* why the chosen model was chosen */
+	/* Added after the first version of this header: */
+	size_t n_evaluated;      /* models whose RSS the search computed (subsets:
+				    every subset visited; searches: every
+				    candidate move scored) */
 } pmm_select_result;
 
 /* Runs the selection on design d. On success *out is owned by the caller

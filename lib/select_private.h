@@ -1,0 +1,78 @@
+/* select_private.h: what the parts of the term-selection module share. The
+ * common part (select.c) checks the options, applies the parity rule,
+ * resolves forced terms, hierarchy parents and aliased columns into one
+ * context, and fits and records models; the searches (select_step.c:
+ * backward, forward, stepwise; select_subsets.c: all subsets) only decide
+ * which model comes next. */
+#ifndef PMM_SELECT_PRIVATE_H
+#define PMM_SELECT_PRIVATE_H
+
+#include <pmm/select.h>
+
+#include <stddef.h>
+
+typedef struct pmm_select_ctx_ {
+	const pmm_design *d;
+	pmm_select_opts o;        /* defaults resolved */
+	size_t n, p;
+	unsigned char *elig;      /* may be in a model: not forced out, not aliased */
+	unsigned char *forced;    /* forced in, closed under hierarchy */
+	size_t *par;              /* parents of column j: par[j * PMM_F_COUNT + i] */
+	unsigned char *npar;      /* number of parents of column j */
+	pmm_regress_ws *ws;       /* RSS of subsets (forward, stepwise) */
+	pmm_select_result *res;   /* the path being built */
+	size_t cap;               /* allocated steps */
+	double *xs;               /* n x p scratch: a subset's columns */
+	const char **names;       /* p scratch: a subset's names */
+	size_t *cols;             /* p scratch: a subset's column indices */
+	unsigned char *tmp;       /* p scratch: a proposed model */
+	double rss_full;          /* the model of all eligible columns */
+	size_t df_full;
+	char start_note[200];     /* aliased columns dropped, closures, etc. */
+	pmm_error *err;
+} pmm_select_ctx_;
+
+/* Runs the selection without refusing p_remove < p_enter (so that tests
+ * can show the cycle guard at work); otherwise as pmm_select. */
+int pmm_select_run_(const pmm_design *d, const pmm_select_opts *o,
+		    pmm_select_result **out, pmm_error *err);
+
+/* Number of columns in. */
+size_t pmm_select_count_(const unsigned char *in, size_t p);
+
+/* 1 if column j may leave model in under the hierarchy rule (no column in
+ * has j as a parent) and is not forced in. */
+int pmm_select_removable_(const pmm_select_ctx_ *c, const unsigned char *in, size_t j);
+
+/* 1 if column j may join model in: eligible, not in, and (hierarchy) its
+ * parents are in. */
+int pmm_select_addable_(const pmm_select_ctx_ *c, const unsigned char *in, size_t j);
+
+/* snprintf that truncates quietly: why texts are for people, and a long
+ * list of names may not fit. */
+void pmm_select_text_(char *buf, size_t size, const char *fmt, ...)
+	__attribute__((format(printf, 3, 4)));
+
+/* Index of the step whose model equals in, or -1. */
+long pmm_select_visited_(const pmm_select_result *r, const unsigned char *in);
+
+/* Fits model in (dense, full statistics) and appends it to the path with
+ * changed/added, the deciding statistic and its p-value, and why (printf
+ * style). */
+int pmm_select_push_(pmm_select_ctx_ *c, const unsigned char *in, int changed,
+		     int added, double stat, double p_value, const char *fmt, ...)
+	__attribute__((format(printf, 7, 8)));
+
+/* Fits model in into *fit (the caller owns it). */
+int pmm_select_fit_(pmm_select_ctx_ *c, const unsigned char *in,
+		    pmm_regress_result **fit);
+
+/* The position of column j among the coefficients of model in. */
+size_t pmm_select_coef_index_(const unsigned char *in, size_t j);
+
+/* The searches. Each leaves the path in c->res and sets res->chosen/why. */
+int pmm_select_backward_(pmm_select_ctx_ *c);
+int pmm_select_forward_(pmm_select_ctx_ *c, int both_ways);
+int pmm_select_subsets_(pmm_select_ctx_ *c);
+
+#endif
