@@ -76,7 +76,13 @@ int pmm_report_coefficients(FILE *f, const pmm_model *m, int eq, int show, const
 	if (!f || !m || !o || eq < PMM_EQ_X || eq > PMM_EQ_N)
 		return PMM_EINVAL;
 	pmm_term rows[MAXROWS];
-	size_t nr = table_rows(m, eq, rows), nc = pmm_model_condition_count(m);
+	size_t nr = table_rows(m, eq, rows), nall = pmm_model_condition_count(m), nc = 0;
+	size_t col[256];
+	/* a condition without terms in this equation (an astern X overlay in the
+	 * Y and N tables) gets no column */
+	for (size_t k = 0; k < nall && nc < 256; k++)
+		if (pmm_model_condition(m, k)->ncoef[eq] > 0)
+			col[nc++] = k;
 	const int style = o->format == PMM_REPORT_MARKDOWN ? PMM_TERM_MARKDOWN
 			  : o->format == PMM_REPORT_LATEX  ? PMM_TERM_LATEX
 			  : o->format == PMM_REPORT_CSV    ? PMM_TERM_CANON
@@ -95,9 +101,9 @@ int pmm_report_coefficients(FILE *f, const pmm_model *m, int eq, int show, const
 		fprintf(f, "}\n\\hline\n");
 	}
 	sep(f, o->format, 1);
-	fprintf(f, text ? "%-14s" : "%s", "term");
+	fprintf(f, text ? "%-20s" : "%s", "term");
 	for (size_t k = 0; k < nc; k++) {
-		const pmm_condition *c = pmm_model_condition(m, k);
+		const pmm_condition *c = pmm_model_condition(m, col[k]);
 		char h[96];
 		snprintf(h, sizeof h, "h/T %g Fn %.4g%s", c->h_T, c->Fn, c->regime == PMM_REGIME_ASTERN ? " astern" : "");
 		sep(f, o->format, 0);
@@ -121,18 +127,18 @@ int pmm_report_coefficients(FILE *f, const pmm_model *m, int eq, int show, const
 		if (o->format == PMM_REPORT_LATEX)
 			fprintf(f, "$%s$", name);
 		else
-			fprintf(f, text ? "%-14s" : "%s", name);
+			fprintf(f, text ? "%-20s" : "%s", name);
 		for (size_t k = 0; k < nc; k++) {
 			sep(f, o->format, 0);
-			value_cell(f, o, pmm_model_find_coef(m, k, eq, &rows[i]), show);
+			value_cell(f, o, pmm_model_find_coef(m, col[k], eq, &rows[i]), show);
 		}
 		end(f, o->format);
 	}
 	if (eq != PMM_EQ_X) {
 		sep(f, o->format, 1);
-		fprintf(f, text ? "%-14s" : "%s", o->format == PMM_REPORT_LATEX ? "$m'$" : o->format == PMM_REPORT_CSV ? "m" : "m'");
+		fprintf(f, text ? "%-20s" : "%s", o->format == PMM_REPORT_LATEX ? "$m'$" : o->format == PMM_REPORT_CSV ? "m" : "m'");
 		for (size_t k = 0; k < nc; k++) {
-			const pmm_condition *c = pmm_model_condition(m, k);
+			const pmm_condition *c = pmm_model_condition(m, col[k]);
 			sep(f, o->format, 0);
 			if (c->mass[PMM_MASS_M].source == PMM_SOURCE_NONE)
 				fprintf(f, text ? "%22s" : "%s", "-");

@@ -12,6 +12,7 @@ struct pmm_command {
 };
 
 int cmd_harmonics(int argc, char **argv);
+int cmd_table(int argc, char **argv);
 int cmd_synth(int argc, char **argv);
 
 /* Exit codes of the program. */

@@ -1,0 +1,125 @@
+/* pmm table: the coefficient tables of a model file in the layout of the
+ * paper's Tables 3-5 (X, Y, N), for a fitted model or the reference models;
+ * and, with --h-t, the model interpolated to another depth. */
+#include "commands.h"
+
+#include <pmm/interp.h>
+#include <pmm/report.h>
+#include <pmm/version.h>
+
+#include <getopt.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+static const char usage_text[] =
+	"Usage: pmm table [OPTIONS] MODEL\n"
+	"Print the coefficient tables of a model file (docs/model-file.md) like the\n"
+	"paper's Tables 3 (X), 4 (Y) and 5 (N): one row per term in the paper's\n"
+	"notation, one column per condition (h/T, Fn), values x 1e5.\n"
+	"\n"
+	"Options:\n"
+	"  -e, --equation EQ   only X, Y or N\n"
+	"      --show WHAT     values (default), se or t in brackets\n"
+	"  -f, --format FMT    text (default), markdown, csv or latex\n"
+	"      --h-t H         interpolate the model to h/T = H (linear in T/h between\n"
+	"                      the tested depths; a warning outside their range)\n"
+	"      --fn FN         the Froude number of the conditions to interpolate\n"
+	"                      (default: that of the first condition)\n"
+	"  -o, --output FILE   with --h-t: also write the interpolated model file\n"
+	"  -h, --help          this help\n"
+	"\n"
+	"Exit status: 0 ok, 1 a failed computation or write, 2 bad usage or bad input.\n";
+
+int cmd_table(int argc, char **argv)
+{
+	static const struct option longopts[] = {
+		{"equation", required_argument, NULL, 'e'}, {"show", required_argument, NULL, 's'},
+		{"format", required_argument, NULL, 'f'},   {"h-t", required_argument, NULL, 'H'},
+		{"fn", required_argument, NULL, 'F'},       {"output", required_argument, NULL, 'o'},
+		{"help", no_argument, NULL, 'h'},           {NULL, 0, NULL, 0}};
+	int eq = -1, show = PMM_TABLE_VALUES, ch;
+	double h_t = NAN, fn = NAN;
+	const char *output = NULL;
+	pmm_report_opts ro;
+	pmm_report_defaults(&ro);
+	optind = 1;
+	while ((ch = getopt_long(argc, argv, "e:f:o:h", longopts, NULL)) != -1) {
+		switch (ch) {
+		case 'e':
+			eq = !strcmp(optarg, "X") ? PMM_EQ_X : !strcmp(optarg, "Y") ? PMM_EQ_Y : !strcmp(optarg, "N") ? PMM_EQ_N : -2;
+			if (eq == -2)
+				return pmm_cli_usage_error("table", "unknown equation '%s' (X, Y or N)", optarg);
+			break;
+		case 's':
+			show = !strcmp(optarg, "values") ? PMM_TABLE_VALUES : !strcmp(optarg, "se") ? PMM_TABLE_SE
+			       : !strcmp(optarg, "t") ? PMM_TABLE_T : -1;
+			if (show < 0)
+				return pmm_cli_usage_error("table", "unknown --show '%s' (values, se, t)", optarg);
+			break;
+		case 'f':
+			if ((int)(ro.format = (pmm_report_format)pmm_report_format_parse(optarg)) < 0)
+				return pmm_cli_usage_error("table", "unknown format '%s'", optarg);
+			break;
+		case 'H':
+			if (pmm_cli_parse_double(optarg, &h_t) || !(h_t > 1))
+				return pmm_cli_usage_error("table", "expected h/T > 1, found '%s'", optarg);
+			break;
+		case 'F':
+			if (pmm_cli_parse_double(optarg, &fn) || !(fn > 0))
+				return pmm_cli_usage_error("table", "expected a Froude number > 0, found '%s'", optarg);
+			break;
+		case 'o':
+			output = optarg;
+			break;
+		case 'h':
+			fputs(usage_text, stdout);
+			return pmm_cli_flush_stdout();
+		default:
+			return pmm_cli_usage_error("table", "bad option");
+		}
+	}
+	if (optind != argc - 1)
+		return pmm_cli_usage_error("table", "expected one MODEL file");
+	if (output && isnan(h_t))
+		return pmm_cli_usage_error("table", "--output goes with --h-t");
+	pmm_error err;
+	pmm_model *m;
+	int st = pmm_model_read(argv[optind], &m, &err);
+	if (st != PMM_OK)
+		return pmm_cli_report("table", st, &err);
+	char note[300];
+	snprintf(note, sizeof note, "pmm %s table of %s; prime system (SNAME)", pmm_version(), argv[optind]);
+	if (!isnan(h_t)) {
+		if (isnan(fn))
+			fn = pmm_model_condition_count(m) ? pmm_model_condition(m, 0)->Fn : 0;
+		pmm_model *r;
+		int outside;
+		st = pmm_model_interpolate(m, h_t, fn, PMM_REGIME_AHEAD, &r, &outside, &err);
+		pmm_model_free(m);
+		if (st != PMM_OK)
+			return pmm_cli_report("table", st, &err);
+		if (outside)
+			fprintf(stderr, "pmm table: warning: h/T %g is outside the tested depths: the model is "
+					"extrapolated linearly in T/h\n", h_t);
+		m = r;
+		snprintf(note, sizeof note, "pmm %s table: %s interpolated to h/T %g (linear in T/h)%s",
+			 pmm_version(), argv[optind], h_t, outside ? ", EXTRAPOLATED" : "");
+		if (output && (st = pmm_model_write(m, output, &err)) != PMM_OK) {
+			pmm_model_free(m);
+			return pmm_cli_report("table", st, &err);
+		}
+	}
+	ro.note = note;
+	int code = PMM_EXIT_OK;
+	for (int e = 0; e < 3; e++) {
+		if (eq >= 0 && e != eq)
+			continue;
+		if (pmm_report_coefficients(stdout, m, e, show, &ro) != PMM_OK)
+			code = PMM_EXIT_FAIL;
+		printf("\n");
+	}
+	pmm_model_free(m);
+	int wr = pmm_cli_flush_stdout();
+	return code ? code : wr;
+}
