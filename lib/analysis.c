@@ -602,9 +602,13 @@ static int analyse_dynamic(const pmm_campaign *c, const pmm_run *r, pmm_series *
 	/* quality */
 	if (fabs(omega / r->omega - 1) > a->max_frequency_error)
 		res->flags |= PMM_FLAG_FREQUENCY;
-	if (fmin(res->Y.snr, res->N.snr) < a->min_snr)
+	/* judged on the forces the motion excites at its own frequency: Y and N
+	 * in sway and yaw (X oscillates at 2w there), X in surge */
+	double snr = r->mode == 'F' ? res->X.snr : fmin(res->Y.snr, res->N.snr);
+	double higher = r->mode == 'F' ? res->X.higher_share : fmax(res->Y.higher_share, res->N.higher_share);
+	if (snr < a->min_snr)
 		res->flags |= PMM_FLAG_SNR;
-	if (fmax(res->Y.higher_share, res->N.higher_share) > a->max_higher_share)
+	if (higher > a->max_higher_share)
 		res->flags |= PMM_FLAG_HARMONICS;
 	if (periods < 2)
 		res->flags |= PMM_FLAG_SHORT;
