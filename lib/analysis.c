@@ -379,13 +379,17 @@ static int check_mode_motion(const pmm_campaign *c, const pmm_run *r, const pmm_
 			     pmm_error *err)
 {
 	const pmm_analysis_opts *a = &c->analysis;
-	double ytol = a->static_sway_tol, ptol = a->static_yaw_tol;
+	/* a dynamic motion must clearly exceed what a static run may show: a
+	 * quarter of the static tolerance (1 mm and 0.125 deg by default) */
+	double ytol = a->static_sway_tol / 4, ptol = a->static_yaw_tol / 4;
 	int wants_sway = r->mode == 'C' || r->mode == 'E';
 	int wants_yaw = r->mode == 'D' || r->mode == 'E';
 	if (wants_sway && res->sway_amp < ytol)
 		return motion_mismatch(c, r, "sway", res->sway_amp, "m", ytol, err);
 	if (wants_yaw && res->yaw_amp < ptol)
 		return motion_mismatch(c, r, "yaw", res->yaw_amp / DEG, "deg", ptol / DEG, err);
+	ytol = a->static_sway_tol;
+	ptol = a->static_yaw_tol;
 	if (r->mode == 'C' && res->yaw_amp > ptol)
 		return pmm_error_set(err, PMM_EDATA, r->file, 0, 0,
 				     "run '%s' is declared mode C (pure sway) but its yaw angle oscillates "
@@ -395,7 +399,7 @@ static int check_mode_motion(const pmm_campaign *c, const pmm_run *r, const pmm_
 		return pmm_error_set(err, PMM_EDATA, r->file, 0, 0,
 				     "run '%s' is declared mode F (surge) but it sways or yaws: the motion "
 				     "does not match the mode", r->id);
-	if (r->mode == 'F' && res->surge_amp < ytol)
+	if (r->mode == 'F' && res->surge_amp < ytol / 4)
 		return motion_mismatch(c, r, "surge", res->surge_amp, "m", ytol, err);
 	return PMM_OK;
 }
@@ -462,10 +466,11 @@ static int analyse_dynamic(const pmm_campaign *c, const pmm_run *r, pmm_series *
 	 * that the mode is wrong rather than that the frequency is */
 	int yaw_ref = (r->mode == 'D' || r->mode == 'E');
 	if (r->mode != 'F') {
-		struct stats sr = window_stats(t, refx, 0, n);
+		/* the second half of the record: past any start-up ramp */
+		struct stats sr = window_stats(t, refx, n / 2, n);
 		int rate = (ref == PMM_CH_SWAY_VEL || ref == PMM_CH_YAW_RATE);
 		double amp = sr.sd * M_SQRT2 / (rate ? r->omega : 1.0);
-		double tol = yaw_ref ? a->static_yaw_tol : a->static_sway_tol;
+		double tol = (yaw_ref ? a->static_yaw_tol : a->static_sway_tol) / 4;
 		if (amp < tol)
 			return yaw_ref ? motion_mismatch(c, r, "yaw", amp / DEG, "deg", tol / DEG, err)
 				       : motion_mismatch(c, r, "sway", amp, "m", tol, err);
