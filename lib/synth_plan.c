@@ -63,6 +63,7 @@ struct reader {
 	const char *path;
 	FILE *fp;
 	long line;
+	long header_line;              /* line of the last [section] header read */
 	char section[PMM_NAME_MAX];
 	pmm_synth_grid *grid;          /* current [mode ...] section */
 	const char *seen[SEEN_MAX];    /* scalar keys of the current section */
@@ -78,6 +79,9 @@ static char *line_reader(char *str, int num, void *stream)
 	if (!s)
 		return NULL;
 	r->line++;
+	const char *c = s + strspn(s, " \t");
+	if (*c == '[')
+		r->header_line = r->line;
 	size_t len = strlen(s);
 	if (len + 1 >= (size_t)num && s[len - 1] != '\n' && !feof(r->fp) && r->status == PMM_OK)
 		r->status = pmm_error_set(r->err, PMM_EPARSE, r->path, r->line, num - 2,
@@ -86,10 +90,11 @@ static char *line_reader(char *str, int num, void *stream)
 	return s;
 }
 
+/* An error of the section itself, reported at its header. */
 static int fail(struct reader *r, int code, const char *msg)
 {
 	if (r->status == PMM_OK) {
-		pmm_error_set(r->err, code, r->path, r->line, 0, "%s", msg);
+		pmm_error_set(r->err, code, r->path, r->header_line, 0, "%s", msg);
 		r->status = code;
 	}
 	return 0;
@@ -218,6 +223,8 @@ static int parse_list(const char *text, pmm_dimension q, const char *def_unit, p
 		if (!comma)
 			break;
 	}
+	if (n > 1 && !*item[n - 1])
+		n--;  /* "a, b," : the list goes on on the next (indented) line */
 	char tb[256], *tok[3];
 	const char *unit = def_unit;
 	char last_unit[64] = "";
@@ -547,7 +554,7 @@ static int start_grid(struct reader *r, const char *section)
 	memset(g, 0, sizeof *g);
 	g->mode = mode;
 	snprintf(g->name, sizeof g->name, "%s", section);
-	g->line = r->line;
+	g->line = r->header_line;
 	r->grid = g;
 	return 1;
 }
