@@ -41,6 +41,38 @@ static long weakest_term(const pmm_select_ctx_ *c, const unsigned char *in,
 	return best;
 }
 
+/* The term with the smallest |t| below tT that only the hierarchy rule
+ * keeps in (a parent of a term in the model), or -1: worth saying when the
+ * search stops. */
+static long held_parent(const pmm_select_ctx_ *c, const unsigned char *in,
+			const pmm_regress_result *f, double *tabs)
+{
+	long best = -1;
+	for (size_t j = 0; c->o.hierarchy && j < c->p; j++) {
+		if (!in[j] || c->forced[j] || pmm_select_removable_(c, in, j))
+			continue;
+		double t = fabs(f->coef[pmm_select_coef_index_(in, j)].t);
+		if (t < f->t_crit && (best < 0 || t < *tabs)) {
+			best = (long)j;
+			*tabs = t;
+		}
+	}
+	return best;
+}
+
+static void say_held(const pmm_select_ctx_ *c, const unsigned char *in,
+		     const pmm_regress_result *f)
+{
+	double t = 0.0;
+	long h = held_parent(c, in, f, &t);
+	pmm_select_result *r = c->res;
+	size_t len = strlen(r->why);
+	if (h >= 0)
+		pmm_select_text_(r->why + len, sizeof r->why - len,
+				 "; %s (|t| = %.3g) stays as a parent of a term in the model",
+				 c->d->name[h], t);
+}
+
 int pmm_select_backward_(pmm_select_ctx_ *c)
 {
 	const pmm_design *d = c->d;
@@ -63,12 +95,14 @@ int pmm_select_backward_(pmm_select_ctx_ *c)
 			pmm_select_text_(r->why, sizeof r->why,
 				 "no term can be dropped: every term is forced in%s",
 				 c->o.hierarchy ? " or a parent of a term in the model" : "");
+			say_held(c, in, f);
 			break;
 		}
 		if (!(tabs < f->t_crit)) {
 			pmm_select_text_(r->why, sizeof r->why,
 				 "every droppable term has |t| >= tT = %.4g (smallest: %s, "
 				 "|t| = %.4g)", f->t_crit, d->name[j], tabs);
+			say_held(c, in, f);
 			break;
 		}
 		if (cur->k == 1) {

@@ -1,0 +1,708 @@
+/* Term selection (pmm/select.h), checked against the Esso Osaka paper's
+ * Table 2 rebuilt synthetically: mode-A (static drift) yawing moments from
+ * the paper's model 4 at h/T 1.5, N' = N'v v + N'v eta v eta + N'v|v| v|v|
+ * (-1680e-5, 435e-5, 364e-5), at drift angles -20..20 deg in 2 deg steps
+ * (v' = -sin beta) and eta 0.5, 1.0, 1.5, with seeded Gaussian noise of the
+ * paper's STD (0.5e-4). The six-term fit (the paper's model 1) must show the
+ * multicollinearity lesson: high R and F > FT, most |t| < tT, large VIFs;
+ * backward elimination by t must end at model 4. Then the rules: hierarchy,
+ * forced terms, option refusals, parity, the cycle guard, determinism, and
+ * the all-subsets search against a brute-force search with dense refits. */
+#include "check.h"
+#include "select_private.h"
+
+#include <pmm/select.h>
+
+#include <math.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* ---- data ---- */
+
+/* splitmix64 and Box-Muller: the same noise on every machine. */
+typedef struct rng {
+	uint64_t s;
+} rng;
+
+static double rng_u01(rng *g)
+{
+	g->s += 0x9E3779B97F4A7C15ull;
+	uint64_t z = g->s;
+	z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+	z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+	z ^= z >> 31;
+	return ((double)(z >> 11) + 0.5) / 9007199254740992.0;
+}
+
+static double rng_gauss(rng *g)
+{
+	double a = rng_u01(g), b = rng_u01(g);
+	return sqrt(-2.0 * log(a)) * cos(2.0 * M_PI * b);
+}
+
+/* A design for equation eq with the given terms, rows unset. */
+static pmm_design *make_design(int eq, const char *const *names, size_t p, size_t n)
+{
+	pmm_term t[32];
+	for (size_t j = 0; j < p; j++)
+		if (pmm_term_parse(names[j], &t[j], NULL) != PMM_OK)
+			return NULL;
+	pmm_design *d = pmm_design_alloc(eq, t, p);
+	if (!d)
+		return NULL;
+	d->n = d->cap = n;
+	d->X = calloc(n * p, sizeof *d->X);
+	d->y = calloc(n, sizeof *d->y);
+	return d;
+}
+
+static const double ETA[3] = {0.5, 1.0, 1.5};
+#define NBETA 21 /* -20..20 deg, 2 deg steps */
+#define NMODEA (3 * NBETA)
+
+/* Mode-A rows: terms at (v, eta), N' of model 4 plus noise of SD sigma,
+ * plus an asymmetry N'0 + N'eta eta when asym is nonzero. */
+static pmm_design *mode_a(const char *const *names, size_t p, double sigma, uint64_t seed,
+			  double asym)
+{
+	pmm_design *d = make_design(PMM_EQ_N, names, p, NMODEA);
+	if (!d)
+		return NULL;
+	rng g = {seed};
+	size_t i = 0;
+	for (int e = 0; e < 3; e++)
+		for (int b = 0; b < NBETA; b++, i++) {
+			pmm_state s = {0};
+			s.v = -sin((-20.0 + 2.0 * b) * M_PI / 180.0);
+			s.n = ETA[e];
+			for (size_t j = 0; j < p; j++)
+				d->X[i * p + j] = pmm_term_value(&d->term[j], &s);
+			d->y[i] = -1680e-5 * s.v + 435e-5 * s.v * s.n + 364e-5 * s.v * fabs(s.v) +
+				  asym * (-2e-5 - 2e-5 * s.n) + sigma * rng_gauss(&g);
+		}
+	return d;
+}
+
+static const char *const SIX[6] = {"v", "vn", "v|v|", "v|v|n", "vnn", "vvv"};
+#define SIGMA 0.5e-4
+#define SEED 2
+
+/* ---- helpers ---- */
+
+static const pmm_select_step *chosen(const pmm_select_result *r)
+{
+	return &r->step[r->chosen];
+}
+
+/* 1 if the model is exactly the named columns. */
+static int model_is(const pmm_design *d, const unsigned char *in, const char *const *names,
+		    size_t k)
+{
+	size_t count = 0;
+	for (size_t j = 0; j < d->p; j++) {
+		int want = 0;
+		for (size_t l = 0; l < k; l++)
+			want |= strcmp(d->name[j], names[l]) == 0;
+		if ((in[j] != 0) != want)
+			return 0;
+		count += want;
+	}
+	return count == k;
+}
+
+static int column(const pmm_design *d, const char *name)
+{
+	for (size_t j = 0; j < d->p; j++)
+		if (strcmp(d->name[j], name) == 0)
+			return (int)j;
+	return -1;
+}
+
+static pmm_select_result *run(const pmm_design *d, const pmm_select_opts *o, int expect)
+{
+	pmm_select_result *r = NULL;
+	pmm_error err;
+	pmm_error_clear(&err);
+	int status = pmm_select(d, o, &r, &err);
+	CHECK(status == expect, "pmm_select: %d (%s), expected %d", status, err.text, expect);
+	return r;
+}
+
+static void print_fit(const char *label, const pmm_regress_result *f)
+{
+	printf("%s: R = %.5f, F = %.1f, FT = %.2f, tT = %.3f, STD = %.3g\n", label, f->r, f->f,
+	       f->f_crit, f->t_crit, f->s);
+	for (size_t c = 0; c < f->ncol; c++)
+		printf("  N'%-6s %9.1f e-5  t = %7.2f  VIF = %7.1f\n", f->coef[c].name,
+		       f->coef[c].value * 1e5, f->coef[c].t, f->coef[c].vif);
+}
+
+/* ---- Table 2: model 1 and the elimination to model 4 ---- */
+
+static void test_table2_model1(void)
+{
+	pmm_design *d = mode_a(SIX, 6, SIGMA, SEED, 0.0);
+	pmm_select_opts o;
+	pmm_select_defaults(&o);
+	o.method = PMM_SELECT_NONE;
+	pmm_select_result *r = run(d, &o, PMM_OK);
+	if (r) {
+		const pmm_regress_result *f = r->step[0].fit;
+		print_fit("Table 2 model 1 (six terms)", f);
+		int small = 0;
+		double vif_max = 0.0;
+		for (size_t c = 0; c < f->ncol; c++) {
+			small += fabs(f->coef[c].t) < f->t_crit;
+			vif_max = fmax(vif_max, f->coef[c].vif);
+		}
+		CHECK(f->r > 0.99, "R = %g", f->r);
+		CHECK(f->f > f->f_crit, "F = %g, FT = %g", f->f, f->f_crit);
+		CHECK(small >= 4, "%d of 6 |t| below tT", small);
+		CHECK(vif_max > 100.0, "largest VIF %g", vif_max);
+		CHECK(f->convention == PMM_REGRESS_UNCENTRED, "no intercept: uncentred");
+		CHECK_NEAR(f->s, SIGMA, 0.2 * SIGMA);
+	}
+	pmm_select_result_free(r);
+	pmm_design_free(d);
+}
+
+static void test_table2_backward(void)
+{
+	static const char *const model4[3] = {"v", "vn", "v|v|"};
+	pmm_design *d = mode_a(SIX, 6, SIGMA, SEED, 0.0);
+	pmm_select_opts o;
+	pmm_select_defaults(&o);
+	pmm_select_result *r = run(d, &o, PMM_OK);
+	if (!r)
+		goto out;
+	const pmm_select_step *s = chosen(r);
+	CHECK(r->chosen == r->nstep - 1, "backward chooses its last model");
+	CHECK(model_is(d, s->in, model4, 3), "backward ends at model 4 {v, vn, v|v|}");
+	print_fit("Table 2 model 4 (backward by t)", s->fit);
+	for (size_t c = 0; c < s->fit->ncol; c++)
+		CHECK(fabs(s->fit->coef[c].t) > s->fit->t_crit, "%s |t| = %g", s->fit->coef[c].name,
+		      s->fit->coef[c].t);
+	CHECK_NEAR(s->fit->coef[0].value, -1680e-5, 30e-5);
+	CHECK_NEAR(s->fit->coef[1].value, 435e-5, 30e-5);
+	CHECK_NEAR(s->fit->coef[2].value, 364e-5, 60e-5);
+	for (size_t i = 1; i < r->nstep; i++) { /* each step dropped the smallest |t| */
+		const pmm_select_step *prev = &r->step[i - 1], *cur = &r->step[i];
+		const pmm_regress_result *f = prev->fit;
+		double tmin = INFINITY;
+		for (size_t c = 0; c < f->ncol; c++)
+			tmin = fmin(tmin, fabs(f->coef[c].t));
+		int j = cur->changed;
+		CHECK(j >= 0 && !cur->added && prev->in[j] && !cur->in[j], "step %zu removes", i);
+		CHECK_REL(cur->stat, tmin, 1e-12);
+		CHECK(cur->stat < f->t_crit, "removed with |t| %g < tT %g", cur->stat, f->t_crit);
+		CHECK(strstr(cur->why, "removed ") && strstr(cur->why, d->name[j]) &&
+		      strstr(cur->why, "< tT ="), "why: %s", cur->why);
+		printf("  step %zu: %s\n", i, cur->why);
+	}
+	printf("  chosen: %s\n", r->why);
+out:
+	pmm_select_result_free(r);
+	pmm_design_free(d);
+}
+
+static void test_table2_other_methods(void)
+{
+	static const char *const model4[3] = {"v", "vn", "v|v|"};
+	pmm_design *d = mode_a(SIX, 6, SIGMA, SEED, 0.0);
+	pmm_select_opts o;
+	pmm_select_defaults(&o);
+	const pmm_select_method m[3] = {PMM_SELECT_FORWARD, PMM_SELECT_STEPWISE,
+					PMM_SELECT_SUBSETS};
+	for (int i = 0; i < 3; i++) {
+		o.method = m[i];
+		pmm_select_result *r = run(d, &o, PMM_OK);
+		if (!r)
+			continue;
+		CHECK(model_is(d, chosen(r)->in, model4, 3), "method %d finds model 4 (%s)",
+		      (int)m[i], r->why);
+		if (m[i] == PMM_SELECT_STEPWISE) {
+			CHECK(r->step[0].k == 0 && r->step[0].fit->ncol == 0,
+			      "stepwise starts from the empty model");
+			CHECK(strstr(r->step[0].why, "empty model"), "%s", r->step[0].why);
+			for (size_t s = 1; s < r->nstep; s++)
+				CHECK(r->step[s].added ? r->step[s].p_value < o.p_enter
+						       : r->step[s].p_value > o.p_remove,
+				      "step %zu: %s", s, r->step[s].why);
+		}
+		if (m[i] == PMM_SELECT_SUBSETS) {
+			CHECK(isfinite(chosen(r)->criterion), "BIC of the chosen model");
+			CHECK_REL(chosen(r)->criterion, chosen(r)->fit->bic, 1e-12);
+			for (size_t s = 0; s < r->nstep; s++)
+				CHECK(r->step[s].criterion >= chosen(r)->criterion, "BIC minimal");
+			CHECK(r->n_evaluated == 63, "2^6 - 1 subsets: %zu", r->n_evaluated);
+		}
+		pmm_select_result_free(r);
+	}
+	pmm_design_free(d);
+}
+
+/* ---- hierarchy ---- */
+
+/* N' = N'v eta v eta only (no N'v): without hierarchy the searches keep vn
+ * alone; with it, v must stay (backward) or enter first (forward), because
+ * v is vn's parent. */
+static void test_hierarchy(void)
+{
+	static const char *const names[2] = {"v", "vn"};
+	pmm_design *d = make_design(PMM_EQ_N, names, 2, NMODEA);
+	rng g = {7};
+	for (size_t i = 0; i < NMODEA; i++) {
+		double v = -sin((-20.0 + 2.0 * (double)(i % NBETA)) * M_PI / 180.0);
+		double n = ETA[i / NBETA];
+		d->X[2 * i] = v;
+		d->X[2 * i + 1] = v * n;
+		d->y[i] = 435e-5 * v * n + SIGMA * rng_gauss(&g);
+	}
+	static const char *const vn[1] = {"vn"};
+	pmm_select_opts o;
+	pmm_select_defaults(&o);
+	pmm_select_result *r = run(d, &o, PMM_OK);
+	if (r)
+		CHECK(model_is(d, chosen(r)->in, vn, 1), "backward without hierarchy: {vn}");
+	pmm_select_result_free(r);
+	o.hierarchy = 1;
+	r = run(d, &o, PMM_OK);
+	if (r) {
+		CHECK(model_is(d, chosen(r)->in, names, 2), "backward with hierarchy keeps v");
+		CHECK(r->nstep == 1 && strstr(r->why, "v (|t| =") && strstr(r->why, "parent"),
+		      "%s", r->why);
+		const pmm_regress_coef *cv = &chosen(r)->fit->coef[0];
+		CHECK(fabs(cv->t) < chosen(r)->fit->t_crit, "v insignificant, kept: t = %g", cv->t);
+	}
+	pmm_select_result_free(r);
+	o.method = PMM_SELECT_FORWARD;
+	o.hierarchy = 0;
+	r = run(d, &o, PMM_OK);
+	if (r)
+		CHECK(r->nstep >= 2 && r->step[1].changed == 1, "forward: vn enters first");
+	pmm_select_result_free(r);
+	o.hierarchy = 1;
+	r = run(d, &o, PMM_OK);
+	if (r)
+		CHECK(r->nstep >= 2 && r->step[1].changed == 0, "hierarchical forward: v first");
+	pmm_select_result_free(r);
+	pmm_design_free(d);
+}
+
+/* Every kept model of a hierarchical search over the six terms holds the
+ * parents of its terms: v|v|n needs v|v| and vn, vnn needs vn, v|v| and vn
+ * need v (and vvv's parent vv is not admissible in N, so it needs none). */
+static void test_hierarchy_parents(void)
+{
+	pmm_design *d = mode_a(SIX, 6, SIGMA, SEED, 0.0);
+	pmm_select_opts o;
+	pmm_select_defaults(&o);
+	o.method = PMM_SELECT_SUBSETS;
+	o.hierarchy = 1;
+	o.best_per_size = 10;
+	pmm_select_result *r = run(d, &o, PMM_OK);
+	int v = column(d, "v"), vn = column(d, "vn"), vav = column(d, "v|v|"),
+	    vavn = column(d, "v|v|n"), vnn = column(d, "vnn"), vvv = column(d, "vvv");
+	int saw_vvv_alone = 0;
+	for (size_t s = 0; r && s < r->nstep; s++) {
+		const unsigned char *in = r->step[s].in;
+		CHECK(!in[vavn] || (in[vav] && in[vn]), "v|v|n without a parent, step %zu", s);
+		CHECK(!in[vnn] || in[vn], "vnn without vn");
+		CHECK(!(in[vav] || in[vn]) || in[v], "v|v| or vn without v");
+		saw_vvv_alone |= r->step[s].k == 1 && in[vvv];
+	}
+	CHECK(saw_vvv_alone, "vvv has no admissible parent, so it may stand alone");
+	/* 1 + 1 + 2 + ... : the hierarchical subsets are far fewer than 63 */
+	CHECK(r && r->n_evaluated < 63, "hierarchy prunes: %zu", r ? r->n_evaluated : 0);
+	pmm_select_result_free(r);
+	pmm_design_free(d);
+}
+
+/* ---- forced terms, refusals, parity ---- */
+
+static void test_forced(void)
+{
+	pmm_design *d = mode_a(SIX, 6, SIGMA, SEED, 0.0);
+	unsigned char fin[6] = {0}, fout[6] = {0};
+	int vvv = column(d, "vvv"), vav = column(d, "v|v|");
+	fin[vvv] = 1;
+	fout[vav] = 1;
+	pmm_select_opts o;
+	pmm_select_defaults(&o);
+	o.force_in = fin;
+	o.force_out = fout;
+	const pmm_select_method m[4] = {PMM_SELECT_BACKWARD, PMM_SELECT_FORWARD,
+					PMM_SELECT_STEPWISE, PMM_SELECT_SUBSETS};
+	for (int i = 0; i < 4; i++) {
+		o.method = m[i];
+		pmm_select_result *r = run(d, &o, PMM_OK);
+		for (size_t s = 0; r && s < r->nstep; s++)
+			CHECK(r->step[s].in[vvv] && !r->step[s].in[vav],
+			      "method %d step %zu: vvv forced in, v|v| forced out", (int)m[i], s);
+		pmm_select_result_free(r);
+	}
+	fout[vvv] = 1;
+	o.method = PMM_SELECT_BACKWARD;
+	pmm_select_result *r = (pmm_select_result *)1;
+	pmm_error err;
+	CHECK(pmm_select(d, &o, &r, &err) == PMM_EINVAL && !r, "forced both in and out");
+	CHECK(strstr(err.text, "vvv"), "%s", err.text);
+	pmm_design_free(d);
+}
+
+static void test_refusals(void)
+{
+	pmm_design *d = mode_a(SIX, 6, SIGMA, SEED, 0.0);
+	pmm_select_opts o;
+	pmm_select_defaults(&o);
+	pmm_select_result *r = NULL;
+	pmm_error err;
+	o.method = PMM_SELECT_STEPWISE;
+	o.p_enter = 0.10;
+	o.p_remove = 0.05;
+	CHECK(pmm_select(d, &o, &r, &err) == PMM_EINVAL && !r, "p_remove < p_enter refused");
+	CHECK(strstr(err.text, "p_remove"), "%s", err.text);
+	pmm_select_defaults(&o);
+	o.alpha = 1.5;
+	CHECK(pmm_select(d, &o, &r, &err) == PMM_EINVAL, "alpha out of range");
+	pmm_select_defaults(&o);
+	o.intercept_col = 6;
+	CHECK(pmm_select(d, &o, &r, &err) == PMM_EINVAL, "intercept column out of range");
+	CHECK(pmm_select(NULL, &o, &r, &err) == PMM_EINVAL, "NULL design");
+	CHECK(pmm_select(d, &o, NULL, &err) == PMM_EINVAL, "NULL result");
+	pmm_select_defaults(&o);
+	unsigned char all[6] = {1, 1, 1, 1, 1, 1};
+	o.force_out = all;
+	CHECK(pmm_select(d, &o, &r, &err) == PMM_EDATA, "everything forced out");
+	d->n = 6; /* too few rows for six candidates */
+	pmm_select_defaults(&o);
+	CHECK(pmm_select(d, &o, &r, &err) == PMM_EDATA && strstr(err.text, "rows"), "%s",
+	      err.text);
+	pmm_select_result_free(NULL);
+	pmm_design_free(d);
+}
+
+/* vv is even in v: it cannot appear in N. */
+static void test_parity(void)
+{
+	static const char *const names[3] = {"v", "vv", "v|v|"};
+	pmm_design *d = make_design(PMM_EQ_N, names, 3, 30);
+	for (size_t i = 0; i < 30; i++) {
+		double v = 0.01 * ((double)i - 14.5);
+		d->X[3 * i] = v;
+		d->X[3 * i + 1] = v * v;
+		d->X[3 * i + 2] = v * fabs(v);
+		d->y[i] = -0.017 * v + 1e-5 * sin((double)i);
+	}
+	pmm_select_opts o;
+	pmm_select_defaults(&o);
+	pmm_select_result *r = NULL;
+	pmm_error err;
+	CHECK(pmm_select(d, &o, &r, &err) == PMM_EDATA && !r, "parity-breaking vv refused");
+	CHECK(strstr(err.text, "vv") && strstr(err.text, "parity"), "%s", err.text);
+	o.parity = 0;
+	r = run(d, &o, PMM_OK);
+	pmm_select_result_free(r);
+	pmm_design_free(d);
+}
+
+/* ---- aliased candidates, the empty model ---- */
+
+static void test_aliased(void)
+{
+	/* at eta = 1 only, vn is v: aliased, dropped and said so */
+	static const char *const names[3] = {"v", "vn", "v|v|"};
+	pmm_design *d = make_design(PMM_EQ_N, names, 3, NBETA);
+	rng g = {3};
+	for (size_t i = 0; i < NBETA; i++) {
+		double v = -sin((-20.0 + 2.0 * (double)i) * M_PI / 180.0);
+		d->X[3 * i] = d->X[3 * i + 1] = v;
+		d->X[3 * i + 2] = v * fabs(v);
+		d->y[i] = -1245e-5 * v + 364e-5 * v * fabs(v) + SIGMA * rng_gauss(&g);
+	}
+	pmm_select_opts o;
+	pmm_select_defaults(&o);
+	pmm_select_result *r = run(d, &o, PMM_OK);
+	if (r) {
+		CHECK(strstr(r->step[0].why, "aliased, dropped: "), "%s", r->step[0].why);
+		CHECK(r->step[0].k == 2, "two estimable candidates start");
+		CHECK(chosen(r)->fit->status == PMM_OK, "full-rank fits");
+	}
+	pmm_select_result_free(r);
+	o.method = PMM_SELECT_NONE;
+	r = run(d, &o, PMM_ESINGULAR);
+	CHECK(r && r->nstep == 1 && r->step[0].fit->n_aliased == 1, "NONE: singular fit returned");
+	pmm_select_result_free(r);
+	pmm_design_free(d);
+}
+
+/* ---- the cycle guard ---- */
+
+/* Two nearly collinear terms (v and vn with eta close to 1) and a response
+ * built so that in the two-term model both have |t| = 1.9 exactly (p = 0.073
+ * on 18 df). With p_remove 0.05 < p_enter 0.10 (which pmm_select refuses)
+ * the term that just entered is at once removable and re-enterable: the
+ * search would cycle {v} -> {v, vn} -> {vn} -> {v, vn} ... The internal entry
+ * point skips the refusal, so the guard is seen to stop the search at the
+ * first revisit. With p_enter <= p_remove no cycle is possible (see
+ * docs/selection.md). */
+static void test_cycle_guard(void)
+{
+	static const char *const names[2] = {"v", "vn"};
+	const size_t n = 20;
+	pmm_design *d = make_design(PMM_EQ_N, names, 2, n);
+	rng g = {11};
+	double e[20], a11 = 0, a12 = 0, a22 = 0;
+	for (size_t i = 0; i < n; i++) {
+		double v = 0.02 * ((double)i - 9.5), eta = 1.0 + 0.05 * rng_gauss(&g);
+		d->X[2 * i] = v;
+		d->X[2 * i + 1] = v * eta;
+		e[i] = rng_gauss(&g);
+		a11 += v * v;
+		a12 += v * v * eta;
+		a22 += v * eta * v * eta;
+	}
+	/* e orthogonal to both columns (Gram-Schmidt), then unit norm */
+	for (int c = 0; c < 2; c++) {
+		double q[20], qq = 0, qe = 0;
+		for (size_t i = 0; i < n; i++)
+			q[i] = d->X[2 * i + c];
+		if (c == 1) {
+			double p = 0, vv = 0;
+			for (size_t i = 0; i < n; i++) {
+				p += q[i] * d->X[2 * i];
+				vv += d->X[2 * i] * d->X[2 * i];
+			}
+			for (size_t i = 0; i < n; i++)
+				q[i] -= p / vv * d->X[2 * i];
+		}
+		for (size_t i = 0; i < n; i++) {
+			qq += q[i] * q[i];
+			qe += q[i] * e[i];
+		}
+		for (size_t i = 0; i < n; i++)
+			e[i] -= qe / qq * q[i];
+	}
+	double ee = 0;
+	for (size_t i = 0; i < n; i++)
+		ee += e[i] * e[i];
+	double s = 1.0 / sqrt((double)(n - 2)), det = a11 * a22 - a12 * a12;
+	double b1 = 1.9 * s * sqrt(a22 / det), b2 = 1.9 * s * sqrt(a11 / det);
+	for (size_t i = 0; i < n; i++)
+		d->y[i] = b1 * d->X[2 * i] + b2 * d->X[2 * i + 1] + e[i] / sqrt(ee);
+
+	pmm_select_opts o;
+	pmm_select_defaults(&o);
+	o.method = PMM_SELECT_STEPWISE;
+	o.p_enter = 0.10;
+	o.p_remove = 0.05;
+	pmm_select_result *r = NULL;
+	pmm_error err;
+	CHECK(pmm_select_run_(d, &o, &r, &err) == PMM_OK, "%s", err.text);
+	if (r) {
+		CHECK(strstr(r->why, "a cycle"), "the guard stops the cycle: %s", r->why);
+		CHECK(r->nstep <= 4, "%zu steps", r->nstep);
+		for (size_t i = 0; i < r->nstep; i++) /* no model twice on the path */
+			for (size_t j = 0; j < i; j++)
+				CHECK(memcmp(r->step[i].in, r->step[j].in, 2) != 0, "revisit");
+	}
+	pmm_select_result_free(r);
+	o.p_remove = 0.10; /* the legal settings: enters, stays */
+	r = run(d, &o, PMM_OK);
+	if (r)
+		CHECK(chosen(r)->k == 2 && !strstr(r->why, "cycle"), "%s", r->why);
+	pmm_select_result_free(r);
+	pmm_design_free(d);
+}
+
+/* ---- determinism ---- */
+
+static int same_result(const pmm_select_result *a, const pmm_select_result *b)
+{
+	if (a->nstep != b->nstep || a->chosen != b->chosen || strcmp(a->why, b->why))
+		return 0;
+	for (size_t s = 0; s < a->nstep; s++) {
+		const pmm_select_step *x = &a->step[s], *y = &b->step[s];
+		if (memcmp(x->in, y->in, a->p) || strcmp(x->why, y->why) ||
+		    x->fit->ncol != y->fit->ncol || x->fit->rss != y->fit->rss)
+			return 0;
+		for (size_t c = 0; c < x->fit->ncol; c++)
+			if (x->fit->coef[c].value != y->fit->coef[c].value)
+				return 0;
+	}
+	return 1;
+}
+
+static void test_determinism(void)
+{
+	pmm_design *d = mode_a(SIX, 6, SIGMA, SEED, 0.0);
+	pmm_select_opts o;
+	pmm_select_defaults(&o);
+	const pmm_select_method m[4] = {PMM_SELECT_BACKWARD, PMM_SELECT_FORWARD,
+					PMM_SELECT_STEPWISE, PMM_SELECT_SUBSETS};
+	for (int i = 0; i < 4; i++) {
+		o.method = m[i];
+		pmm_select_result *a = run(d, &o, PMM_OK), *b = run(d, &o, PMM_OK);
+		CHECK(a && b && same_result(a, b), "method %d: same path twice", (int)m[i]);
+		pmm_select_result_free(a);
+		pmm_select_result_free(b);
+	}
+	pmm_design_free(d);
+}
+
+/* ---- all subsets against brute force ---- */
+
+#define NBIG 12
+#define KEEP 3
+
+typedef struct best {
+	double score[NBIG + 1][KEEP];
+	unsigned mask[NBIG + 1][KEEP];
+	int n[NBIG + 1];
+} best;
+
+static void best_insert(best *b, int k, double score, unsigned mask)
+{
+	int nk = b->n[k];
+	if (nk == KEEP && !(score < b->score[k][KEEP - 1]))
+		return;
+	int at = nk < KEEP ? nk : KEEP - 1;
+	if (nk < KEEP)
+		b->n[k]++;
+	while (at > 0 && score < b->score[k][at - 1]) {
+		b->score[k][at] = b->score[k][at - 1];
+		b->mask[k][at] = b->mask[k][at - 1];
+		at--;
+	}
+	b->score[k][at] = score;
+	b->mask[k][at] = mask;
+}
+
+/* Hierarchy of a mask, checked by the term algebra directly. */
+static int hierarchical(const pmm_design *d, unsigned mask)
+{
+	for (size_t j = 0; j < d->p; j++) {
+		if (!(mask >> j & 1) || pmm_term_degree(&d->term[j]) < 2)
+			continue;
+		for (int f = 0; f < PMM_F_COUNT; f++) {
+			if (!d->term[j].e[f])
+				continue;
+			pmm_term q = d->term[j];
+			q.e[f]--;
+			for (size_t l = 0; l < d->p; l++)
+				if (pmm_term_equal(&d->term[l], &q) &&
+				    pmm_term_admissible(&q, d->eq) && !(mask >> l & 1))
+					return 0;
+		}
+	}
+	return 1;
+}
+
+/* Every subset refitted by pmm_regress_dense: the reference. */
+static void brute_force(const pmm_design *d, int icol, int press, int hier, best *b)
+{
+	memset(b, 0, sizeof *b);
+	double *xs = malloc(d->n * NBIG * sizeof *xs);
+	const char *names[NBIG];
+	for (unsigned mask = 1; mask < 1u << NBIG; mask++) {
+		if (hier && !hierarchical(d, mask))
+			continue;
+		size_t k = 0, cols[NBIG];
+		pmm_regress_input in = {0};
+		for (size_t j = 0; j < NBIG; j++)
+			if (mask >> j & 1) {
+				if ((int)j == icol) {
+					in.has_intercept = 1;
+					in.intercept_col = k;
+				}
+				names[k] = d->name[j];
+				cols[k++] = j;
+			}
+		for (size_t i = 0; i < d->n; i++)
+			for (size_t l = 0; l < k; l++)
+				xs[i * k + l] = d->X[i * NBIG + cols[l]];
+		in.n = d->n;
+		in.p = k;
+		in.X = xs;
+		in.y = d->y;
+		in.names = names;
+		pmm_regress_result *f = NULL;
+		int status = pmm_regress_dense(&in, &f, NULL);
+		if (status == PMM_OK)
+			best_insert(b, (int)k, press ? f->press : f->rss, mask);
+		pmm_regress_result_free(f);
+	}
+	free(xs);
+}
+
+static unsigned mask_of(const unsigned char *in, size_t p)
+{
+	unsigned m = 0;
+	for (size_t j = 0; j < p; j++)
+		m |= (unsigned)(in[j] != 0) << j;
+	return m;
+}
+
+static void compare_subsets(const pmm_design *d, int icol, pmm_select_criterion crit, int hier)
+{
+	best b;
+	brute_force(d, icol, crit == PMM_CRIT_PRESS, hier, &b);
+	pmm_select_opts o;
+	pmm_select_defaults(&o);
+	o.method = PMM_SELECT_SUBSETS;
+	o.criterion = crit;
+	o.intercept_col = icol;
+	o.hierarchy = hier;
+	o.best_per_size = KEEP;
+	pmm_select_result *r = run(d, &o, PMM_OK);
+	if (!r)
+		return;
+	size_t s = 0;
+	int mismatches = 0;
+	for (int k = 1; k <= NBIG; k++)
+		for (int i = 0; i < b.n[k]; i++, s++) {
+			if (s >= r->nstep || r->step[s].k != (size_t)k ||
+			    mask_of(r->step[s].in, d->p) != b.mask[k][i]) {
+				mismatches++;
+				continue;
+			}
+			const pmm_regress_result *f = r->step[s].fit;
+			CHECK_REL(crit == PMM_CRIT_PRESS ? f->press : f->rss, b.score[k][i], 1e-9);
+			CHECK(f->has_intercept == ((b.mask[k][i] >> icol & 1) != 0),
+			      "intercept follows the constant column");
+		}
+	CHECK(mismatches == 0 && s == r->nstep,
+	      "subsets (criterion %d, hierarchy %d) = brute force: %d mismatches, %zu vs %zu",
+	      (int)crit, hier, mismatches, r->nstep, s);
+	pmm_select_result_free(r);
+}
+
+static void test_subsets_brute_force(void)
+{
+	static const char *const names[NBIG] = {"v",   "vn",   "vnn",   "v|v|", "v|v|n", "v|v|nn",
+						"vvv", "vvvn", "vvvnn", "0",    "n",     "nn"};
+	pmm_design *d = mode_a(names, NBIG, SIGMA, 5, 1.0);
+	int icol = column(d, "0");
+	compare_subsets(d, icol, PMM_CRIT_BIC, 0);
+	compare_subsets(d, icol, PMM_CRIT_PRESS, 0);
+	compare_subsets(d, icol, PMM_CRIT_AIC, 1);
+	pmm_design_free(d);
+}
+
+int main(void)
+{
+	test_table2_model1();
+	test_table2_backward();
+	test_table2_other_methods();
+	test_hierarchy();
+	test_hierarchy_parents();
+	test_forced();
+	test_refusals();
+	test_parity();
+	test_aliased();
+	test_cycle_guard();
+	test_determinism();
+	test_subsets_brute_force();
+	return CHECK_DONE();
+}
