@@ -117,6 +117,7 @@ int pmm_select_backward_(pmm_select_ctx_ *c)
 					  "removed %s: |t| = %.3g < tT = %.4g", d->name[j], tabs, tt);
 	}
 	r->chosen = r->nstep - 1;
+	r->n_evaluated = r->nstep; /* each model's t ratios score all its moves */
 	return status;
 }
 
