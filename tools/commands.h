@@ -14,6 +14,8 @@ struct pmm_command {
 int cmd_harmonics(int argc, char **argv);
 int cmd_table(int argc, char **argv);
 int cmd_synth(int argc, char **argv);
+int cmd_sim(int argc, char **argv);
+int cmd_verify(int argc, char **argv);
 
 /* Exit codes of the program. */
 enum { PMM_EXIT_OK = 0, PMM_EXIT_FAIL = 1, PMM_EXIT_USAGE = 2 };

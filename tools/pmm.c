@@ -9,6 +9,8 @@ static const struct pmm_command commands[] = {
 	{"harmonics", "first-harmonic and steady analysis of a PMM campaign", cmd_harmonics},
 	{"table", "coefficient tables (Tables 3-5) of a model file; interpolation in depth", cmd_table},
 	{"synth", "simulate a PMM campaign (modes A-F) on a model, with known truth", cmd_synth},
+	{"sim", "simulate manoeuvres (turning circle, zig-zag, spiral, stopping ...) with a model", cmd_sim},
+	{"verify", "simulate trial manoeuvres and compare with the trial values", cmd_verify},
 };
 
 static void usage(FILE *f)

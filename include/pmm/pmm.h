@@ -9,5 +9,7 @@
 #include <pmm/term.h>
 #include <pmm/model.h>
 #include <pmm/synth.h>
+#include <pmm/sim.h>
+#include <pmm/trials.h>
 
 #endif
