@@ -100,21 +100,21 @@ int pmm_select_backward_(pmm_select_ctx_ *c)
 		}
 		if (!(tabs < f->t_crit)) {
 			pmm_select_text_(r->why, sizeof r->why,
-				 "every droppable term has |t| >= tT = %.4g (smallest: %s, "
+				 "every droppable term has |t| >= tT = %.3f (smallest: %s, "
 				 "|t| = %.4g)", f->t_crit, d->name[j], tabs);
 			say_held(c, in, f);
 			break;
 		}
 		if (cur->k == 1) {
 			pmm_select_text_(r->why, sizeof r->why,
-				 "the last term %s stays although |t| = %.4g < tT = %.4g",
+				 "the last term %s stays although |t| = %.4g < tT = %.3f",
 				 d->name[j], tabs, f->t_crit);
 			break;
 		}
 		double tt = f->t_crit;
 		in[j] = 0;
 		status = pmm_select_push_(c, in, (int)j, 0, tabs, pval,
-					  "removed %s: |t| = %.3g < tT = %.4g", d->name[j], tabs, tt);
+					  "removed %s: |t| = %.3g < tT = %.3f", d->name[j], tabs, tt);
 	}
 	r->chosen = r->nstep - 1;
 	r->n_evaluated = r->nstep; /* each model's t ratios score all its moves */

@@ -225,6 +225,9 @@ static void test_table2_other_methods(void)
 			CHECK(r->step[0].k == 0 && r->step[0].fit->ncol == 0,
 			      "stepwise starts from the empty model");
 			CHECK(strstr(r->step[0].why, "empty model"), "%s", r->step[0].why);
+			for (size_t s = 0; s < r->nstep; s++)
+				printf("  stepwise %zu: %s\n", s, r->step[s].why);
+			printf("  stepwise: %s\n", r->why);
 			for (size_t s = 1; s < r->nstep; s++)
 				CHECK(r->step[s].added ? r->step[s].p_value < o.p_enter
 						       : r->step[s].p_value > o.p_remove,
@@ -235,6 +238,7 @@ static void test_table2_other_methods(void)
 			CHECK_REL(chosen(r)->criterion, chosen(r)->fit->bic, 1e-12);
 			for (size_t s = 0; s < r->nstep; s++)
 				CHECK(r->step[s].criterion >= chosen(r)->criterion, "BIC minimal");
+			printf("  subsets: %s\n", r->why);
 			CHECK(r->n_evaluated == 63, "2^6 - 1 subsets: %zu", r->n_evaluated);
 		}
 		pmm_select_result_free(r);
@@ -551,6 +555,37 @@ static void test_determinism(void)
 	pmm_design_free(d);
 }
 
+/* max_steps bounds the moves; max_size the subsets; Cp is SSE/s^2_full -
+ * n + 2p with s^2 of the full candidate model. */
+static void test_bounds_and_cp(void)
+{
+	pmm_design *d = mode_a(SIX, 6, SIGMA, SEED, 0.0);
+	pmm_select_opts o;
+	pmm_select_defaults(&o);
+	o.max_steps = 1;
+	pmm_select_result *r = run(d, &o, PMM_OK);
+	if (r)
+		CHECK(r->nstep == 2 && strstr(r->why, "max_steps"), "%zu: %s", r->nstep, r->why);
+	pmm_select_result_free(r);
+	pmm_select_defaults(&o);
+	o.method = PMM_SELECT_NONE;
+	r = run(d, &o, PMM_OK);
+	double s2 = r ? r->step[0].fit->s * r->step[0].fit->s : NAN;
+	pmm_select_result_free(r);
+	o.method = PMM_SELECT_SUBSETS;
+	o.criterion = PMM_CRIT_CP;
+	o.max_size = 2;
+	r = run(d, &o, PMM_OK);
+	for (size_t i = 0; r && i < r->nstep; i++) {
+		const pmm_select_step *st = &r->step[i];
+		CHECK(st->k <= 2, "max_size 2: %zu", st->k);
+		CHECK_REL(st->criterion, st->fit->rss / s2 - (double)d->n + 2.0 * (double)st->k,
+			  1e-9);
+	}
+	pmm_select_result_free(r);
+	pmm_design_free(d);
+}
+
 /* ---- all subsets against brute force ---- */
 
 #define NBIG 12
@@ -703,6 +738,7 @@ int main(void)
 	test_aliased();
 	test_cycle_guard();
 	test_determinism();
+	test_bounds_and_cp();
 	test_subsets_brute_force();
 	return CHECK_DONE();
 }

@@ -59,7 +59,9 @@ typedef struct pmm_select_opts {
  * candidates, i.e. about 10^12 subsets; more is PMM_ERANGE. */
 #define PMM_SELECT_SUBSETS_MAX_FREE 40
 
-/* Fills o with the defaults above (method BACKWARD, criterion BIC). */
+/* Fills o with the defaults: method BACKWARD, criterion BIC, alpha 0.05,
+ * p_enter 0.05, p_remove 0.10, hierarchy off, parity on, nothing forced,
+ * intercept_col -1, best_per_size 3, max_steps 1000, max_size 0 (all). */
 void pmm_select_defaults(pmm_select_opts *o);
 
 /* One model visited: which columns, its fit, and why the search moved on.
@@ -96,10 +98,18 @@ typedef struct pmm_select_result {
 } pmm_select_result;
 
 /* Runs the selection on design d. On success *out is owned by the caller
- * (pmm_select_result_free). Errors: PMM_EINVAL (options inconsistent, e.g.
- * p_remove < p_enter, a term forced both in and out), PMM_EDATA (a candidate
- * breaks parity while parity is on; too few rows for the forced model), with
- * err text naming the terms. A rank-deficient candidate set is not an error
+ * (pmm_select_result_free). o may be NULL for the defaults. Errors:
+ * PMM_EINVAL (options inconsistent, e.g. p_remove < p_enter for STEPWISE,
+ * a term forced both in and out), PMM_ERANGE (all subsets over more than
+ * PMM_SELECT_SUBSETS_MAX_FREE free candidates), PMM_EDATA (a candidate
+ * breaks parity while parity is on; too few rows: every search fits the
+ * model of all candidates not forced out, so n must exceed their number; a
+ * forced-in term aliased with the others; everything forced out), with err
+ * text naming the terms. Hierarchy: a term's parents are its one-factor-
+ * fewer terms (v|v|n: v|v|, vn, |v|n) that are admissible in d->eq and
+ * among the candidates left (not forced out, not aliased); the constant is
+ * nobody's parent; under hierarchy the parents of a forced-in term are
+ * forced in too. A rank-deficient candidate set is not an error
  * for the searches (aliased terms are dropped first, and said so); for
  * PMM_SELECT_NONE it is PMM_ESINGULAR with the fit still returned. */
 int pmm_select(const pmm_design *d, const pmm_select_opts *o, pmm_select_result **out,
