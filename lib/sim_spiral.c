@@ -59,7 +59,10 @@ static void direct_loop(pmm_sim_result *res, int helm, double step)
 		const pmm_sim_spiral_point *d = &res->spiral[i];
 		for (size_t j = half; j < n; j++) {
 			const pmm_sim_spiral_point *u = &res->spiral[j];
-			if (fabs(u->delta - d->delta) > 1e-9 || d->rp * u->rp >= 0.0)
+			/* opposite turns, each clearly away from zero (a stable
+			 * ship's unsettled 1e-5 near delta = 0 is no loop) */
+			if (fabs(u->delta - d->delta) > 1e-9 || d->rp * u->rp >= 0.0 ||
+			    fabs(d->rp) < 1e-3 || fabs(u->rp) < 1e-3)
 				continue;
 			double a = helm * d->delta / SIM_DEG;
 			amin = fmin(amin, a);
