@@ -274,6 +274,7 @@ static void test_hierarchy(void)
 	r = run(d, &o, PMM_OK);
 	if (r) {
 		CHECK(model_is(d, chosen(r)->in, names, 2), "backward with hierarchy keeps v");
+		printf("hierarchical backward: %s\n", r->why);
 		CHECK(r->nstep == 1 && strstr(r->why, "v (|t| =") && strstr(r->why, "parent"),
 		      "%s", r->why);
 		const pmm_regress_coef *cv = &chosen(r)->fit->coef[0];
@@ -316,6 +317,7 @@ static void test_hierarchy_parents(void)
 		CHECK(!(in[vav] || in[vn]) || in[v], "v|v| or vn without v");
 		saw_vvv_alone |= r->step[s].k == 1 && in[vvv];
 	}
+	printf("hierarchical subsets of the six terms: %zu of 63\n", r ? r->n_evaluated : 0);
 	CHECK(saw_vvv_alone, "vvv has no admissible parent, so it may stand alone");
 	/* 1 + 1 + 2 + ... : the hierarchical subsets are far fewer than 63 */
 	CHECK(r && r->n_evaluated < 63, "hierarchy prunes: %zu", r ? r->n_evaluated : 0);
@@ -505,6 +507,7 @@ static void test_cycle_guard(void)
 	pmm_error err;
 	CHECK(pmm_select_run_(d, &o, &r, &err) == PMM_OK, "%s", err.text);
 	if (r) {
+		printf("cycle guard: %s\n", r->why);
 		CHECK(strstr(r->why, "a cycle"), "the guard stops the cycle: %s", r->why);
 		CHECK(r->nstep <= 4, "%zu steps", r->nstep);
 		for (size_t i = 0; i < r->nstep; i++) /* no model twice on the path */
