@@ -38,7 +38,7 @@ void sim_eom_prime(const sim_eom *e, double t, const double y[], pmm_state *s)
 	s->r = y[S_R] * e->L / U;
 	s->d = sim_ramp_value(&e->rudder, t);
 	/* eta = (n/n0)(U0/u): the propeller rate ratio times the speed ratio. */
-	s->n = sim_ramp_value(&e->engine, t) * e->U0 / fmax(u, e->u_floor);
+	s->n = sim_ramp_value(&e->engine, t) * e->U0 / fmax(u, e->u_eta);
 	s->ud = s->vd = s->rd = 0.0;
 }
 

@@ -31,7 +31,9 @@ typedef struct sim_eom {
 	const pmm_model_compiled *ahead, *astern;
 	double L, U0;        /* ship length, the model's U0, at the run's scale */
 	double mass[PMM_MASS_COUNT];
-	double u_floor;      /* speed floor of the prime divisions and of eta */
+	double u_floor;      /* speed floor of the prime divisions */
+	double u_eta;        /* surge-speed floor of eta = (n/n0)(U0/u): a quarter of
+			      * the stop speed, below any speed a measure is taken at */
 	int paper_rigid;
 	sim_ramp rudder, engine;
 	long nrhs;

@@ -120,6 +120,9 @@ static int check_orders(const pmm_sim_config *cfg, const pmm_sim_manoeuvre *m,
 		return sim_fail(r, PMM_ERANGE, "tolerance %g outside [1e-14, 1e-2]", cfg->rtol);
 	if (!(cfg->rudder_rate > 0.0) || !(cfg->rudder_max > 0.0 && cfg->rudder_max <= 90.0))
 		return sim_fail(r, PMM_ERANGE, "rudder rate must be > 0 and the limit in (0, 90] deg");
+	if (!(cfg->stop_speed > 0.0 && cfg->stop_speed < 0.5) || !(cfg->r_max > 0.0) ||
+	    !(cfg->speed_max > 1.0) || !(cfg->t_max > 0.0) || !(cfg->engine_time >= 0.0))
+		return sim_fail(r, PMM_ERANGE, "bad divergence limits, stop speed, time limit or engine time");
 	if (!(m->speed > 0.0 && m->speed < 10.0))
 		return sim_fail(r, PMM_ERANGE, "speed %g x U0 outside (0, 10)", m->speed);
 	if (m->side != 1 && m->side != -1)

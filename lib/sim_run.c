@@ -54,6 +54,7 @@ static void setup_eom(sim_run *R, const pmm_sim_ship *s, double lam,
 	e->engine = (sim_ramp){ 0.0, speed, speed, INFINITY };
 	R->U_app = speed * e->U0;
 	R->t_unit = e->L / R->U_app;
+	e->u_eta = 0.25 * R->cfg->stop_speed * R->U_app;
 }
 
 static void setup_scales(sim_run *R)
@@ -121,7 +122,7 @@ void sim_run_sample(const sim_run *R, pmm_sim_sample *s)
 	s->v = y[S_V];
 	s->r = y[S_R];
 	s->delta = sim_ramp_value(&e->rudder, R->t);
-	s->eta = sim_ramp_value(&e->engine, R->t) * e->U0 / fmax(y[S_U], e->u_floor);
+	s->eta = sim_ramp_value(&e->engine, R->t) * e->U0 / fmax(y[S_U], e->u_eta);
 	s->U = hypot(y[S_U], y[S_V]);
 	s->beta = atan2(-y[S_V], y[S_U]);
 	s->rp = y[S_R] * e->L / fmax(s->U, e->u_floor);
@@ -291,7 +292,7 @@ static int check_slow(sim_run *R)
 			"(heading change %.1f deg); the model is not valid so far from its approach "
 			"speed (eta = %.3g)",
 			R->y[S_U], 0.5 * R->cfg->stop_speed, R->t, R->y[S_PSI] / SIM_DEG,
-			sim_ramp_value(&R->eom.engine, R->t) * R->eom.U0 / fmax(R->y[S_U], R->eom.u_floor));
+			sim_ramp_value(&R->eom.engine, R->t) * R->eom.U0 / fmax(R->y[S_U], R->eom.u_eta));
 }
 
 /* The next time the integration must stop at: a ramp end or a recording. */

@@ -33,6 +33,7 @@ static sim_eom probe_eom(const pmm_sim_ship *s)
 	for (int i = 0; i < PMM_MASS_COUNT; i++)
 		e.mass[i] = s->info.mass[i];
 	e.u_floor = 1e-6 * e.U0;
+	e.u_eta = 1e-3 * e.U0;
 	return e;
 }
 
