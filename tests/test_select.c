@@ -449,7 +449,7 @@ static void test_aliased(void)
  * built so that in the two-term model both have |t| = 1.9 exactly (p = 0.073
  * on 18 df). With p_remove 0.05 < p_enter 0.10 (which pmm_select refuses)
  * the term that just entered is at once removable and re-enterable: the
- * search would cycle {v} -> {v, vn} -> {vn} -> {v, vn} ... The internal entry
+ * search would cycle {v} -> {v, vn} -> {v} -> ... The internal entry
  * point skips the refusal, so the guard is seen to stop the search at the
  * first revisit. With p_enter <= p_remove no cycle is possible (see
  * docs/selection.md). */
