@@ -147,7 +147,8 @@ static pmm_model *esso_model(void)
 {
 	pmm_model *m = NULL;
 	pmm_error e;
-	int st = pmm_model_read("testdata/esso-osaka/models/esso-osaka-exchanged.csv", &m, &e);
+	int st = pmm_model_read(PMM_SOURCE_DIR "/testdata/esso-osaka/models/esso-osaka-exchanged.csv",
+				&m, &e);
 	CHECK(st == PMM_OK, "reading the Esso Osaka model: %s", e.text);
 	return m;
 }
