@@ -205,13 +205,13 @@ static int check_time(const pmm_campaign *c, const pmm_run *r, const pmm_series 
 /* ---- steady runs (A, B) ---- */
 
 struct stats {
-	double mean, sd, trend;
+	double mean, sd, trend, se_trend;
 };
 
 /* Mean, standard deviation and least-squares change over [i0, i1). */
 static struct stats window_stats(const double *t, const double *x, size_t i0, size_t i1)
 {
-	struct stats st = {0, 0, 0};
+	struct stats st = {0, 0, 0, 0};
 	size_t n = i1 - i0;
 	double tm = 0, xm = 0;
 	for (size_t i = i0; i < i1; i++) {
@@ -229,7 +229,11 @@ static struct stats window_stats(const double *t, const double *x, size_t i0, si
 	}
 	st.mean = xm;
 	st.sd = n > 1 ? sqrt(sxx / (n - 1)) : 0;
-	st.trend = stt > 0 ? stx / stt * (t[i1 - 1] - t[i0]) : 0;
+	double dur = t[i1 - 1] - t[i0];
+	st.trend = stt > 0 ? stx / stt * dur : 0;
+	/* the standard error of that change, from the scatter about the line */
+	double rss = stt > 0 ? sxx - stx * stx / stt : sxx;
+	st.se_trend = (stt > 0 && n > 2) ? sqrt(fmax(rss, 0) / (n - 2) / stt) * dur : 0;
 	return st;
 }
 
@@ -249,6 +253,8 @@ static void fill_steady_component(pmm_component *c, struct stats st, double scal
 	c->snr = NAN;
 	double ref = fmax(fabs(st.mean), st.sd);
 	c->trend = ref > 0 ? st.trend / ref : 0;
+	/* a change smaller than three of its standard errors is noise, not drift */
+	c->trend_significant = fabs(st.trend) > 3 * st.se_trend;
 }
 
 /* Hands every window sample to fn in the prime system. */
@@ -319,8 +325,10 @@ static int analyse_steady(const pmm_campaign *c, const pmm_run *r, const pmm_ser
 		emit_samples(res, t, channel(s, cols, PMM_CH_X), channel(s, cols, PMM_CH_Y),
 			     channel(s, cols, PMM_CH_N), i0, n, fn, user);
 	double mt = c->analysis.max_trend;
-	if (fabs(res->X.trend) > mt || fabs(res->Y.trend) > mt || fabs(res->N.trend) > mt)
-		res->flags |= PMM_FLAG_TREND;
+	const pmm_component *cs[3] = {&res->X, &res->Y, &res->N};
+	for (int j = 0; j < 3; j++)
+		if (fabs(cs[j]->trend) > mt && cs[j]->trend_significant)
+			res->flags |= PMM_FLAG_TREND;
 	return PMM_OK;
 }
 

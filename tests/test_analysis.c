@@ -47,6 +47,7 @@ struct logspec {
 	double ya, drift, noise;   /* noise: force sd, N */
 	double len_f, ang_f, force_f, moment_f, ysign; /* units of the log: SI value / factor */
 	double duration, rate, speed_amp;
+	double y_drift;            /* N per second added to Y: a drifting zero */
 };
 
 /* Writes one log. Forces: hydrodynamic linear model minus the rigid-body
@@ -90,7 +91,7 @@ static void write_log(const struct logspec *g)
 			Y = q * L * L * (-YV * sin(g->drift));  /* v = -U sin(beta) */
 			N = q * L * L * L * (-NV * sin(g->drift));
 		}
-		Y += g->noise * gauss(&seed);
+		Y += g->noise * gauss(&seed) + g->y_drift * t;
 		N += g->noise * L * gauss(&seed);
 		X += g->noise * gauss(&seed);
 		fprintf(f, "%.6f,%.9g,%.10g,%.10g,%.10g,%.10g,%.10g\n", t,
@@ -139,8 +140,8 @@ static int analyse(pmm_campaign *c, const char *id, pmm_run_result *r)
  * the accuracy of the K = 5 fit of the tangent-path heading (about 1e-7). */
 static void exact_linear(void)
 {
-	struct logspec sway = {"sway", 'C', 0.2, 0, 0, 1, 1, 1, 1, 1, 120, 20, 0};
-	struct logspec yaw = {"yaw", 'D', 0.2, 0, 0, 1, 1, 1, 1, 1, 120, 20, 0};
+	struct logspec sway = {"sway", 'C', 0.2, 0, 0, 1, 1, 1, 1, 1, 120, 20, 0, 0};
+	struct logspec yaw = {"yaw", 'D', 0.2, 0, 0, 1, 1, 1, 1, 1, 120, 20, 0, 0};
 	write_log(&sway);
 	write_log(&yaw);
 	write_campaign("exact.ini", "yaw = psi rad\n",
@@ -181,7 +182,7 @@ static void exact_linear(void)
  * sign flipped in the log: the channel map's units and factor undo it. */
 static void units_and_signs(void)
 {
-	struct logspec g = {"sway_units", 'C', 0.2, 0, 0, 1e-3, M_PI / 180, 1e3, 1e3, -1, 120, 20, 0};
+	struct logspec g = {"sway_units", 'C', 0.2, 0, 0, 1e-3, M_PI / 180, 1e3, 1e3, -1, 120, 20, 0, 0};
 	write_log(&g);
 	write_campaign("units.ini", "sway = y mm\nyaw = psi deg\nX = X kN\nY = Y kN -1\nN = N kNm\n",
 		       "[run S2]\nfile = sway_units.csv\nmode = C\nh_T = 11.9\nspeed = 1.1368 kn\n"
@@ -207,7 +208,7 @@ static void units_and_signs(void)
 static void noisy(void)
 {
 	const double sigma = 2.0; /* N, on forces of about 10 N */
-	struct logspec g = {"sway_noisy", 'C', 0.2, 0, sigma, 1, 1, 1, 1, 1, 160, 20, 0};
+	struct logspec g = {"sway_noisy", 'C', 0.2, 0, sigma, 1, 1, 1, 1, 1, 160, 20, 0, 0};
 	write_log(&g);
 	write_campaign("noisy.ini", "yaw = psi rad\n",
 		       "[run S3]\nfile = sway_noisy.csv\nmode = C\nh_T = 11.9\nspeed = 0.5848\nfrequency = 0.3768\n");
@@ -232,7 +233,7 @@ static void noisy(void)
  * yaw channel; and a run declared static that sways is refused. */
 static void static_drift(void)
 {
-	struct logspec g = {"drift", 'A', 0, -6 * M_PI / 180, 0.5, 1, M_PI / 180, 1, 1, 1, 60, 20, 0};
+	struct logspec g = {"drift", 'A', 0, -6 * M_PI / 180, 0.5, 1, M_PI / 180, 1, 1, 1, 60, 20, 0, 0};
 	write_log(&g);
 	write_campaign("static.ini", "yaw = psi deg\n",
 		       "[run A1]\nfile = drift.csv\nmode = A\nh_T = 11.9\nspeed = 0.5848\ndrift = -6\n"
@@ -250,6 +251,18 @@ static void static_drift(void)
 		CHECK(r.flags == 0, "flags %u", r.flags);
 	}
 	pmm_error e;
+	/* the same run with its Y zero drifting 6 N (a fifth of Y) over the minute: flagged;
+	 * without the drift (above) the noise alone is not */
+	struct logspec gd = g;
+	gd.name = "drift_trend";
+	gd.y_drift = 6.0 / 60;
+	write_log(&gd);
+	write_campaign("trend.ini", "yaw = psi deg\n",
+		       "[run A3]\nfile = drift_trend.csv\nmode = A\nh_T = 11.9\nspeed = 0.5848\ndrift = -6\n");
+	pmm_campaign *ct = load("trend.ini");
+	if (ct && analyse(ct, "A3", &r) == PMM_OK)
+		CHECK(r.flags == PMM_FLAG_TREND, "drifting zero: flags %u", r.flags);
+	pmm_campaign_free(ct);
 	int st = pmm_analyse_run(c, pmm_campaign_find_run(c, "A2"), &r, &e);
 	CHECK(st == PMM_EDATA && strstr(e.text, "sway position moves"), "static that sways: %d %s", st, e.text);
 	pmm_campaign_free(c);

@@ -13,6 +13,7 @@ struct pmm_command {
 
 int cmd_harmonics(int argc, char **argv);
 int cmd_table(int argc, char **argv);
+int cmd_fit(int argc, char **argv);
 int cmd_synth(int argc, char **argv);
 int cmd_sim(int argc, char **argv);
 int cmd_verify(int argc, char **argv);

@@ -7,6 +7,7 @@
 
 static const struct pmm_command commands[] = {
 	{"harmonics", "first-harmonic and steady analysis of a PMM campaign", cmd_harmonics},
+	{"fit", "least squares with statistics, term selection, Table-2 reports; --all: Tables 3-5 and the model file", cmd_fit},
 	{"table", "coefficient tables (Tables 3-5) of a model file; interpolation in depth", cmd_table},
 	{"synth", "simulate a PMM campaign (modes A-F) on a model, with known truth", cmd_synth},
 	{"sim", "simulate manoeuvres (turning circle, zig-zag, spiral, stopping ...) with a model", cmd_sim},

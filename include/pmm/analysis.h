@@ -49,6 +49,7 @@ typedef struct pmm_component {
 	double higher_share;
 	double snr;
 	double trend;        /* steady: change over the window / max(|mean|, sd) */
+	int trend_significant; /* steady: the change exceeds 3 of its standard errors */
 } pmm_component;
 
 typedef struct pmm_run_result {
