@@ -3,7 +3,8 @@
  *     (with and without the iterative refinement);
  *  2. dense versus sparse time and peak memory for a stacked multi-mode
  *     design of 10^6 rows x 30 columns, ~8 nonzeros per row, each engine
- *     in its own forked child so that each peak RSS (ru_maxrss) is its own;
+ *     in its own forked child so that each peak RSS (ru_maxrss) is its own,
+ *     then both peaks on one line;
  *  3. the RSS workspace: all 2^20 - 1 subsets of 20 candidate columns,
  *     as all-subsets selection will ask.
  * Usage: bench_regress [rows-of-the-stacked-design] (default 1000000). */
@@ -238,8 +239,11 @@ static void child_fit(size_t n, int sparse)
 	_exit(0);
 }
 
+/* Each engine in a child; wait4 gives each child's own peak RSS, so the
+ * two can be compared on one line (the issue asks for sparse < dense). */
 static void bench_stacked(size_t n)
 {
+	double peak[2] = {NAN, NAN};
 	for (int sparse = 0; sparse < 2; sparse++) {
 		fflush(stdout);
 		pid_t pid = fork();
@@ -250,11 +254,16 @@ static void bench_stacked(size_t n)
 		if (pid == 0)
 			child_fit(n, sparse);
 		int status = 0;
-		waitpid(pid, &status, 0);
-		if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
+		struct rusage ru;
+		if (wait4(pid, &status, 0, &ru) == pid && WIFEXITED(status) &&
+		    WEXITSTATUS(status) == 0)
+			peak[sparse] = (double)ru.ru_maxrss / 1024.0;
+		else
 			fprintf(stderr, "bench_regress: %s child failed (status %d)\n",
 				sparse ? "sparse" : "dense", status);
 	}
+	printf("stacked %zu x %d peak RSS: dense %.0f MiB, sparse %.0f MiB "
+	       "(sparse/dense %.2f)\n", n, SP, peak[0], peak[1], peak[1] / peak[0]);
 }
 
 static void bench_subsets(void)

@@ -4,8 +4,9 @@
  * §2), PRESS against explicit leave-one-out refits, VIF against
  * 1/(1 - R_j^2) of the auxiliary regression, a collinear design whose
  * aliased column must be named with its combination, refusals (n <= p,
- * bad arguments), the saturated case, dense versus sparse agreement, and
- * the RSS workspace against full fits. */
+ * bad arguments), the saturated case, dense versus sparse agreement (also
+ * on a design tall enough for the sparse engine's blocked factorization,
+ * full rank and rank deficient), and the RSS workspace against full fits. */
 #include "check.h"
 
 #include <pmm/regress.h>
@@ -487,6 +488,163 @@ static void test_dense_vs_sparse(void)
 	pmm_regress_csc_free(A);
 }
 
+/* A stacked design tall enough that the sparse engine factors it in
+ * several blocks of rows (its front budget is 2^21 doubles: 49 932 rows
+ * at 41 columns): modes in blocks of rows, each with the intercept and its
+ * own ten terms, so that the first block holds columns that are still all
+ * zero. Both engines must agree on everything, refined or not, and on
+ * the rank-deficient variant where one term of the last mode is a
+ * combination of two others. */
+enum { MB_N = 60000, MB_P = 41, MB_MODES = 4 };
+
+static void multiblock_design(double *X, double *y, int deficient)
+{
+	uint64_t s = 21;
+	memset(X, 0, (size_t)MB_N * MB_P * sizeof *X);
+	for (size_t i = 0; i < MB_N; i++) {
+		double *row = X + i * MB_P;
+		size_t m = i * MB_MODES / MB_N, first = 1 + m * 10;
+		row[0] = 1;
+		double acc = 0.5;
+		for (size_t j = first; j < first + 10; j++) {
+			double v = noise(&s);
+			row[j] = v + 0.2 * v * v * v;
+			acc += row[j] * (double)(j % 4 + 1);
+		}
+		if (deficient && m == MB_MODES - 1)
+			row[first + 9] = 2 * row[first] - 0.5 * row[first + 3];
+		y[i] = acc + 0.5 * noise(&s); /* a large residual on purpose */
+	}
+}
+
+static void compare_engines(const pmm_regress_result *d,
+			    const pmm_regress_result *sp, const char *what)
+{
+	CHECK(d->rank == sp->rank && d->n_aliased == sp->n_aliased,
+	      "%s: rank %zu vs %zu", what, d->rank, sp->rank);
+	for (size_t j = 0; j < MB_P; j++) {
+		CHECK(d->coef[j].aliased == sp->coef[j].aliased, "%s: aliased %zu", what, j);
+		if (d->coef[j].aliased || sp->coef[j].aliased)
+			continue;
+		CHECK_REL(sp->coef[j].value, d->coef[j].value, 1e-11);
+		CHECK_REL(sp->coef[j].se, d->coef[j].se, 1e-11);
+		if (j > 0)
+			CHECK_REL(sp->coef[j].vif, d->coef[j].vif, 1e-11);
+	}
+	CHECK_REL(sp->rss, d->rss, 1e-12);
+	CHECK_REL(sp->r2, d->r2, 1e-13);
+	CHECK_REL(sp->f, d->f, 1e-11);
+	CHECK_REL(sp->aic, d->aic, 1e-12);
+	if (d->press == d->press) /* not NaN: rows kept */
+		CHECK_REL(sp->press, d->press, 1e-11);
+	if (d->rank == MB_P)
+		CHECK_REL(sp->cond, d->cond, 1e-8);
+	if (d->leverage && sp->leverage) {
+		double worst = 0, resid = 0;
+		for (size_t i = 0; i < MB_N; i++) {
+			worst = fmax(worst, fabs(sp->leverage[i] - d->leverage[i]));
+			resid = fmax(resid, fabs(sp->resid[i] - d->resid[i]));
+		}
+		CHECK(worst < 1e-14, "%s: leverage difference %g", what, worst);
+		CHECK(resid < 1e-12, "%s: residual difference %g", what, resid);
+	}
+}
+
+static void test_multiblock(void)
+{
+	double *X = malloc((size_t)MB_N * MB_P * sizeof *X);
+	double *y = malloc(MB_N * sizeof *y);
+	if (!X || !y) {
+		CHECK(0, "out of memory");
+		free(X);
+		free(y);
+		return;
+	}
+	for (int deficient = 0; deficient < 2; deficient++) {
+		multiblock_design(X, y, deficient);
+		pmm_regress_input in = input(MB_N, MB_P, X, y, 1);
+		pmm_regress_csc *A = NULL;
+		CHECK(pmm_regress_csc_from_dense(X, MB_N, MB_P, &A) == PMM_OK, "csc");
+		in.A = A;
+		const unsigned flags[2] = {0, PMM_REGRESS_NO_REFINE | PMM_REGRESS_NO_ROW_VECTORS};
+		for (int f = 0; f < 2; f++) {
+			in.flags = flags[f];
+			pmm_regress_result *d = NULL, *sp = NULL;
+			int want = deficient ? PMM_ESINGULAR : PMM_OK;
+			CHECK(pmm_regress_dense(&in, &d, NULL) == want, "dense");
+			CHECK(pmm_regress_sparse(&in, &sp, NULL) == want, "sparse");
+			if (d && sp)
+				compare_engines(d, sp, deficient ? "multiblock, aliased"
+								 : "multiblock");
+			if (sp && deficient && sp->n_aliased == 1) {
+				/* one of the dependent trio, reproduced by its combination */
+				size_t j = sp->aliased[0], first = 1 + (MB_MODES - 1) * 10;
+				CHECK(j == first || j == first + 3 || j == first + 9,
+				      "aliased column %zu", j);
+				double worst = 0;
+				for (size_t i = MB_N - 1000; i < MB_N; i++) {
+					double v = 0;
+					for (size_t k = 0; k < MB_P; k++)
+						v += sp->alias_comb[k] * X[i * MB_P + k];
+					worst = fmax(worst, fabs(v - X[i * MB_P + j]));
+				}
+				CHECK(worst < 1e-12, "combination error %g", worst);
+				CHECK(isinf(sp->cond), "cond %g", sp->cond);
+			}
+			pmm_regress_result_free(d);
+			pmm_regress_result_free(sp);
+		}
+		pmm_regress_csc_free(A);
+	}
+	free(X);
+	free(y);
+}
+
+/* The sparse engine's zero column and all-zero design: aliased, named, no
+ * crash; the zero design has rank 0 and fits nothing. */
+static void test_sparse_zero_column(void)
+{
+	enum { N = 8 };
+	double X[N * 3], y[N];
+	for (int i = 0; i < N; i++) {
+		X[3 * i] = 1; X[3 * i + 1] = 0; X[3 * i + 2] = i;
+		y[i] = i * i;
+	}
+	pmm_regress_input in = input(N, 3, X, y, 1);
+	pmm_regress_csc *A = NULL;
+	pmm_regress_csc_from_dense(X, N, 3, &A);
+	in.A = A;
+	pmm_regress_result *r = NULL, *d = NULL;
+	CHECK(pmm_regress_sparse(&in, &r, NULL) == PMM_ESINGULAR, "zero column");
+	CHECK(pmm_regress_dense(&in, &d, NULL) == PMM_ESINGULAR, "zero column, dense");
+	if (r && d) {
+		CHECK(r->n_aliased == 1 && r->aliased[0] == 1, "x2 aliased");
+		char buf[128];
+		pmm_regress_aliased_text(r, buf, sizeof buf);
+		CHECK(strstr(buf, "zero column") != NULL, "%s", buf);
+		CHECK_REL(r->coef[2].value, d->coef[2].value, 1e-13);
+		CHECK_REL(r->coef[2].se, d->coef[2].se, 1e-12);
+		CHECK_REL(r->press, d->press, 1e-12);
+	}
+	pmm_regress_result_free(r);
+	pmm_regress_result_free(d);
+	pmm_regress_csc_free(A);
+
+	double Z[N] = {0};
+	long cp[2] = {0, 0}, ri[1] = {0};
+	double v[1] = {0};
+	pmm_regress_csc Az = {N, 1, cp, ri, v};
+	in = input(N, 1, Z, y, 0);
+	in.A = &Az;
+	CHECK(pmm_regress_sparse(&in, &r, NULL) == PMM_ESINGULAR, "zero design");
+	if (r) {
+		CHECK(r->rank == 0 && r->coef[0].aliased && r->coef[0].value == 0,
+		      "rank %zu", r->rank);
+		CHECK_REL(r->rss, r->tss, 1e-15);
+	}
+	pmm_regress_result_free(r);
+}
+
 /* The RSS workspace: every subset of a 6-column design against a full
  * dense fit of that subset, by both methods. */
 static void test_workspace(void)
@@ -565,6 +723,8 @@ int main(void)
 	test_refusals();
 	test_warnings();
 	test_dense_vs_sparse();
+	test_multiblock();
+	test_sparse_zero_column();
 	test_workspace();
 	return CHECK_DONE();
 }
