@@ -220,7 +220,7 @@ static int locate(sim_run *R, const sim_event *e, double t0, const double *y0,
 	double ytmp[S_DIM], yerr[S_DIM], ybest[S_DIM];
 	memcpy(ybest, R->y, sizeof ybest);
 	int side = 0;
-	for (int it = 0; it < 60 && b - a > 1e-11 * H; it++) {
+	for (int it = 0; it < 60 && b - a > 1e-10 * H; it++) {
 		double c = (a * gb - b * ga) / (gb - ga);
 		if (!(c > a && c < b))
 			c = 0.5 * (a + b);
@@ -231,7 +231,8 @@ static int locate(sim_run *R, const sim_event *e, double t0, const double *y0,
 			return sim_fail(R->res, PMM_EDIVERGE,
 					"non-finite state while locating an event at t = %.6g s", t0 + c);
 		double gc = event_value(R, e, t0 + c, ytmp);
-		if (passed(g0, gc)) {
+		int past = passed(g0, gc);
+		if (past) {
 			b = c;
 			gb = gc;
 			memcpy(ybest, ytmp, sizeof ybest);
@@ -245,7 +246,8 @@ static int locate(sim_run *R, const sim_event *e, double t0, const double *y0,
 				gb *= 0.5;
 			side = -1;
 		}
-		if (gc == 0.0)
+		/* done when just past the crossing by a rounding-level margin */
+		if (past && fabs(gc) <= 1e-13 * (fabs(g0) + fabs(g1)))
 			break;
 	}
 	R->t = t0 + b;
