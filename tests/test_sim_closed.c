@@ -35,8 +35,7 @@ static pmm_sim_ship *ship(const char *file)
 static int run(const pmm_sim_ship *s, const pmm_sim_config *c, const pmm_sim_manoeuvre *m,
 	       pmm_sim_result *r)
 {
-	pmm_sim_result_init(r);
-	return pmm_sim_run(s, c, m, r);
+	return pmm_sim_run(s, c, m, r); /* r initialised by the caller, reused */
 }
 
 /* Steady turn of a linear model: with the centripetal term m' r' of
@@ -59,6 +58,7 @@ static void test_steady_turning_rate(void)
 	m.rudder = 5.0;
 	m.heading_end = 1080.0;
 	pmm_sim_result r;
+	pmm_sim_result_init(&r);
 	int st = run(s, &c, &m, &r);
 	CHECK(st == PMM_OK, "turn: %s", r.message);
 	/* starboard: the model's delta is -5 deg (helm -1), r' > 0 */
@@ -109,6 +109,7 @@ static void test_stability_criterion(void)
 	m.rudder = 1e-6; /* deg: a disturbance, amplitudes stay linear */
 	m.hold = 40.0;
 	pmm_sim_result r;
+	pmm_sim_result_init(&r);
 	int st = run(s, &c, &m, &r);
 	CHECK(st == PMM_OK, "straight: %s", r.message);
 	/* growth rate of r between two late samples, against sigma U / L */
@@ -148,6 +149,8 @@ static void test_spiral_loop(void)
 		pmm_sim_manoeuvre_default(&m, PMM_SIM_SPIRAL);
 		m.spiral_max = 8.0;
 		pmm_sim_result r;
+		pmm_sim_result_init(&r);
+	pmm_sim_result_init(&r);
 		int st = run(s, &c, &m, &r);
 		CHECK(st == PMM_OK, "spiral: %s", r.message);
 		double wd = pmm_sim_result_get(&r, "loop width");
@@ -182,6 +185,7 @@ static void test_straight_keeps_speed(void)
 	pmm_sim_manoeuvre_default(&m, PMM_SIM_STRAIGHT);
 	m.hold = 50.0;
 	pmm_sim_result r;
+	pmm_sim_result_init(&r);
 	int st = run(s, &c, &m, &r);
 	CHECK(st == PMM_OK, "straight: %s", r.message);
 	CHECK_NEAR(pmm_sim_result_get(&r, "speed ratio"), 1.0, 1e-12);
@@ -205,6 +209,8 @@ static void test_port_starboard_symmetry(void)
 		if (kinds[k] == PMM_SIM_TURN)
 			m.rudder = 20.0;
 		pmm_sim_result a, b;
+		pmm_sim_result_init(&a);
+		pmm_sim_result_init(&b);
 		int sa = run(s, &c, &m, &a);
 		m.side = -1;
 		int sb = run(s, &c, &m, &b);
@@ -233,6 +239,8 @@ static void test_froude_scaling(void)
 	pmm_sim_manoeuvre m;
 	pmm_sim_manoeuvre_default(&m, PMM_SIM_TURN);
 	pmm_sim_result full, model;
+	pmm_sim_result_init(&full);
+	pmm_sim_result_init(&model);
 	run(s, &c, &m, &full);
 	c.full_scale = 0;
 	run(s, &c, &m, &model);
