@@ -508,11 +508,14 @@ static int analyse_dynamic(const pmm_campaign *c, const pmm_run *r, pmm_series *
 	const double *speed = channel(s, cols, PMM_CH_SPEED);
 	const double *sway = channel(s, cols, PMM_CH_SWAY), *swayv = channel(s, cols, PMM_CH_SWAY_VEL);
 	const double *yaw = channel(s, cols, PMM_CH_YAW), *yawr = channel(s, cols, PMM_CH_YAW_RATE);
-	if (speed) {
+	/* The carriage speed is part of the motion only in surge (F). Elsewhere
+	 * its fluctuations are noise, and differentiating their fit would put
+	 * that noise into u. and, through m u., into the inertia removed. */
+	if (speed && r->mode == 'F') {
 		st = pmm_harmonic_fit(t + i0, m, (const double *const[]){speed + i0}, 1, omega, 0.0, K, &mo.speed);
 		mo.has_speed = (st == PMM_OK);
 	} else {
-		mo.speed_const = r->speed;
+		mo.speed_const = speed ? window_stats(t, speed, i0, i1).mean : r->speed;
 	}
 	if (st == PMM_OK && (sway || swayv)) {
 		st = fit_motion(t, i0, m, sway, swayv, omega, K, &mo.sway);

@@ -93,6 +93,17 @@ static const char *eq_name(int eq)
 	return eq == PMM_EQ_X ? "X" : eq == PMM_EQ_Y ? "Y" : "N";
 }
 
+/* The constant term is an intercept (centred statistics) only where its
+ * column is constant: in steady rows, not in harmonic rows, where it is 1 in
+ * the mean rows and 0 in the cos and sin rows. */
+static int column_is_constant(const pmm_design *d, size_t j)
+{
+	for (size_t i = 0; i < d->n; i++)
+		if (d->X[i * d->p + j] != d->X[j] || d->X[j] == 0)
+			return 0;
+	return d->n > 0;
+}
+
 /* Selects and fits one stage; fills final and chosen. */
 static int run_stage(const struct ctx *x, pmm_fit_stage *s, const pmm_fit_condition *fc, int sparse)
 {
@@ -104,7 +115,7 @@ static int run_stage(const struct ctx *x, pmm_fit_stage *s, const pmm_fit_condit
 	pmm_select_opts so = x->o->sel;
 	so.intercept_col = -1;
 	for (size_t j = 0; j < d->p; j++)
-		if (pmm_term_degree(&d->term[j]) == 0)
+		if (pmm_term_degree(&d->term[j]) == 0 && column_is_constant(d, j))
 			so.intercept_col = (int)j;
 	pmm_error e;
 	int st = pmm_select(d, &so, &s->sel, &e);
@@ -208,6 +219,98 @@ static int dynamic_design(const struct ctx *x, const pmm_fit_condition *fc, int 
 	return PMM_OK;
 }
 
+static int cmp_double(const void *a, const void *b)
+{
+	double x = *(const double *)a, y = *(const double *)b;
+	return (x > y) - (x < y);
+}
+
+/* Weights the rows of a joint design by the inverse standard error of their
+ * response: steady means and harmonic components of different runs and modes
+ * have different scatter, and an unweighted pool would judge every term by
+ * the noisiest kind of row. Weights are relative to the median standard
+ * error, so the coefficients are unchanged in scale and STD stays in force
+ * units of a typical row; errors below 1e-3 of the median are floored there
+ * (a noiseless campaign would otherwise get arbitrary weights). */
+static int weight_rows(pmm_design *d)
+{
+	if (d->n == 0)
+		return PMM_OK;
+	double *se = malloc(d->n * sizeof *se);
+	if (!se)
+		return PMM_ENOMEM;
+	size_t m = 0;
+	for (size_t i = 0; i < d->n; i++)
+		if (d->row[i].se > 0 && isfinite(d->row[i].se))
+			se[m++] = d->row[i].se;
+	if (m == 0) {
+		free(se);
+		return PMM_OK;
+	}
+	qsort(se, m, sizeof *se, cmp_double);
+	const double ref = se[m / 2];
+	free(se);
+	for (size_t i = 0; i < d->n; i++) {
+		double e = d->row[i].se;
+		if (!(e > 0) || !isfinite(e))
+			e = ref;
+		if (e < 1e-3 * ref)
+			e = 1e-3 * ref;
+		const double w = ref / e;
+		for (size_t j = 0; j < d->p; j++)
+			d->X[i * d->p + j] *= w;
+		d->y[i] *= w;
+	}
+	return PMM_OK;
+}
+
+/* The second step of the joint weighting (two-stage weighted least
+ * squares): the standard errors of the responses leave out the scatter that
+ * enters through the regressors (the measured motion's own noise in the
+ * kinematics and the removed inertia), which only the dynamic modes have. So
+ * the design is fitted once with every candidate, the RMS of the residuals is
+ * taken per test mode, and each mode's rows are scaled by median RMS / its
+ * RMS, so that every mode counts by its actual scatter. */
+static int weight_modes(pmm_design *d, const pmm_run_result *res)
+{
+	pmm_regress_input in = {.n = d->n, .p = d->p, .X = d->X, .y = d->y, .alpha = 0.05,
+				.flags = PMM_REGRESS_NO_REFINE};
+	pmm_regress_result *fit = NULL;
+	pmm_error e;
+	int st = pmm_regress_dense(&in, &fit, &e);
+	if (st != PMM_OK && st != PMM_ESINGULAR) {
+		pmm_regress_result_free(fit);
+		return PMM_OK;  /* nothing to learn; the selection will say why */
+	}
+	double ss[6] = {0}, rms[6] = {0}, sorted[6];
+	size_t cnt[6] = {0}, ng = 0;
+	for (size_t i = 0; fit->resid && i < d->n; i++) {
+		int g = res[d->row[i].run].mode - 'A';
+		ss[g] += fit->resid[i] * fit->resid[i];
+		cnt[g]++;
+	}
+	for (int g = 0; g < 6; g++)
+		if (cnt[g] > 0 && ss[g] > 0) {
+			rms[g] = sqrt(ss[g] / cnt[g]);
+			sorted[ng++] = rms[g];
+		}
+	pmm_regress_result_free(fit);
+	if (ng < 2)
+		return PMM_OK;
+	qsort(sorted, ng, sizeof *sorted, cmp_double);
+	const double ref = sorted[ng / 2];
+	for (size_t i = 0; i < d->n; i++) {
+		int g = res[d->row[i].run].mode - 'A';
+		if (!(rms[g] > 0))
+			continue;
+		const double w = ref / rms[g];
+		for (size_t j = 0; j < d->p; j++)
+			d->X[i * d->p + j] *= w;
+		d->y[i] *= w;
+	}
+	return PMM_OK;
+}
+
 static int count_runs(const struct ctx *x, const pmm_fit_condition *fc, int dynamic)
 {
 	int n = 0;
@@ -237,6 +340,10 @@ static int fit_equation(const struct ctx *x, pmm_fit_condition *fc, int eq)
 		if (!s->design)
 			return PMM_ENOMEM;
 		int st = add_rows(x, s->design, fc, 1, 1);
+		if (st == PMM_OK)
+			st = weight_rows(s->design);
+		if (st == PMM_OK)
+			st = weight_modes(s->design, x->res);
 		return st == PMM_OK ? run_stage(x, s, fc, 1) : st;
 	}
 	pmm_term sterms[PMM_FIT_MAX_TERMS], dterms[PMM_FIT_MAX_TERMS];

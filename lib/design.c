@@ -134,11 +134,12 @@ int pmm_design_add_steady(pmm_design *d, const pmm_run_result *r, int run_index)
 		for (size_t j = 0; j < d->p; j++)
 			pmm_design_term_harmonics(r, &d->term[j], 0, &d->X[(size_t)i * d->p + j], NULL, NULL);
 		d->y[i] = force_mean(r, d->eq);
-		d->row[i] = (pmm_row_info){run_index, 'm', 0, 0};
+		d->row[i] = (pmm_row_info){run_index, 'm', 0, 0, force_fit(r, d->eq)->se_c0};
 		return PMM_OK;
 	}
 	pmm_design_state(r, 0.0, &s);
-	return add_row(d, &s, force_mean(r, d->eq), (pmm_row_info){run_index, 'm', 0, 0});
+	const pmm_component *c = d->eq == PMM_EQ_X ? &r->X : d->eq == PMM_EQ_Y ? &r->Y : &r->N;
+	return add_row(d, &s, force_mean(r, d->eq), (pmm_row_info){run_index, 'm', 0, 0, c->se_mean});
 }
 
 void pmm_design_term_harmonics(const pmm_run_result *r, const pmm_term *t, int K, double *mean,
@@ -190,13 +191,13 @@ int pmm_design_add_harmonic(pmm_design *d, const pmm_run_result *r, int run_inde
 	size_t i = first;
 	if (with_mean) {
 		d->y[i] = f->c0;
-		d->row[i++] = (pmm_row_info){run_index, 'm', 0, 0};
+		d->row[i++] = (pmm_row_info){run_index, 'm', 0, 0, f->se_c0};
 	}
 	for (int k = 1; k <= K; k++) {
 		d->y[i] = f->a[k];
-		d->row[i++] = (pmm_row_info){run_index, 'c', k, 0};
+		d->row[i++] = (pmm_row_info){run_index, 'c', k, 0, f->se_a[k]};
 		d->y[i] = f->b[k];
-		d->row[i++] = (pmm_row_info){run_index, 's', k, 0};
+		d->row[i++] = (pmm_row_info){run_index, 's', k, 0, f->se_b[k]};
 	}
 	return PMM_OK;
 }
@@ -214,7 +215,7 @@ int pmm_design_add_rebuilt(pmm_design *d, const pmm_run_result *r, int run_index
 		pmm_fourier_eval(&g, t, &y, NULL, NULL);
 		pmm_state s;
 		pmm_design_state(r, t, &s);
-		int st = add_row(d, &s, y, (pmm_row_info){run_index, 't', 0, t});
+		int st = add_row(d, &s, y, (pmm_row_info){run_index, 't', 0, t, 0});
 		if (st != PMM_OK)
 			return st;
 	}
@@ -231,7 +232,7 @@ static void on_sample(void *user, double t, const pmm_state *s, const double f[3
 {
 	struct sample_ctx *c = user;
 	if (c->status == PMM_OK)
-		c->status = add_row(c->d, s, f[c->d->eq], (pmm_row_info){c->run_index, 't', 0, t});
+		c->status = add_row(c->d, s, f[c->d->eq], (pmm_row_info){c->run_index, 't', 0, t, 0});
 }
 
 int pmm_design_add_samples(pmm_design *d, const pmm_campaign *c, const pmm_run *r, int run_index,

@@ -36,6 +36,7 @@ typedef struct pmm_row_info {
 	char kind;      /* 'm' mean/steady, 'c' cosine, 's' sine, 't' time sample */
 	int harmonic;   /* k for 'c' and 's' */
 	double t;       /* time of a 't' row, s */
+	double se;      /* standard error of the response (0: unknown), for weighting */
 } pmm_row_info;
 
 typedef struct pmm_design {

@@ -1,0 +1,265 @@
+/* The whole-campaign fit against the truth it was simulated from.
+ *
+ * testdata/esso-osaka/campaign/ was sailed by pmm synth on the reference
+ * model esso-osaka-exchanged.csv (Tables 3-5 as read) with sensor noise:
+ * - every term whose true t ratio is clearly significant (|true / SE| >= 5,
+ *   SE from the stage's full candidate fit) is selected; the linear
+ *   derivatives (v, r, d) come back within 2 %, the others within 4 of their
+ *   standard errors;
+ * - the Table-2 case: N in mode A at h/T 1.5 with the paper's six candidates
+ *   selects the paper's model 4 (v, vn, v|v|);
+ * - the joint and sequential procedures agree within their standard errors;
+ * - without noise (and logs written exactly), every coefficient comes back
+ *   to near machine precision (stated below). */
+#include "check.h"
+
+#include <pmm/campaignfit.h>
+#include <pmm/structure.h>
+#include <pmm/synth.h>
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+static const char *CAMPAIGN = "testdata/esso-osaka/campaign/campaign.ini";
+static const char *TRUTH = "testdata/esso-osaka/models/esso-osaka-exchanged.csv";
+
+static int is_linear(const pmm_term *t)
+{
+	return pmm_term_degree(t) == 1 && pmm_term_accel_degree(t) == 0 && t->e[PMM_F_N] == 0 &&
+	       t->e[PMM_F_U] == 0;
+}
+
+/* The stage of equation eq that had term t among its candidates, and the
+ * column. */
+static const pmm_fit_stage *stage_of(const pmm_fit_condition *fc, int eq, const pmm_term *t, size_t *col)
+{
+	for (int s = 0; s < fc->nstage[eq]; s++)
+		for (size_t j = 0; j < fc->stage[eq][s].design->p; j++)
+			if (pmm_term_equal(&fc->stage[eq][s].design->term[j], t)) {
+				*col = j;
+				return &fc->stage[eq][s];
+			}
+	return NULL;
+}
+
+static double full_se(const pmm_fit_stage *s, size_t col)
+{
+	const pmm_regress_result *f = s->sel->step[0].fit;
+	size_t idx = 0;
+	for (size_t j = 0; j < col; j++)
+		idx += s->sel->step[0].in[j] ? 1 : 0;
+	return s->sel->step[0].in[col] ? f->coef[idx].se : NAN;
+}
+
+static void against_truth(const pmm_campaign_fit *f, const pmm_model *truth)
+{
+	int checked = 0;
+	for (size_t k = 0; k < f->ncond; k++) {
+		const pmm_fit_condition *fc = &f->cond[k];
+		size_t tk;
+		if (pmm_model_find(truth, fc->h_t, fc->fn, PMM_REGIME_AHEAD, 1e-3, &tk) != PMM_OK) {
+			CHECK(0, "no true condition h/T %g", fc->h_t);
+			continue;
+		}
+		const pmm_condition *tc = pmm_model_condition(truth, tk);
+		for (int eq = 0; eq < 3; eq++)
+			for (size_t j = 0; j < tc->ncoef[eq]; j++) {
+				const pmm_coef *tr = &tc->coef[eq][j];
+				char name[64];
+				pmm_term_string(&tr->term, name, sizeof name);
+				size_t col;
+				const pmm_fit_stage *s = stage_of(fc, eq, &tr->term, &col);
+				if (!s || tr->value == 0)
+					continue;
+				double se = full_se(s, col);
+				if (!(fabs(tr->value / se) >= 5))
+					continue;
+				const pmm_coef *fit = pmm_model_find_coef(f->model, fc->model_index, eq, &tr->term);
+				CHECK(fit != NULL, "h/T %g %c'%s: true %.4g, |t| %.1f, not selected", fc->h_t, "XYN"[eq],
+				      name, tr->value, fabs(tr->value / se));
+				if (!fit)
+					continue;
+				checked++;
+				if (is_linear(&tr->term))
+					CHECK(fabs(fit->value / tr->value - 1) <= 0.02, "h/T %g %c'%s: %.5g vs true %.5g (2 %%)",
+					      fc->h_t, "XYN"[eq], name, fit->value, tr->value);
+				else
+					CHECK(fabs(fit->value - tr->value) <= 4 * fit->se,
+					      "h/T %g %c'%s: %.5g vs true %.5g, se %.2g", fc->h_t, "XYN"[eq], name, fit->value,
+					      tr->value, fit->se);
+			}
+	}
+	CHECK(checked >= 60, "%d significant terms checked", checked);
+}
+
+static void joint_vs_sequential(const pmm_campaign_fit *seq, const pmm_campaign_fit *joint)
+{
+	int compared = 0;
+	for (size_t k = 0; k < seq->ncond; k++) {
+		const pmm_condition *a = pmm_model_condition(seq->model, seq->cond[k].model_index);
+		size_t jk;
+		if (pmm_model_find(joint->model, a->h_T, a->Fn, PMM_REGIME_AHEAD, 1e-6, &jk) != PMM_OK) {
+			CHECK(0, "joint lacks h/T %g", a->h_T);
+			continue;
+		}
+		for (int eq = 0; eq < 3; eq++)
+			for (size_t j = 0; j < a->ncoef[eq]; j++) {
+				const pmm_coef *cs = &a->coef[eq][j];
+				const pmm_coef *cj = pmm_model_find_coef(joint->model, jk, eq, &cs->term);
+				if (!cj)
+					continue;
+				char name[64];
+				pmm_term_string(&cs->term, name, sizeof name);
+				double tol = 3 * sqrt(cs->se * cs->se + cj->se * cj->se);
+				CHECK(fabs(cs->value - cj->value) <= tol, "h/T %g %c'%s: sequential %.5g, joint %.5g, tol %.2g",
+				      a->h_T, "XYN"[eq], name, cs->value, cj->value, tol);
+				compared++;
+			}
+	}
+	CHECK(compared >= 60, "%d coefficients compared", compared);
+}
+
+static void table2_case(const pmm_campaign *c)
+{
+	pmm_term terms[6];
+	size_t p;
+	pmm_terms_parse_list("v vn v|v| v|v|n vnn vvv", terms, 6, &p, NULL);
+	pmm_design *d = pmm_design_alloc(PMM_EQ_N, terms, p);
+	for (size_t i = 0; d && i < c->nrun; i++) {
+		const pmm_run *r = &c->run[i];
+		if (r->mode != 'A' || fabs(r->h_t - 1.5) > 1e-6)
+			continue;
+		pmm_run_result res;
+		pmm_error e;
+		if (pmm_analyse_run(c, r, &res, &e) == PMM_OK && !res.flags)
+			pmm_design_add_steady(d, &res, (int)i);
+	}
+	pmm_select_opts o;
+	pmm_select_defaults(&o);
+	o.method = PMM_SELECT_BACKWARD;
+	o.intercept_col = -1;
+	pmm_select_result *sel = NULL;
+	pmm_error e;
+	int st = pmm_select(d, &o, &sel, &e);
+	CHECK(st == PMM_OK, "select: %s", e.text);
+	if (st == PMM_OK) {
+		const pmm_select_step *ch = &sel->step[sel->chosen];
+		static const unsigned char model4[6] = {1, 1, 1, 0, 0, 0};
+		CHECK(memcmp(ch->in, model4, 6) == 0, "chosen %d%d%d%d%d%d, expected model 4 (v vn v|v|)", ch->in[0],
+		      ch->in[1], ch->in[2], ch->in[3], ch->in[4], ch->in[5]);
+		const pmm_regress_result *full = sel->step[0].fit;
+		int weak = 0;
+		for (size_t j = 0; j < full->ncol; j++)
+			weak += fabs(full->coef[j].t) < full->t_crit;
+		CHECK(full->f > full->f_crit && full->r > 0.99 && weak >= 3,
+		      "model 1: F %.4g FT %.3g R %.5f, %d weak terms", full->f, full->f_crit, full->r, weak);
+	}
+	pmm_select_result_free(sel);
+	pmm_design_free(d);
+}
+
+/* Zero noise, exact logs, 8 harmonics in the analysis and a sampling rate
+ * commensurate with the period: the describing functions are exact and the
+ * harmonic fits are exact DFTs, so what remains is rounding, amplified by the
+ * condition of the dynamic design (cubic cross terms beside the linear ones):
+ * 1e-7 absolute, about 1e-6 of the coefficients, is what it reaches. */
+static void noiseless(const pmm_model *truth)
+{
+	char dir[256];
+	snprintf(dir, sizeof dir, "%s/pmm_test_cfit_XXXXXX", P_tmpdir);
+	if (!mkdtemp(dir)) {
+		CHECK(0, "mkdtemp");
+		return;
+	}
+	pmm_synth_plan *p = NULL;
+	pmm_error e;
+	int st = pmm_synth_plan_read("testdata/esso-osaka/plan.ini", &p, &e);
+	CHECK(st == PMM_OK, "plan: %s", e.text);
+	if (st != PMM_OK)
+		return;
+	pmm_synth_plan_scale_noise(p, 0.0);
+	p->digits = 0;
+	/* 200 samples a period: whole-period windows are then exact DFTs, and
+	 * harmonics above the fitted ones cannot leak into them */
+	p->rate = 200 * p->frequency / (2 * M_PI);
+	p->all_depths = 0;
+	p->depths.n = 1;
+	p->depths.v[0] = 1.5;
+	snprintf(p->analysis, sizeof p->analysis, "harmonics = 8\n");
+	pmm_synth_summary sum;
+	st = pmm_synth_write(truth, TRUTH, p, dir, &sum, &e);
+	CHECK(st == PMM_OK, "synth: %s", e.text);
+	pmm_synth_plan_free(p);
+	char path[300];
+	snprintf(path, sizeof path, "%s/campaign.ini", dir);
+	pmm_campaign *c = NULL;
+	if (st == PMM_OK && pmm_campaign_read(path, &c, &e) == PMM_OK) {
+		pmm_campaign_fit_opts o;
+		pmm_campaign_fit_defaults(&o);
+		o.sel.method = PMM_SELECT_NONE;
+		pmm_campaign_fit *f = NULL;
+		st = pmm_campaign_fit_run(c, &o, &f, &e);
+		CHECK(st == PMM_OK, "noiseless fit: %s", e.text);
+		size_t tk;
+		if (st == PMM_OK && pmm_model_find(truth, 1.5, 0.0655, PMM_REGIME_AHEAD, 1e-3, &tk) == PMM_OK) {
+			const pmm_condition *tc = pmm_model_condition(truth, tk);
+			double worst = 0;
+			for (int eq = 0; eq < 3; eq++)
+				for (size_t j = 0; j < tc->ncoef[eq]; j++) {
+					const pmm_coef *tr = &tc->coef[eq][j];
+					const pmm_coef *fit = pmm_model_find_coef(f->model, 0, eq, &tr->term);
+					double v = fit ? fit->value : 0;
+					/* relative to the equation's largest coefficient scale, 1e-2 */
+					double err = fabs(v - tr->value) / 1e-2;
+					if (err > worst)
+						worst = err;
+					char name[64];
+					pmm_term_string(&tr->term, name, sizeof name);
+					CHECK(err < 1e-5, "noiseless %c'%s: %.12g vs %.12g", "XYN"[eq], name, v, tr->value);
+				}
+			printf("noiseless fit: worst error %.3g (relative to 1e-2)\n", worst);
+		}
+		pmm_campaign_fit_free(f);
+	}
+	pmm_campaign_free(c);
+	char cmd[300];
+	snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
+	if (system(cmd) != 0)
+		fprintf(stderr, "could not remove %s\n", dir);
+}
+
+int main(void)
+{
+	pmm_model *truth = NULL;
+	pmm_error e;
+	CHECK(pmm_model_read(TRUTH, &truth, &e) == PMM_OK, "%s", e.text);
+	pmm_campaign *c = NULL;
+	CHECK(pmm_campaign_read(CAMPAIGN, &c, &e) == PMM_OK, "%s", e.text);
+	if (!truth || !c)
+		return CHECK_DONE();
+	pmm_campaign_fit_opts o;
+	pmm_campaign_fit_defaults(&o);
+	pmm_campaign_fit *seq = NULL, *joint = NULL;
+	int st = pmm_campaign_fit_run(c, &o, &seq, &e);
+	CHECK(st == PMM_OK, "sequential: %s", e.text);
+	o.procedure = PMM_FIT_JOINT;
+	st = pmm_campaign_fit_run(c, &o, &joint, &e);
+	CHECK(st == PMM_OK, "joint: %s", e.text);
+	if (seq) {
+		CHECK(seq->ncond == 3 && seq->nleft >= 1, "%zu conditions, %zu runs left out", seq->ncond, seq->nleft);
+		against_truth(seq, truth);
+	}
+	if (joint)
+		against_truth(joint, truth);
+	if (seq && joint)
+		joint_vs_sequential(seq, joint);
+	table2_case(c);
+	noiseless(truth);
+	pmm_campaign_fit_free(seq);
+	pmm_campaign_fit_free(joint);
+	pmm_campaign_free(c);
+	pmm_model_free(truth);
+	return CHECK_DONE();
+}
