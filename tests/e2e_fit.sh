@@ -1,0 +1,89 @@
+#!/bin/sh
+# End-to-end test of `pmm fit`, the paper's Table 2 rebuilt: the static drift
+# tests of testdata/table2/plan.ini are sailed by `pmm synth` on a model with
+# N'v, N'v eta and N'v|v| only (testdata/table2/model-4.csv, the paper's model 4
+# values) with a realistic scatter; fitting the six terms of the paper's model 1
+# must give a high R and F > FT while most |t| < tT and large VIFs (the
+# multicollinearity the paper describes), and backward elimination must end at
+# model 4's three terms, each with |t| > tT. Then `pmm fit` on the shipped
+# campaign for the same case, `--all`, and its bad-input refusals.
+# Usage: sh e2e_fit.sh PMM_BINARY SOURCE_DIR
+set -u
+PMM=$1
+SRC=$2
+T=$(mktemp -d "${TMPDIR:-/tmp}/pmm-e2e-fit.XXXXXX") || exit 1
+trap 'rm -rf "$T"' EXIT INT TERM
+pass=0 fails=0
+ok() { pass=$((pass + 1)); }
+fail() { echo "FAIL: $*" >&2; fails=$((fails + 1)); }
+
+# expect CODE TEXT DESCRIPTION COMMAND...: exit code and a text in stderr
+expect() {
+	want=$1 text=$2 what=$3
+	shift 3
+	"$@" >"$T/out" 2>"$T/err"
+	got=$?
+	if [ "$got" -ne "$want" ]; then fail "$what: exit $got, expected $want: $(cat "$T/err")"; return; fi
+	if [ -n "$text" ] && ! grep -qF -- "$text" "$T/err"; then fail "$what: stderr lacks '$text': $(cat "$T/err")"; return; fi
+	ok
+}
+
+SIX="v vn v|v| v|v|n vnn vvv"
+"$PMM" synth "$SRC/testdata/table2/model-4.csv" "$SRC/testdata/table2/plan.ini" -o "$T/c" -q || fail "synth"
+"$PMM" fit "$T/c/campaign.ini" -e N -m A --terms "$SIX" --vif --format csv >"$T/t2.csv" 2>"$T/err" || fail "fit: $(cat "$T/err")"
+
+# model 1 (the first 'coef' row): R > 0.99, F > FT; t row: most |t| < tT; vif row: max VIF > 100
+awk -F, '
+	$1 == "1" && $2 == "coef" { R = $13; F = $11; FT = $12; tT = $14 }
+	$1 == "1" && $2 == "t"    { for (j = 3; j <= 8; j++) if ($j != "" && $j + 0 < tT) weak++ }
+	$1 == "1" && $2 == "vif"  { for (j = 3; j <= 8; j++) if ($j + 0 > vmax) vmax = $j + 0 }
+	END {
+		if (!(R > 0.99)) { print "model 1: R = " R; bad = 1 }
+		if (!(F > FT)) { print "model 1: F = " F " not > FT = " FT; bad = 1 }
+		if (!(weak >= 3)) { print "model 1: only " weak " of 6 |t| < tT"; bad = 1 }
+		if (!(vmax > 100)) { print "model 1: largest VIF " vmax; bad = 1 }
+		exit bad
+	}' "$T/t2.csv" >"$T/msg" && ok || fail "Table 2 model 1: $(cat "$T/msg")"
+
+# the chosen model: exactly v, vn, v|v|, each |t| > tT
+chosen=$(sed -n 's/^# chosen: model \([0-9]*\):.*/\1/p' "$T/t2.csv")
+[ -n "$chosen" ] && ok || fail "no chosen model in the report"
+awk -F, -v m="$chosen" '
+	$1 == m && $2 == "coef" { for (j = 3; j <= 8; j++) in_[j] = ($j != ""); tT = $14 }
+	$1 == m && $2 == "t"    { for (j = 3; j <= 5; j++) if (!($j + 0 > tT)) { print "term " j - 2 " |t| " $j; bad = 1 } }
+	END {
+		if (!(in_[3] && in_[4] && in_[5] && !in_[6] && !in_[7] && !in_[8])) { print "not model 4"; bad = 1 }
+		exit bad
+	}' "$T/t2.csv" >"$T/msg" && ok || fail "chosen model $chosen: $(cat "$T/msg")"
+
+# the same on the shipped campaign (the full Esso Osaka model behind it), h/T 1.5
+"$PMM" fit "$SRC/testdata/esso-osaka/campaign/campaign.ini" -e N -m A --h-t 1.5 --terms "$SIX" >"$T/shipped.txt" 2>"$T/err"
+grep -q "^chosen: model 4:" "$T/shipped.txt" && grep -q "removed vnn" "$T/shipped.txt" && ok ||
+	fail "shipped campaign, N mode A h/T 1.5: $(tail -n 3 "$T/shipped.txt")"
+
+# other formats run and say what they are
+for f in markdown latex text; do
+	"$PMM" fit "$T/c/campaign.ini" -e N -m A --terms "$SIX" --format $f >"$T/f.$f" 2>&1 && ok || fail "format $f"
+done
+grep -q '^| 1' "$T/f.markdown" && grep -q 'begin{tabular}' "$T/f.latex" && ok || fail "markdown/latex layout"
+
+# --all: Tables 3-5 and a model file that pmm table reads back
+"$PMM" fit --all "$SRC/testdata/esso-osaka/campaign/campaign.ini" -o "$T/fitted.csv" >"$T/all.txt" 2>"$T/err" && ok ||
+	fail "fit --all: $(cat "$T/err")"
+grep -q "Table 3" "$T/all.txt" && grep -q "Table 4" "$T/all.txt" && grep -q "Table 5" "$T/all.txt" && ok ||
+	fail "fit --all: tables missing"
+[ ! -e "$T/fitted.csv.tmp" ] && "$PMM" table "$T/fitted.csv" -e Y >"$T/back.txt" 2>&1 && ok || fail "model file not readable"
+
+# bad input: exit 2 with a clear message
+C=$SRC/testdata/esso-osaka/campaign/campaign.ini
+expect 2 "column 6" "bad term (the missing bar after v|v)" "$PMM" fit "$C" -e N -m A --terms "v v|v vn"
+expect 2 "unknown mode 'G'" "bad mode" "$PMM" fit "$C" -e N -m G
+expect 2 "--equation X, Y or N is required" "no equation" "$PMM" fit "$C" -m A
+expect 2 "too few runs for the model" "too few runs" "$PMM" fit "$C" -e X -m F --h-t 1.5 --terms "u. 0 n nn" --select none
+expect 2 "collinear terms" "collinear terms" "$PMM" fit "$C" -e N -m C --h-t 1.5 --terms "v vn v|v|" --select none
+expect 2 "breaks the parity rule" "parity" "$PMM" fit "$C" -e N -m A --terms "v vv"
+expect 2 "cannot open" "missing campaign" "$PMM" fit "$T/nothing.ini" -e N -m A
+expect 0 "" "help" "$PMM" fit --help
+
+echo "$pass passed, $fails failed"
+[ "$fails" -eq 0 ]
