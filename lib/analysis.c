@@ -159,10 +159,38 @@ static double *channel(const pmm_series *s, const struct columns *cols, int id)
 
 /* ---- the time base ---- */
 
-static int cmp_double(const void *a, const void *b)
+/* The k-th smallest of x[0..n) (x is reordered): Hoare's selection, O(n) on
+ * average, because sorting every run's time steps to find their median cost
+ * more than parsing them. */
+static double nth_smallest(double *x, size_t n, size_t k)
 {
-	double x = *(const double *)a, y = *(const double *)b;
-	return (x > y) - (x < y);
+	size_t lo = 0, hi = n - 1;
+	while (lo < hi) {
+		double pivot = x[lo + (hi - lo) / 2];
+		size_t i = lo, j = hi;
+		while (i <= j) {
+			while (x[i] < pivot)
+				i++;
+			while (x[j] > pivot)
+				j--;
+			if (i <= j) {
+				double t = x[i];
+				x[i] = x[j];
+				x[j] = t;
+				i++;
+				if (j == 0)
+					break;
+				j--;
+			}
+		}
+		if (k <= j)
+			hi = j;
+		else if (k >= i)
+			lo = i;
+		else
+			return x[k];
+	}
+	return x[k];
 }
 
 static int check_time(const pmm_campaign *c, const pmm_run *r, const pmm_series *s,
@@ -183,8 +211,7 @@ static int check_time(const pmm_campaign *c, const pmm_run *r, const pmm_series 
 		return pmm_error_set(err, PMM_ENOMEM, r->file, 0, 0, "out of memory");
 	for (size_t i = 1; i < n; i++)
 		dt[i - 1] = t[i] - t[i - 1];
-	qsort(dt, n - 1, sizeof *dt, cmp_double);
-	double med = dt[(n - 1) / 2];
+	double med = nth_smallest(dt, n - 1, (n - 1) / 2);
 	free(dt);
 	double worst = 0;
 	for (size_t i = 1; i < n; i++) {
@@ -348,6 +375,30 @@ static int reference_channel(int mode, const struct columns *cols)
 	}
 }
 
+/* The frequency of the reference motion. Its precision comes from the
+ * length of the record, not the number of samples, and the motion channels
+ * are clean, so a long record is searched on every k-th sample (at most
+ * 20 000): the search costs many fits, and at high sampling rates it cost
+ * more than reading the log. */
+static int estimate_frequency(const double *t, size_t n, const double *x, double omega0, double range,
+			      int K, double *omega)
+{
+	const size_t most = 20000;
+	if (n <= most)
+		return pmm_harmonic_estimate_omega(t, n, x, omega0, range, K, omega);
+	size_t k = (n + most - 1) / most, m = (n + k - 1) / k;
+	double *buf = malloc(2 * m * sizeof *buf);
+	if (!buf)
+		return PMM_ENOMEM;
+	for (size_t i = 0; i < m; i++) {
+		buf[i] = t[i * k];
+		buf[m + i] = x[i * k];
+	}
+	int st = pmm_harmonic_estimate_omega(buf, m, buf + m, omega0, range, K, omega);
+	free(buf);
+	return st;
+}
+
 /* Fits a motion signal given as a position (pos) or as a rate (rate), and
  * returns the position series. */
 static int fit_motion(const double *t, size_t i0, size_t n, const double *pos, const double *rate,
@@ -492,7 +543,7 @@ static int analyse_dynamic(const pmm_campaign *c, const pmm_run *r, pmm_series *
 				     "and one analysed period at omega = %.4g rad/s",
 				     r->id, t[n - 1] - t[0], a->skip_periods, r->omega);
 	double omega;
-	st = pmm_harmonic_estimate_omega(t + i0, i1 - i0, refx + i0, r->omega, a->frequency_search, K, &omega);
+	st = estimate_frequency(t + i0, i1 - i0, refx + i0, r->omega, a->frequency_search, K, &omega);
 	if (st != PMM_OK)
 		return pmm_error_set(err, PMM_EDATA, r->file, 0, 0,
 				     "run '%s': no frequency of the %s channel within %g %% of the nominal "

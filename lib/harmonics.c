@@ -60,12 +60,44 @@ typedef struct harm_normal {
 /* Fills rows[j] = [1, cos th, sin th, cos 2th, sin 2th, ... up to kmax] with
  * th = omega (t[j] - tm). One cos and one sin per sample; the rest by angle
  * addition, whose error grows only linearly with k. */
+/* Non-zero when the block's times are evenly spaced so closely that rotating
+ * the first sample's phase by omega*h per step loses nothing (the phase error
+ * of a time stamp off the grid stays below 1e-13 rad): then one cos and sin
+ * per block replace one per sample. Logs written by a clocked logger are like
+ * that; jittered ones take the general path. */
+static int harm_even_block(const double *t, size_t len, double omega, double *h)
+{
+	if (len < 4)
+		return 0;
+	*h = (t[len - 1] - t[0]) / (double)(len - 1);
+	const double tol = 1e-13 / omega;
+	for (size_t j = 1; j < len - 1; j++)
+		if (!(fabs(t[j] - (t[0] + (double)j * *h)) <= tol))  /* NaN too */
+			return 0;
+	return 1;
+}
+
 static void harm_rows(const double *t, size_t len, double omega, double tm,
 		      int kmax, double rows[][HARM_ROW_MAX])
 {
+	double h, cr = 0, sr = 0, cp = 0, sp = 0;
+	const int even = harm_even_block(t, len, omega, &h);
+	if (even) {
+		cr = cos(omega * h);
+		sr = sin(omega * h);
+	}
 	for (size_t j = 0; j < len; j++) {
-		double th = omega * (t[j] - tm);
-		double c1 = cos(th), s1 = sin(th);
+		double c1, s1;
+		if (!even || j == 0) {
+			double th = omega * (t[j] - tm);
+			c1 = cos(th);
+			s1 = sin(th);
+		} else {
+			c1 = cp * cr - sp * sr;
+			s1 = sp * cr + cp * sr;
+		}
+		cp = c1;
+		sp = s1;
 		double *r = rows[j];
 		r[0] = 1.0;
 		r[1] = c1;
