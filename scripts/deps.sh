@@ -6,7 +6,7 @@
 set -eu
 
 PKGS="build-essential cmake pkg-config libgsl-dev libsuitesparse-dev libcsv-dev
-libinih-dev libplplot-dev"
+libinih-dev libplplot-dev libxml2-utils"
 
 missing=""
 for p in $PKGS; do

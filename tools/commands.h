@@ -17,6 +17,7 @@ int cmd_fit(int argc, char **argv);
 int cmd_synth(int argc, char **argv);
 int cmd_sim(int argc, char **argv);
 int cmd_verify(int argc, char **argv);
+int cmd_plot(int argc, char **argv);
 
 /* Exit codes of the program. */
 enum { PMM_EXIT_OK = 0, PMM_EXIT_FAIL = 1, PMM_EXIT_USAGE = 2 };

@@ -11,5 +11,6 @@
 #include <pmm/synth.h>
 #include <pmm/sim.h>
 #include <pmm/trials.h>
+#include <pmm/plot.h>
 
 #endif
