@@ -8,6 +8,7 @@
 #include <pmm/report.h>
 #include <pmm/synth.h>
 
+#include <malloc.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -56,8 +57,12 @@ static int measure(const char *label, const char *path, double mb)
 {
 	double t0 = now();
 	pid_t pid = fork();
-	if (pid == 0)
+	if (pid == 0) {
+		/* the allocator settings of the pmm program (tools/pmm.c) */
+		mallopt(M_MMAP_THRESHOLD, 256 << 20);
+		mallopt(M_TRIM_THRESHOLD, 512 << 20);
 		_exit(whole_campaign(path));
+	}
 	int status;
 	struct rusage ru;
 	if (pid < 0 || wait4(pid, &status, 0, &ru) != pid || !WIFEXITED(status) || WEXITSTATUS(status)) {

@@ -2,6 +2,7 @@
 #include "commands.h"
 
 #include <pmm/pmm.h>
+#include <malloc.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -27,6 +28,12 @@ static void usage(FILE *f)
 int main(int argc, char **argv)
 {
 	pmm_gsl_quiet();
+	/* Runs are read one after another into buffers of similar size: keep
+	 * freed memory for the next run instead of returning it to the kernel
+	 * and faulting fresh pages in again (a fifth of the time of a large
+	 * campaign went to page faults). */
+	mallopt(M_MMAP_THRESHOLD, 256 << 20);
+	mallopt(M_TRIM_THRESHOLD, 512 << 20);
 	if (argc < 2) {
 		usage(stderr);
 		return 2;
