@@ -11,6 +11,7 @@
 #include <pmm/synth.h>
 #include <pmm/sim.h>
 #include <pmm/trials.h>
+#include <pmm/mc.h>
 #include <pmm/plot.h>
 
 #endif

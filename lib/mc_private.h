@@ -1,0 +1,110 @@
+/* Private to lib/mc*.c, lib/shrink*.c and lib/sensitivity.c: the draw
+ * source's insides (coefficient blocks with their Cholesky factors, the
+ * bootstrap's per-run rows), the threaded engine with per-thread
+ * workspaces, a per-condition copy of a model, and the static terms
+ * rebuilt on the dynamic rows of a sequential fit. */
+#ifndef PMM_MC_PRIVATE_H
+#define PMM_MC_PRIVATE_H
+
+#include <pmm/mc.h>
+
+/* One stage of one equation: the chosen estimable terms. */
+typedef struct mc_block {
+	int eq;
+	size_t k;             /* coefficients */
+	size_t first;         /* index of the first in the source's vector */
+	pmm_term *term;
+	double *value;        /* nominal */
+	double *se;
+	double *chol;         /* k x k lower factor of the covariance (covariance source) */
+	/* bootstrap: the stage's rows on the chosen columns */
+	size_t n;             /* rows */
+	double *X;            /* n x k */
+	double *y;            /* n */
+	int *run;             /* n: run index of each row (rows of a run are contiguous) */
+	int held;             /* index of the block whose terms are held (sequential dynamic), -1 */
+	double *H;            /* n x k_held: the held terms on these rows */
+	int has_intercept;    /* the constant column is an intercept */
+	size_t intercept_col;
+} mc_block;
+
+/* Runs used by a condition, grouped by mode, for resampling. */
+typedef struct mc_mode_group {
+	int mode;
+	size_t nrun;
+	int *run;
+} mc_mode_group;
+
+struct pmm_mc_source {
+	int method;
+	size_t ncoef;
+	size_t nblock;
+	mc_block *block;
+	size_t ngroup;
+	mc_mode_group *group;
+	size_t maxrun;        /* largest run index + 1 */
+	double scale;         /* covariance factor */
+	pmm_model *model;     /* a copy of the fitted condition */
+	size_t cond;
+};
+
+/* The blocks of condition cond of fit (terms, nominal values, SEs), in
+ * the order X, Y, N and stage by stage, with a copy of the condition; no
+ * draw data yet. */
+int mc_source_blocks(const pmm_campaign_fit *fit, size_t cond, int method,
+		     pmm_mc_source **out);
+
+/* One bootstrap draw from stream r (lib/mc_boot.c). */
+int mc_bootstrap_draw(const pmm_mc_source *s, pmm_mc_rng *r, double *coef);
+
+/* The bootstrap refit for given run multiplicities count[0..maxrun):
+ * all ones reproduces the fit. */
+int mc_bootstrap_refit(const pmm_mc_source *s, const int *count, double *coef);
+
+/* A model holding condition cond of m (and its astern overlay of the same
+ * h/T, if any) with the ship data: condition 0 of *out. */
+int mc_model_copy_condition(const pmm_model *m, size_t cond, pmm_model **out);
+
+/* Writes the source's coefficients coef[0..ncoef) into condition cond of m. */
+int mc_model_set(pmm_model *m, size_t cond, const pmm_mc_source *s,
+		 const double *coef);
+
+/* ---- the threaded engine ---- */
+
+typedef struct mc_engine {
+	void *user;
+	size_t nout;
+	/* per-thread workspace: made once per thread (may be NULL) */
+	int (*ws_new)(void *user, void **ws);
+	void (*ws_free)(void *ws);
+	/* one draw: coef -> out[0..nout) */
+	int (*eval)(void *user, void *ws, const double *coef, double *out);
+} mc_engine;
+
+/* Runs every draw: values (ndraws x nout) and status (ndraws) are filled
+ * in draw order whatever the threads did. */
+int mc_engine_run(const pmm_mc_source *src, const pmm_mc_opts *o,
+		  const mc_engine *e, double *values, int *status);
+
+/* Runs fn(user, i) for i in [0, n) on nthreads threads (calling thread =
+ * worker 0), chunked; stop early when fn returns nonzero (the first such
+ * code, by index, is returned). progress may be NULL. */
+typedef int (*mc_task_fn)(void *user, void *ws, size_t i);
+int mc_parallel(size_t n, int nthreads, mc_task_fn fn, void *user,
+		int (*ws_new)(void *user, void **ws), void (*ws_free)(void *ws),
+		pmm_mc_progress_fn progress, void *puser);
+
+/* ---- sequential fits: the static terms on the dynamic rows ---- */
+
+/* H (d->n x nterm, row-major) = the terms held[0..nterm) on the rows of
+ * design d (its rows' run, kind and harmonic), from the run results res
+ * (indexed like the rows' run). Codes: PMM_OK, PMM_ENOMEM, PMM_EDATA (a row
+ * kind that cannot be rebuilt). */
+int mc_held_columns(const pmm_design *d, const pmm_run_result *res,
+		    const pmm_term *held, size_t nterm, double *H);
+
+/* Analyses every run of c (as the campaign fit does). *res (c->nrun) is
+ * the caller's (free). */
+int mc_analyse_runs(const pmm_campaign *c, pmm_run_result **res, pmm_error *err);
+
+#endif
