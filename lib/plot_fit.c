@@ -287,42 +287,95 @@ static void one_harmonic(pmm_fourier *f, double omega, double c0, double a1, dou
 	f->b[1] = b1;
 }
 
-/* The motion of a run of amplitude amp (quantity q: the velocity amplitude,
- * or for q = 1 the acceleration amplitude, = omega' times it), in the prime
- * system (L = U = 1), with the analysis' time origin: sway y0 = y0a sin wt;
- * yaw psi = beta + psia cos wt with the heading tangent to the path (y0a =
- * tan(psia) / omega'); surge U = 1 + u'a cos wt. */
-static void build_motion(const struct kind_def *k, int q, double amp, double omega, double beta,
-			 pmm_motion *m)
+/* The heading of a pure-yaw run: tangent to the sway path y0' = z U cos wt
+ * (plus the drift), psi = beta + atan(z cos wt), as the mechanism steers
+ * it; z is chosen so that the first harmonic of psi - beta is psia (what
+ * the analysis measured). Newton on the quadrature of that harmonic. */
+static double tangent_z(double psia)
 {
-	memset(m, 0, sizeof *m);
-	double a = q == 1 ? amp / omega : amp;
-	m->yaw_const = beta;
-	m->speed_const = 1.0;
+	double z = tan(psia);
+	for (int it = 0; it < 30; it++) {
+		double f = 0, df = 0;
+		for (int j = 0; j < CYCLE_POINTS; j++) {
+			double c = cos(2 * M_PI * j / CYCLE_POINTS);
+			f += atan(z * c) * c;
+			df += c * c / (1 + z * z * c * c);
+		}
+		f = 2 * f / CYCLE_POINTS - psia;
+		df = 2 * df / CYCLE_POINTS;
+		double step = f / df;
+		z -= step;
+		if (fabs(step) <= 1e-15 * fmax(1, fabs(z)))
+			break;
+	}
+	return z;
+}
+
+/* One cycle of a run in the prime system (L = U = 1), with the analysis'
+ * time origin: sway y0 = y0a sin wt; yaw with the heading tangent to the
+ * path, psi - beta a cosine-phased wave; surge U = 1 + u'a cos wt. */
+struct cycle {
+	int tangent;   /* yaw: kinematics from z, not from the motion */
+	double z, omega, beta;
+	pmm_motion m;
+};
+
+static void build_cycle(const struct kind_def *k, int q, double amp, double omega, double beta,
+			struct cycle *c)
+{
+	memset(c, 0, sizeof *c);
+	double a = q == 1 ? amp / omega : amp; /* the velocity amplitude */
+	c->omega = omega;
+	c->beta = beta;
+	c->m.yaw_const = beta;
+	c->m.speed_const = 1.0;
 	if (k->mode == 'C') {
-		m->has_sway = 1;
-		one_harmonic(&m->sway, omega, 0, 0, a / omega);
+		c->m.has_sway = 1;
+		one_harmonic(&c->m.sway, omega, 0, 0, a / omega);
 	} else if (k->mode == 'D') {
-		double psia = a / omega;
-		m->has_sway = m->has_yaw = 1;
-		one_harmonic(&m->sway, omega, 0, 0, tan(psia) / omega);
-		one_harmonic(&m->yaw, omega, beta, psia, 0);
+		c->tangent = 1;
+		c->z = tangent_z(a / omega);
 	} else {
-		m->has_speed = 1;
-		one_harmonic(&m->speed, omega, 1.0, a, 0);
+		c->m.has_speed = 1;
+		one_harmonic(&c->m.speed, omega, 1.0, a, 0);
 	}
 }
 
+/* Ship-axis kinematics of the tangent heading (derivatives of atan z). */
+static void tangent_kin(const struct cycle *c, double t, pmm_kin *k)
+{
+	const double w = c->omega, ph = w * t;
+	const double yd = c->z * cos(ph), ydd = -c->z * w * sin(ph), yddd = -c->z * w * w * cos(ph);
+	const double g = 1.0 / (1.0 + yd * yd);
+	const double psi = c->beta + atan(yd), r = ydd * g, rd = yddd * g - 2 * yd * ydd * ydd * g * g;
+	const double cs = cos(psi), sn = sin(psi);
+	k->psi = psi;
+	k->u = cs + yd * sn;
+	k->v = -sn + yd * cs;
+	k->r = r;
+	k->ud = -sn * r + ydd * sn + yd * cs * r;
+	k->vd = -cs * r + ydd * cs - yd * sn * r;
+	k->rd = rd;
+}
+
+static void cycle_kin(const struct cycle *c, double t, pmm_kin *k)
+{
+	if (c->tangent)
+		tangent_kin(c, t, k);
+	else
+		pmm_kinematics_at(&c->m, t, k);
+}
+
 /* The component q of the model's force over the cycle, for every equation. */
-static void cycle_component(const struct group *G, const struct kind_def *k, int q, const pmm_motion *m,
-			    double omega, double delta, double eta, int included, double out[PMM_EQ_COUNT])
+static void cycle_component(const struct group *G, const struct kind_def *k, int q, const struct cycle *c,
+			    double delta, double eta, int included, double out[PMM_EQ_COUNT])
 {
 	double cs[PMM_EQ_COUNT] = {0}, sn[PMM_EQ_COUNT] = {0};
-	const double T = 2 * M_PI / omega;
+	const double T = 2 * M_PI / c->omega;
 	for (int j = 0; j < CYCLE_POINTS; j++) {
 		double ph = 2 * M_PI * j / CYCLE_POINTS, f[PMM_EQ_COUNT];
 		pmm_kin kin;
-		pmm_kinematics_at(m, T * j / CYCLE_POINTS, &kin);
+		cycle_kin(c, T * j / CYCLE_POINTS, &kin);
 		forces_at(G, &kin, delta, eta, included, f);
 		for (int e = 0; e < PMM_EQ_COUNT; e++) {
 			cs[e] += f[e] * cos(ph);
@@ -349,9 +402,9 @@ static void model_value(const struct fit *f, const struct group *G, int q, doubl
 		forces_at(G, &kin, d, eta, 0, out);
 		return;
 	}
-	pmm_motion m;
-	build_motion(k, q, x, omega, beta * DEG, &m);
-	cycle_component(G, k, q, &m, omega, delta * DEG, eta, included, out);
+	struct cycle c;
+	build_cycle(k, q, x, omega, beta * DEG, &c);
+	cycle_component(G, k, q, &c, delta * DEG, eta, included, out);
 }
 
 /* ---- the figure ---- */

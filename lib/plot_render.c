@@ -359,13 +359,13 @@ static void legend_box(const struct pmm_plot_panel *pn, const double w[4], doubl
 
 /* The width of a label in mm, estimated from its characters (PLplot's own
  * string-length function is not in its public API): UTF-8 continuation
- * bytes do not count, and a sans-serif glyph is about 0.62 em wide. */
+ * bytes do not count, and a sans-serif glyph is at most about 0.7 em wide. */
 static double text_width(const char *s, double ht)
 {
 	size_t n = 0;
 	for (; *s; s++)
 		n += ((unsigned char)*s & 0xC0) != 0x80;
-	return 0.62 * ht * (double)n;
+	return 0.7 * ht * (double)n;
 }
 
 static void draw_entry(const struct frame *fr, const struct entry *e, double x0, double x1,
@@ -455,9 +455,9 @@ static void set_viewport(const struct frame *fr, const struct pmm_plot_panel *pn
 		r = l + 0.02;
 	if (t <= b + 0.02)
 		t = b + 0.02;
-	if (pn->equal) {
-		/* same mm per unit on both axes */
-		double aspect = (w[3] - w[2]) / (w[1] - w[0]);
+	double aspect = (w[3] - w[2]) / (w[1] - w[0]);
+	if (pn->equal && aspect > 1e-3 && aspect < 1e3) {
+		/* same mm per unit on both axes (beyond 1:1000 a plot would be a line) */
 		plvpas(l, r, b, t, aspect);
 	} else {
 		plvpor(l, r, b, t);
