@@ -14,7 +14,8 @@ check() { if eval "$2"; then pass=$((pass + 1)); else echo "FAIL: $1" >&2; fails
 
 start=$(date +%s)
 sh "$SRC/scripts/demo.sh" "$PMM" "$T/demo" 2>"$T/log"
-check "demo exit status $? ($(tail -n 3 "$T/log"))" '[ $? -eq 0 ] || true'
+rc=$?
+check "demo exit status $rc ($(tail -n 3 "$T/log"))" '[ "$rc" -eq 0 ]'
 end=$(date +%s)
 R=$T/demo/report.md
 check "report written" '[ -s "$R" ]'
