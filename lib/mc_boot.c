@@ -11,6 +11,7 @@
 
 #include <gsl/gsl_multifit.h>
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -125,10 +126,12 @@ int pmm_mc_source_bootstrap(const pmm_campaign *c, const pmm_campaign_fit *fit,
 	if (!st)
 		st = attach_held(fc, s, res);
 	for (size_t g = 0; !st && g < s->ngroup; g++)
-		if (s->group[g].nrun < 2)
-			st = pmm_error_set(err, PMM_EDATA, c->path, 0, 0,
-					   "h/T %g: mode %c has a single run: nothing to resample",
-					   fc->h_t, s->group[g].mode);
+		if (s->group[g].nrun < 2) {
+			size_t len = strlen(s->note);
+			snprintf(s->note + len, sizeof s->note - len,
+				 "%smode %c has a single run: it is in every resample as it is, so its scatter "
+				 "is not in the draws", len ? "; " : "", s->group[g].mode);
+		}
 	free(res);
 	if (st) {
 		pmm_mc_source_free(s);

@@ -44,6 +44,7 @@ struct pmm_mc_source {
 	mc_mode_group *group;
 	size_t maxrun;        /* largest run index + 1 */
 	double scale;         /* covariance factor */
+	char note[400];       /* what the draws leave out */
 	pmm_model *model;     /* a copy of the fitted condition */
 	size_t cond;
 };

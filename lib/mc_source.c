@@ -69,6 +69,11 @@ int pmm_mc_source_coef(const pmm_mc_source *s, size_t k, int *eq, pmm_term *term
 	return PMM_OK;
 }
 
+const char *pmm_mc_source_note(const pmm_mc_source *s)
+{
+	return s->note;
+}
+
 const pmm_model *pmm_mc_source_model(const pmm_mc_source *s, size_t *cond)
 {
 	if (cond)

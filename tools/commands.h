@@ -17,6 +17,7 @@ int cmd_fit(int argc, char **argv);
 int cmd_synth(int argc, char **argv);
 int cmd_sim(int argc, char **argv);
 int cmd_verify(int argc, char **argv);
+int cmd_mc(int argc, char **argv);
 int cmd_plot(int argc, char **argv);
 
 /* Exit codes of the program. */
@@ -38,5 +39,12 @@ int pmm_cli_usage_error(const char *cmd, const char *fmt, ...)
  * number. Returns 0 on success, -1 otherwise. */
 int pmm_cli_parse_double(const char *s, double *out);
 int pmm_cli_parse_int(const char *s, long lo, long hi, long *out);
+
+/* Reads and fits a campaign as `pmm fit --all` does (tools/cmd_mc.c); on
+ * failure reports it and returns the exit code, else 0. */
+struct pmm_campaign;
+struct pmm_campaign_fit;
+int pmm_cli_fit_campaign(const char *cmd, const char *path, int procedure,
+			 struct pmm_campaign **c, struct pmm_campaign_fit **f);
 
 #endif

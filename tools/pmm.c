@@ -13,6 +13,7 @@ static const struct pmm_command commands[] = {
 	{"synth", "simulate a PMM campaign (modes A-F) on a model, with known truth", cmd_synth},
 	{"sim", "simulate manoeuvres (turning circle, zig-zag, spiral, stopping ...) with a model", cmd_sim},
 	{"verify", "simulate trial manoeuvres and compare with the trial values", cmd_verify},
+	{"mc", "Monte Carlo confidence of predicted manoeuvres from a campaign fit (covariance or bootstrap)", cmd_mc},
 	{"plot", "figures (SVG, PDF, PNG) of fits and manoeuvres from the other commands' CSV", cmd_plot},
 };
 

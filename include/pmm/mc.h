@@ -60,15 +60,18 @@ int pmm_mc_source_covariance(const pmm_campaign_fit *fit, size_t cond,
 
 /* A bootstrap source for condition cond of fit, which must be the fit of
  * campaign c (the runs are analysed again to rebuild, for the sequential
- * procedure, the static terms on the dynamic rows). Codes: those of the run
- * analysis, PMM_EDATA (a mode with a single run: nothing to resample),
- * PMM_EINVAL, PMM_ENOMEM. */
+ * procedure, the static terms on the dynamic rows). A mode with a single
+ * run is in every resample as it is (pmm_mc_source_note says so). Codes:
+ * those of the run analysis, PMM_EINVAL, PMM_ENOMEM. */
 int pmm_mc_source_bootstrap(const pmm_campaign *c, const pmm_campaign_fit *fit,
 			    size_t cond, pmm_mc_source **out, pmm_error *err);
 
 void pmm_mc_source_free(pmm_mc_source *s);
 
 int pmm_mc_source_method(const pmm_mc_source *s);
+/* What the draws leave out (e.g. modes with a single run), "" if nothing;
+ * borrowed. */
+const char *pmm_mc_source_note(const pmm_mc_source *s);
 /* Number of coefficients a draw gives. */
 size_t pmm_mc_source_ncoef(const pmm_mc_source *s);
 /* Coefficient k: its equation, term, nominal (fitted) value and standard

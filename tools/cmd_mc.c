@@ -1,0 +1,423 @@
+/* pmm mc: how sure is the prediction? Fits a campaign (as pmm fit --all),
+ * draws coefficient vectors from the fit's covariance or by bootstrap over
+ * runs, sails the chosen manoeuvres with every draw on all cores, and
+ * prints per condition, manoeuvre and measure the nominal value and the
+ * distribution (mean, SD, 2.5 % and 97.5 % points), with the draws that
+ * diverged counted. Progress on stderr for long runs. Also the helper that
+ * the remedies command shares: reading and fitting a campaign. */
+#include "commands.h"
+
+#include <pmm/campaign.h>
+#include <pmm/mc.h>
+#include <pmm/version.h>
+
+#include <getopt.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#include <unistd.h>
+
+static const char usage_text[] =
+	"Usage: pmm mc [OPTIONS] CAMPAIGN\n"
+	"Monte Carlo confidence of the predicted manoeuvres: fit CAMPAIGN (as `pmm fit\n"
+	"--all`), draw coefficient vectors from the fit, sail each manoeuvre with each\n"
+	"draw and report the distribution of every measure (docs/uncertainty.md).\n"
+	"\n"
+	"  -M, --method M        covariance (default: multivariate normal from the\n"
+	"                        estimates and s^2 (X'X)^-1 per equation and stage) or\n"
+	"                        bootstrap (runs resampled within each mode, refitted)\n"
+	"  -n, --draws N         number of draws (default 1000)\n"
+	"      --seed S          seed of the random streams (default 1)\n"
+	"  -j, --threads N       threads (default: the online cores)\n"
+	"  -d, --depth H_T       only this condition (default: every condition)\n"
+	"  -m, --manoeuvre SPEC  turn:DEG (turning circle to 360 deg) or zigzag:D/PSI;\n"
+	"                        repeatable; default turn:35 and zigzag:20/20\n"
+	"  -V, --speed KN        approach speed, kn at full scale (default: U0)\n"
+	"      --procedure P     sequential (default) or joint (as pmm fit --all)\n"
+	"      --rudder-rate R   rudder servo rate, deg/s full scale (2.33)\n"
+	"  -t, --rtol TOL        integration tolerance (1e-8)\n"
+	"  -f, --format FMT      csv (default), text or markdown\n"
+	"      --values FILE     also write every draw's measures to FILE (CSV)\n"
+	"  -q, --quiet           no progress on stderr\n"
+	"  -h, --help            this help\n"
+	"\n"
+	"Draws whose simulation diverges are counted per manoeuvre and left out of its\n"
+	"statistics; the first one's message is printed. Exit status: 0 ok, 1 a failed\n"
+	"computation, 2 bad usage or bad input.\n";
+
+enum fmt { FMT_CSV, FMT_TEXT, FMT_MD };
+
+struct opts {
+	const char *campaign, *values;
+	int method, fmt, quiet, procedure, have_depth;
+	double depth, speed_kn;
+	pmm_mc_opts mc;
+};
+
+static int parse_manoeuvre(const char *arg, pmm_mc_opts *o)
+{
+	if (o->nman == PMM_MC_MAX_MANOEUVRES)
+		return pmm_cli_usage_error("mc", "at most %d manoeuvres", PMM_MC_MAX_MANOEUVRES);
+	pmm_sim_manoeuvre *m = &o->man[o->nman];
+	double a, b;
+	char tail;
+	if (sscanf(arg, "turn:%lf%c", &a, &tail) == 1 && a > 0) {
+		pmm_sim_manoeuvre_default(m, PMM_SIM_TURN);
+		m->rudder = a;
+	} else if (sscanf(arg, "zigzag:%lf/%lf%c", &a, &b, &tail) == 2 && a > 0 && b > 0) {
+		pmm_sim_manoeuvre_default(m, PMM_SIM_ZIGZAG);
+		m->rudder = a;
+		m->psi = b;
+	} else {
+		return pmm_cli_usage_error("mc", "manoeuvre '%s': turn:DEG or zigzag:DELTA/PSI", arg);
+	}
+	o->nman++;
+	return 0;
+}
+
+static int num(const char *opt, const char *arg, double *v)
+{
+	return pmm_cli_parse_double(arg, v) ? pmm_cli_usage_error("mc", "%s: '%s' is not a number", opt, arg)
+					    : 0;
+}
+
+static int option(struct opts *o, int ch, const char *arg, int *nman_default)
+{
+	long n;
+	switch (ch) {
+	case 'M':
+		if (!strcmp(arg, "covariance"))
+			o->method = PMM_MC_COVARIANCE;
+		else if (!strcmp(arg, "bootstrap"))
+			o->method = PMM_MC_BOOTSTRAP;
+		else
+			return pmm_cli_usage_error("mc", "method '%s': covariance or bootstrap", arg);
+		return 0;
+	case 'n':
+		if (pmm_cli_parse_int(arg, 1, 100000000, &n))
+			return pmm_cli_usage_error("mc", "--draws: a whole number from 1");
+		o->mc.ndraws = (size_t)n;
+		return 0;
+	case 'S':
+		if (pmm_cli_parse_int(arg, 0, 2147483647L, &n))
+			return pmm_cli_usage_error("mc", "--seed: a whole number >= 0");
+		o->mc.seed = (uint64_t)n;
+		return 0;
+	case 'j':
+		if (pmm_cli_parse_int(arg, 1, PMM_MC_MAX_THREADS, &n))
+			return pmm_cli_usage_error("mc", "--threads: 1 to %d", PMM_MC_MAX_THREADS);
+		o->mc.nthreads = (int)n;
+		return 0;
+	case 'd': o->have_depth = 1; return num("--depth", arg, &o->depth);
+	case 'm':
+		if (*nman_default) {
+			o->mc.nman = 0;
+			*nman_default = 0;
+		}
+		return parse_manoeuvre(arg, &o->mc);
+	case 'V': return num("--speed", arg, &o->speed_kn);
+	case 'P':
+		if (!strcmp(arg, "sequential"))
+			o->procedure = PMM_FIT_SEQUENTIAL;
+		else if (!strcmp(arg, "joint"))
+			o->procedure = PMM_FIT_JOINT;
+		else
+			return pmm_cli_usage_error("mc", "procedure '%s': sequential or joint", arg);
+		return 0;
+	case 'R': return num("--rudder-rate", arg, &o->mc.cfg.rudder_rate);
+	case 't': return num("--rtol", arg, &o->mc.cfg.rtol);
+	case 'f':
+		if (!strcmp(arg, "csv"))
+			o->fmt = FMT_CSV;
+		else if (!strcmp(arg, "text"))
+			o->fmt = FMT_TEXT;
+		else if (!strcmp(arg, "markdown") || !strcmp(arg, "md"))
+			o->fmt = FMT_MD;
+		else
+			return pmm_cli_usage_error("mc", "format '%s': csv, text or markdown", arg);
+		return 0;
+	case 'v': o->values = arg; return 0;
+	case 'q': o->quiet = 1; return 0;
+	case 'h': fputs(usage_text, stdout); return -1;
+	default: return pmm_cli_usage_error("mc", "bad option");
+	}
+}
+
+static int parse_args(int argc, char **argv, struct opts *o)
+{
+	static const struct option lo[] = {
+		{"method", required_argument, NULL, 'M'}, {"draws", required_argument, NULL, 'n'},
+		{"seed", required_argument, NULL, 'S'}, {"threads", required_argument, NULL, 'j'},
+		{"depth", required_argument, NULL, 'd'}, {"manoeuvre", required_argument, NULL, 'm'},
+		{"speed", required_argument, NULL, 'V'}, {"procedure", required_argument, NULL, 'P'},
+		{"rudder-rate", required_argument, NULL, 'R'}, {"rtol", required_argument, NULL, 't'},
+		{"format", required_argument, NULL, 'f'}, {"values", required_argument, NULL, 'v'},
+		{"quiet", no_argument, NULL, 'q'}, {"help", no_argument, NULL, 'h'}, {NULL, 0, NULL, 0}};
+	int ch, nman_default = 1;
+	optind = 1;
+	while ((ch = getopt_long(argc, argv, "M:n:j:d:m:V:t:f:qh", lo, NULL)) != -1) {
+		int st = option(o, ch, optarg, &nman_default);
+		if (st)
+			return st;
+	}
+	if (argc - optind != 1)
+		return pmm_cli_usage_error("mc", "expected one CAMPAIGN");
+	o->campaign = argv[optind];
+	if (o->speed_kn < 0)
+		return pmm_cli_usage_error("mc", "--speed must be > 0");
+	return 0;
+}
+
+int pmm_cli_fit_campaign(const char *cmd, const char *path, int procedure, pmm_campaign **c,
+			 pmm_campaign_fit **f)
+{
+	pmm_error err;
+	*c = NULL;
+	*f = NULL;
+	int st = pmm_campaign_read(path, c, &err);
+	if (st)
+		return pmm_cli_report(cmd, st, &err);
+	pmm_campaign_fit_opts fo;
+	pmm_campaign_fit_defaults(&fo);
+	fo.procedure = procedure;
+	st = pmm_campaign_fit_run(*c, &fo, f, &err);
+	if (st) {
+		pmm_campaign_free(*c);
+		*c = NULL;
+		return pmm_cli_report(cmd, st, &err);
+	}
+	return 0;
+}
+
+/* ---- progress ---- */
+
+struct progress {
+	double t0, last;
+	const char *what;
+	int finished;
+};
+
+static double now(void)
+{
+	struct timespec ts;
+	clock_gettime(CLOCK_MONOTONIC, &ts);
+	return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
+static int show_progress(void *user, size_t done, size_t total)
+{
+	struct progress *p = user;
+	double t = now();
+	if (t - p->last < 0.5 && done < total)
+		return 0;
+	p->last = t;
+	double el = t - p->t0, rate = done / (el > 0 ? el : 1e-9);
+	fprintf(stderr, "\rpmm mc: %s: %zu/%zu draws (%.0f%%), %.0f/s, %.0f s left   ", p->what, done, total,
+		100.0 * done / total, rate, (total - done) / (rate > 0 ? rate : 1));
+	if (done == total) {
+		fputc('\n', stderr);
+		p->finished = 1;
+	}
+	return 0;
+}
+
+/* ---- output ---- */
+
+static const char *kind_label(const pmm_sim_manoeuvre *m, char *buf, size_t size)
+{
+	if (m->kind == PMM_SIM_ZIGZAG)
+		snprintf(buf, size, "zigzag %g/%g", m->rudder, m->psi);
+	else
+		snprintf(buf, size, "turn %g", m->rudder);
+	return buf;
+}
+
+static void header(const struct opts *o)
+{
+	if (o->fmt == FMT_CSV)
+		printf("h/T,manoeuvre,measure,unit,nominal,mean,sd,q2.5,q97.5,n,nominal [L],mean [L],sd [L],"
+		       "q2.5 [L],q97.5 [L]\n");
+	else if (o->fmt == FMT_MD)
+		printf("\n| h/T | manoeuvre | measure | unit | nominal | mean | SD | 2.5 %% | 97.5 %% | n |\n"
+		       "|---|---|---|---|---|---|---|---|---|---|\n");
+	else
+		printf("\n%-5s %-13s %-26s %-6s %12s %12s %10s %12s %12s %7s\n", "h/T", "manoeuvre", "measure",
+		       "unit", "nominal", "mean", "SD", "2.5 %", "97.5 %", "n");
+}
+
+static void rows(const struct opts *o, double ht, const pmm_mc_result *r)
+{
+	char k[40];
+	for (size_t m = 0; m < r->nman; m++) {
+		const pmm_mc_manoeuvre *M = &r->man[m];
+		kind_label(&M->man, k, sizeof k);
+		for (size_t j = 0; j < M->nmeasure; j++) {
+			const pmm_mc_stat *s = &M->stat[j];
+			if (o->fmt == FMT_CSV) {
+				printf("%g,%s,%s,%s,%.17g,%.17g,%.17g,%.17g,%.17g,%zu", ht, k, s->name, s->unit, s->nominal,
+				       s->mean, s->sd, s->q025, s->q975, s->n);
+				if (s->length)
+					printf(",%.17g,%.17g,%.17g,%.17g,%.17g\n", s->nominal / r->L, s->mean / r->L,
+					       s->sd / r->L, s->q025 / r->L, s->q975 / r->L);
+				else
+					printf(",,,,,\n");
+			} else {
+				double f = s->length ? 1.0 / r->L : 1.0;
+				const char *u = s->length ? "L" : s->unit;
+				const char *fm = o->fmt == FMT_MD ? "| %g | %s | %s | %s | %.5g | %.5g | %.3g | %.5g | %.5g | %zu |\n"
+								  : "%-5g %-13s %-26s %-6s %12.6g %12.6g %10.3g %12.6g %12.6g %7zu\n";
+				printf(fm, ht, k, s->name, u, s->nominal * f, s->mean * f, s->sd * f, s->q025 * f,
+				       s->q975 * f, s->n);
+			}
+		}
+	}
+}
+
+static void notes(const struct opts *o, double ht, const pmm_mc_result *r)
+{
+	const char *lead = o->fmt == FMT_MD ? "\n" : "# ";
+	char k[40];
+	if (r->n_nodraw || r->n_invalid)
+		printf("%sh/T %g: %zu draws without coefficients (singular bootstrap resample), %zu with an unusable "
+		       "mass matrix\n", lead, ht, r->n_nodraw, r->n_invalid);
+	for (size_t m = 0; m < r->nman; m++) {
+		const pmm_mc_manoeuvre *M = &r->man[m];
+		kind_label(&M->man, k, sizeof k);
+		if (M->nominal_status)
+			printf("%sh/T %g %s: the NOMINAL run did not complete: %s\n", lead, ht, k, M->nominal_message);
+		printf("%sh/T %g %s: %zu of %zu draws completed, %zu diverged, %zu failed%s%s\n", lead, ht, k, M->n_ok,
+		       r->ndraws, M->n_diverged, M->n_failed, M->first_problem[0] ? "; first: " : "",
+		       M->first_problem);
+	}
+}
+
+static int write_values(FILE *f, double ht, const pmm_mc_result *r)
+{
+	char k[40];
+	for (size_t m = 0; m < r->nman; m++) {
+		const pmm_mc_manoeuvre *M = &r->man[m];
+		kind_label(&M->man, k, sizeof k);
+		for (size_t i = 0; i < r->ndraws; i++) {
+			fprintf(f, "%g,%s,%zu", ht, k, i);
+			for (size_t j = 0; j < M->nmeasure; j++)
+				fprintf(f, ",%.17g", M->values[i * M->nmeasure + j]);
+			fputc('\n', f);
+		}
+	}
+	return ferror(f) ? -1 : 0;
+}
+
+static int one_condition(const struct opts *o, const pmm_campaign *c, const pmm_campaign_fit *f, size_t k,
+			 FILE *vf)
+{
+	pmm_error err;
+	pmm_mc_source *src = NULL;
+	int st = o->method == PMM_MC_BOOTSTRAP ? pmm_mc_source_bootstrap(c, f, k, &src, &err)
+					       : pmm_mc_source_covariance(f, k, &src, &err);
+	if (st)
+		return pmm_cli_report("mc", st, &err);
+	pmm_mc_opts mo = o->mc;
+	char what[64], note[400];
+	snprintf(note, sizeof note, "%s", pmm_mc_source_note(src));
+	snprintf(what, sizeof what, "h/T %g", f->cond[k].h_t);
+	struct progress p = {now(), 0, what, 0};
+	if (!o->quiet && mo.ndraws >= 200) {
+		mo.progress = show_progress;
+		mo.user = &p;
+	}
+	mo.keep_values = vf != NULL;
+	if (o->speed_kn > 0) {
+		const pmm_model *m = pmm_mc_source_model(src, NULL);
+		const pmm_condition *cd = pmm_model_condition(m, 0);
+		const pmm_quantity *sc = pmm_model_ship(m, PMM_SHIP_SCALE);
+		double lam = sc && sc->value > 0 ? sc->value : 1.0;
+		for (size_t i = 0; i < mo.nman; i++)
+			mo.man[i].speed = o->speed_kn * PMM_SIM_KNOT / (cd->speed.value * sqrt(lam));
+	}
+	pmm_mc_result *r = NULL;
+	st = pmm_mc_run(src, &mo, &r, &err);
+	pmm_mc_source_free(src);
+	if (mo.progress && !st && !p.finished) {
+		p.last = 0;
+		show_progress(&p, mo.ndraws, mo.ndraws);
+	}
+	if (st)
+		return pmm_cli_report("mc", st, &err);
+	rows(o, f->cond[k].h_t, r);
+	notes(o, f->cond[k].h_t, r);
+	if (note[0])
+		printf("%sh/T %g: %s\n", o->fmt == FMT_MD ? "\n" : "# ", f->cond[k].h_t, note);
+	if (vf && write_values(vf, f->cond[k].h_t, r))
+		st = -1;
+	pmm_mc_result_free(r);
+	if (st) {
+		fprintf(stderr, "pmm mc: error writing %s\n", o->values);
+		return PMM_EXIT_FAIL;
+	}
+	return 0;
+}
+
+static void preamble(const struct opts *o, const pmm_campaign_fit *f)
+{
+	const char *lead = o->fmt == FMT_MD ? "" : "# ";
+	const pmm_condition *c = pmm_model_condition(f->model, 0);
+	printf("%spmm %s mc: campaign %s, %s procedure; %s draws: %zu, seed %llu, %d thread%s\n", lead,
+	       pmm_version(), o->campaign, o->procedure == PMM_FIT_JOINT ? "joint" : "sequential",
+	       o->method == PMM_MC_BOOTSTRAP ? "bootstrap (runs resampled within each mode, chosen terms refitted)"
+					     : "covariance (multivariate normal per equation and stage)",
+	       o->mc.ndraws, (unsigned long long)o->mc.seed, o->mc.nthreads, o->mc.nthreads > 1 ? "s" : "");
+	printf("%sfull scale; rudder rate %g deg/s; rtol %g; eta = (n/n0)(U0/u); m' %.6g, I'z %.6g (%s), x'G %g\n",
+	       lead, o->mc.cfg.rudder_rate, o->mc.cfg.rtol, c->mass[PMM_MASS_M].value, c->mass[PMM_MASS_IZ].value,
+	       c->mass[PMM_MASS_IZ].source == PMM_SOURCE_ASSUMED ? "assumed" : "given",
+	       c->mass[PMM_MASS_XG].value);
+	printf("%sstatistics over the draws that completed each manoeuvre; lengths in ship lengths L%s\n", lead,
+	       o->fmt == FMT_CSV ? " in the [L] columns" : "");
+}
+
+int cmd_mc(int argc, char **argv)
+{
+	struct opts o;
+	memset(&o, 0, sizeof o);
+	pmm_mc_defaults(&o.mc);
+	long ncpu = sysconf(_SC_NPROCESSORS_ONLN);
+	o.mc.nthreads = ncpu < 1 ? 1 : ncpu > PMM_MC_MAX_THREADS ? PMM_MC_MAX_THREADS : (int)ncpu;
+	int st = parse_args(argc, argv, &o);
+	if (st)
+		return st < 0 ? pmm_cli_flush_stdout() : st;
+	pmm_campaign *c;
+	pmm_campaign_fit *f;
+	if ((st = pmm_cli_fit_campaign("mc", o.campaign, o.procedure, &c, &f)))
+		return st;
+	FILE *vf = NULL;
+	if (o.values && !(vf = fopen(o.values, "w"))) {
+		fprintf(stderr, "pmm mc: cannot write %s\n", o.values);
+		st = PMM_EXIT_USAGE;
+	}
+	size_t done = 0;
+	if (!st) {
+		preamble(&o, f);
+		header(&o);
+		if (vf)
+			fprintf(vf, "# per draw, in the order of the summary's measures per manoeuvre\n"
+				    "h/T,manoeuvre,draw,measures...\n");
+	}
+	for (size_t k = 0; !st && k < f->ncond; k++) {
+		if (o.have_depth && fabs(f->cond[k].h_t - o.depth) > 1e-6)
+			continue;
+		st = one_condition(&o, c, f, k, vf);
+		done++;
+	}
+	if (!st && done == 0) {
+		fprintf(stderr, "pmm mc: the campaign has no condition at h/T %g\n", o.depth);
+		st = PMM_EXIT_USAGE;
+	}
+	if (vf && fclose(vf) && !st) {
+		fprintf(stderr, "pmm mc: error writing %s\n", o.values);
+		st = PMM_EXIT_FAIL;
+	}
+	int wr = pmm_cli_flush_stdout();
+	pmm_campaign_fit_free(f);
+	pmm_campaign_free(c);
+	return st ? st : wr;
+}
