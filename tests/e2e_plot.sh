@@ -135,6 +135,11 @@ run_plot spiral manoeuvre spiral "$W/sp15.csv" "$W/rsp11.csv" -o "$W/spiral.svg"
 expect_svg "$W/spiral.svg" 2 "δ [deg] (model's sign)" "r' [-]"
 
 # ---- PDF and PNG where the installed drivers allow ----
+# Under LeakSanitizer, Qt's never-freed platform objects (pngqt, pdfqt) are
+# suppressed for these runs only: see tests/lsan-plplot-qt.supp.
+LSAN_SAVED=${LSAN_OPTIONS-}
+LSAN_OPTIONS="${LSAN_OPTIONS:+$LSAN_OPTIONS:}suppressions=$SRC/tests/lsan-plplot-qt.supp"
+export LSAN_OPTIONS
 "$PMM" plot devices >"$W/devices" || fail "pmm plot devices"
 if ! grep -q '^pdf (none' "$W/devices"; then
 	run_plot pdf fit drift -m "$MODEL" "$W/h.csv" -o "$W/drift.pdf"
@@ -148,6 +153,8 @@ if ! grep -q '^png (none' "$W/devices"; then
 else
 	echo "skip: no PNG driver"
 fi
+
+if [ -n "$LSAN_SAVED" ]; then LSAN_OPTIONS=$LSAN_SAVED; else unset LSAN_OPTIONS; fi
 
 # ---- bad input: exit 2, file:line:column, no figure ----
 expect_exit() {
