@@ -219,6 +219,14 @@ static int dynamic_design(const struct ctx *x, const pmm_fit_condition *fc, int 
 	return PMM_OK;
 }
 
+/* Multiplies row i of d (its terms and its response) by w. */
+static void scale_row(pmm_design *d, size_t i, double w)
+{
+	for (size_t j = 0; j < d->p; j++)
+		d->X[i * d->p + j] *= w;
+	d->y[i] *= w;
+}
+
 static int cmp_double(const void *a, const void *b)
 {
 	double x = *(const double *)a, y = *(const double *)b;
@@ -256,10 +264,7 @@ static int weight_rows(pmm_design *d)
 			e = ref;
 		if (e < 1e-3 * ref)
 			e = 1e-3 * ref;
-		const double w = ref / e;
-		for (size_t j = 0; j < d->p; j++)
-			d->X[i * d->p + j] *= w;
-		d->y[i] *= w;
+		scale_row(d, i, ref / e);
 	}
 	return PMM_OK;
 }
@@ -303,10 +308,7 @@ static int weight_modes(pmm_design *d, const pmm_run_result *res)
 		int g = res[d->row[i].run].mode - 'A';
 		if (!(rms[g] > 0))
 			continue;
-		const double w = ref / rms[g];
-		for (size_t j = 0; j < d->p; j++)
-			d->X[i * d->p + j] *= w;
-		d->y[i] *= w;
+		scale_row(d, i, ref / rms[g]);
 	}
 	return PMM_OK;
 }
@@ -321,6 +323,19 @@ static int count_runs(const struct ctx *x, const pmm_fit_condition *fc, int dyna
 	return n;
 }
 
+/* The next stage of equation eq, with an empty design over terms[0..n);
+ * NULL when out of memory. */
+static pmm_fit_stage *new_stage(pmm_fit_condition *fc, int eq, const char *name, const pmm_term *terms,
+				size_t n)
+{
+	pmm_fit_stage *s = &fc->stage[eq][fc->nstage[eq]++];
+	s->eq = eq;
+	snprintf(s->name, sizeof s->name, "%s", name);
+	if (terms && !(s->design = pmm_design_alloc(eq, terms, n)))
+		return NULL;
+	return s;
+}
+
 static int fit_equation(const struct ctx *x, pmm_fit_condition *fc, int eq)
 {
 	pmm_term cand[PMM_FIT_MAX_TERMS];
@@ -333,11 +348,8 @@ static int fit_equation(const struct ctx *x, pmm_fit_condition *fc, int eq)
 	}
 	int nstat = count_runs(x, fc, 0), ndyn = count_runs(x, fc, 1);
 	if (x->o->procedure == PMM_FIT_JOINT) {
-		pmm_fit_stage *s = &fc->stage[eq][fc->nstage[eq]++];
-		s->eq = eq;
-		snprintf(s->name, sizeof s->name, "joint");
-		s->design = pmm_design_alloc(eq, cand, nc);
-		if (!s->design)
+		pmm_fit_stage *s = new_stage(fc, eq, "joint", cand, nc);
+		if (!s)
 			return PMM_ENOMEM;
 		int st = add_rows(x, s->design, fc, 1, 1);
 		if (st == PMM_OK)
@@ -356,11 +368,7 @@ static int fit_equation(const struct ctx *x, pmm_fit_condition *fc, int eq)
 	}
 	pmm_fit_stage *ss = NULL;
 	if (ns > 0) {
-		ss = &fc->stage[eq][fc->nstage[eq]++];
-		ss->eq = eq;
-		snprintf(ss->name, sizeof ss->name, "static");
-		ss->design = pmm_design_alloc(eq, sterms, ns);
-		if (!ss->design)
+		if (!(ss = new_stage(fc, eq, "static", sterms, ns)))
 			return PMM_ENOMEM;
 		int st = add_rows(x, ss->design, fc, 1, 0);
 		if (st == PMM_OK)
@@ -369,9 +377,7 @@ static int fit_equation(const struct ctx *x, pmm_fit_condition *fc, int eq)
 			return st;
 	}
 	if (nd > 0 && ndyn > 0) {
-		pmm_fit_stage *ds = &fc->stage[eq][fc->nstage[eq]++];
-		ds->eq = eq;
-		snprintf(ds->name, sizeof ds->name, "dynamic");
+		pmm_fit_stage *ds = new_stage(fc, eq, "dynamic", NULL, 0);
 		int st = dynamic_design(x, fc, eq, dterms, nd, ss, &ds->design);
 		if (st == PMM_OK)
 			st = run_stage(x, ds, fc, 0);
