@@ -197,6 +197,27 @@ static void take_run(const struct columns *c, const pmm_plot_table *t, size_t i,
 	}
 }
 
+/* A condition's curve uses the mean state of its runs (they agree within
+ * the grouping tolerances). omega' is NaN for steady runs. */
+static void group_means(struct fit *f)
+{
+	for (size_t g = 0; g < f->ngroup; g++) {
+		struct group *G = &f->group[g];
+		double s[4] = {0, 0, 0, 0};
+		for (size_t i = 0; i < f->nrun; i++)
+			if (f->run[i].group == g) {
+				s[0] += f->run[i].eta;
+				s[1] += f->run[i].beta;
+				s[2] += f->run[i].delta;
+				s[3] += f->run[i].omega;
+			}
+		G->eta = s[0] / (double)G->n;
+		G->beta = s[1] / (double)G->n;
+		G->delta = s[2] / (double)G->n;
+		G->omega = s[3] / (double)G->n;
+	}
+}
+
 static int collect_runs(pmm_plot_table *t, struct fit *f, pmm_plot_fit_info *info, pmm_error *err)
 {
 	struct columns c;
@@ -223,6 +244,7 @@ static int collect_runs(pmm_plot_table *t, struct fit *f, pmm_plot_fit_info *inf
 		f->group[r->group].n++;
 		f->nrun++;
 	}
+	group_means(f);
 	info->runs_used = f->nrun;
 	info->series_groups = f->ngroup;
 	if (!f->nrun)
