@@ -12,6 +12,7 @@
 #include <pmm/sim.h>
 #include <pmm/trials.h>
 #include <pmm/mc.h>
+#include <pmm/shrink.h>
 #include <pmm/plot.h>
 
 #endif
