@@ -592,8 +592,8 @@ static int build_figure(const struct fit *f, pmm_plot **out)
 	int st = p && buf ? PMM_OK : PMM_ENOMEM;
 	double wsum = L.rows;
 	for (int r = 0; st == PMM_OK && f->o->residuals && r < L.rows; r += 2) {
-		st = pmm_plot_set_row_weight(p, r + 1, 0.55);
-		wsum -= 0.45;
+		st = pmm_plot_set_row_weight(p, r + 1, 0.7);
+		wsum -= 0.3;
 	}
 	/* taller figures for more rows, so that residual panels stay readable */
 	if (st == PMM_OK && wsum > 2)

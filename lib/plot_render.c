@@ -158,15 +158,35 @@ static void pl_text(const char *in, char *out, size_t size)
 	out[k] = '\0';
 }
 
+/* The width of a label in mm, estimated from its characters (PLplot's own
+ * string-length function is not in its public API): UTF-8 continuation
+ * bytes do not count, and a sans-serif glyph is at most about 0.7 em wide. */
+static double text_width(const char *s, double ht)
+{
+	size_t n = 0;
+	for (; *s; s++)
+		n += ((unsigned char)*s & 0xC0) != 0x80;
+	return 0.7 * ht * (double)n;
+}
+
+/* A label beside the viewport; one longer than room (mm) is set smaller,
+ * down to 0.6 of the figure's size, so that it stays beside its panel. */
 static void mtex(const struct frame *fr, const char *cls, const char *side, double disp,
-		 const char *text)
+		 const char *text, double room)
 {
 	char buf[1024];
 	if (!text || !*text)
 		return; /* an empty string makes the svg driver print to stdout */
+	PLFLT def, ht;
+	plgchr(&def, &ht);
+	double w = text_width(text, ht), k = w > room ? fmax(0.6, room / w) : 1.0;
 	pl_text(text, buf, sizeof buf);
 	group_open(fr, cls, NULL);
-	plmtex(side, disp, 0.5, 0.5, buf);
+	if (k < 1)
+		plschr(0, k * fr->scale);
+	plmtex(side, disp / k, 0.5, 0.5, buf);
+	if (k < 1)
+		plschr(0, fr->scale);
 	group_close(fr);
 }
 
@@ -357,17 +377,6 @@ static void legend_box(const struct pmm_plot_panel *pn, const double w[4], doubl
 	memcpy(box, cand[pick], sizeof cand[pick]);
 }
 
-/* The width of a label in mm, estimated from its characters (PLplot's own
- * string-length function is not in its public API): UTF-8 continuation
- * bytes do not count, and a sans-serif glyph is at most about 0.7 em wide. */
-static double text_width(const char *s, double ht)
-{
-	size_t n = 0;
-	for (; *s; s++)
-		n += ((unsigned char)*s & 0xC0) != 0x80;
-	return 0.7 * ht * (double)n;
-}
-
 static void draw_entry(const struct frame *fr, const struct entry *e, double x0, double x1,
 		       double y, double pad)
 {
@@ -440,9 +449,12 @@ static void draw_axes(const struct frame *fr, const struct pmm_plot_panel *pn, c
 	plcol0(COL_AXES);
 	plwidth(1.0);
 	plbox("bcnst", 0, 0, "bcnstv", 0, 0);
-	mtex(fr, "pmm-xlabel", "b", 2.8, pn->xlabel);
-	mtex(fr, "pmm-ylabel", "l", 5.6, pn->ylabel);
-	mtex(fr, "pmm-title", "t", 0.8, pn->title);
+	PLFLT vx0, vx1, vy0, vy1;
+	plgvpd(&vx0, &vx1, &vy0, &vy1);
+	const double w_mm = (vx1 - vx0) * fr->page_w, h_mm = (vy1 - vy0) * fr->page_h;
+	mtex(fr, "pmm-xlabel", "b", 2.8, pn->xlabel, w_mm);
+	mtex(fr, "pmm-ylabel", "l", 5.6, pn->ylabel, 0.9 * h_mm);
+	mtex(fr, "pmm-title", "t", 0.8, pn->title, w_mm);
 }
 
 /* The viewport of panel cell [x0,x1] x [y0,y1] (NDC), margins in characters. */
