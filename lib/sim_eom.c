@@ -10,6 +10,7 @@
 #include <gsl/gsl_errno.h>
 #include <math.h>
 #include <stdlib.h>
+#include <string.h>
 
 double sim_ramp_value(const sim_ramp *r, double t)
 {
@@ -42,23 +43,45 @@ void sim_eom_prime(const sim_eom *e, double t, const double y[], pmm_state *s)
 	s->ud = s->vd = s->rd = 0.0;
 }
 
-/* Solves M acc = b for the 3 x 3 mass matrix by Cramer's rule. */
-static int solve3(const double M[3][3], const double b[3], double x[3])
+/* The inverse of the 3 x 3 mass matrix by its adjugate. Returns -1 when it
+ * is singular. */
+static int invert3(const double M[3][3], double inv[3][3])
 {
-	double c00 = M[1][1] * M[2][2] - M[1][2] * M[2][1];
-	double c01 = M[1][2] * M[2][0] - M[1][0] * M[2][2];
-	double c02 = M[1][0] * M[2][1] - M[1][1] * M[2][0];
-	double det = M[0][0] * c00 + M[0][1] * c01 + M[0][2] * c02;
+	double c[3][3];
+	for (int i = 0; i < 3; i++)
+		for (int j = 0; j < 3; j++) {
+			int i1 = (i + 1) % 3, i2 = (i + 2) % 3, j1 = (j + 1) % 3, j2 = (j + 2) % 3;
+			c[i][j] = M[i1][j1] * M[i2][j2] - M[i1][j2] * M[i2][j1];
+		}
+	double det = M[0][0] * c[0][0] + M[0][1] * c[0][1] + M[0][2] * c[0][2];
 	if (!(fabs(det) > 0.0) || !isfinite(det))
 		return -1;
-	double inv = 1.0 / det;
-	x[0] = (b[0] * c00 + M[0][1] * (b[2] * M[1][2] - b[1] * M[2][2]) +
-		M[0][2] * (b[1] * M[2][1] - b[2] * M[1][1])) * inv;
-	x[1] = (M[0][0] * (b[1] * M[2][2] - b[2] * M[1][2]) + b[0] * c01 +
-		M[0][2] * (b[2] * M[1][0] - b[1] * M[2][0])) * inv;
-	x[2] = (M[0][0] * (b[2] * M[1][1] - b[1] * M[2][1]) +
-		M[0][1] * (b[1] * M[2][0] - b[2] * M[1][0]) + b[0] * c02) * inv;
+	for (int i = 0; i < 3; i++)
+		for (int j = 0; j < 3; j++)
+			inv[i][j] = c[j][i] / det;
 	return 0;
+}
+
+/* M^-1 for the added-mass matrix a, from the cache when a is the one seen
+ * last (always, for added-mass coefficients that do not depend on the
+ * state). */
+static const double (*mass_inverse(const sim_eom *e, const double a[3][3]))[3]
+{
+	struct sim_minv *c = (struct sim_minv *)&e->minv; /* a cache, not state */
+	if (c->valid && memcmp(c->a, a, sizeof c->a) == 0)
+		return c->inv;
+	double m = e->mass[PMM_MASS_M], Iz = e->mass[PMM_MASS_IZ], xg = e->mass[PMM_MASS_XG];
+	double M[3][3] = {
+		{ m - a[0][0], -a[0][1], -a[0][2] },
+		{ -a[1][0], m - a[1][1], m * xg - a[1][2] },
+		{ -a[2][0], m * xg - a[2][1], Iz - a[2][2] },
+	};
+	c->valid = 0;
+	if (invert3(M, c->inv) != 0)
+		return NULL;
+	memcpy(c->a, a, sizeof c->a);
+	c->valid = 1;
+	return c->inv;
 }
 
 int sim_eom_solve(const sim_eom *e, const pmm_state *s, double uU,
@@ -68,8 +91,7 @@ int sim_eom_solve(const sim_eom *e, const pmm_state *s, double uU,
 		(s->n < 0.0 && e->astern) ? e->astern : e->ahead;
 	double f[3], a[3][3];
 	pmm_model_eval_split(c, s, f, a);
-	double m = e->mass[PMM_MASS_M], Iz = e->mass[PMM_MASS_IZ];
-	double xg = e->mass[PMM_MASS_XG];
+	double m = e->mass[PMM_MASS_M], xg = e->mass[PMM_MASS_XG];
 	if (e->paper_rigid)
 		uU = 1.0;
 	double b[3] = {
@@ -77,12 +99,12 @@ int sim_eom_solve(const sim_eom *e, const pmm_state *s, double uU,
 		f[1] - m * uU * s->r,
 		f[2] - m * xg * uU * s->r,
 	};
-	double M[3][3] = {
-		{ m - a[0][0], -a[0][1], -a[0][2] },
-		{ -a[1][0], m - a[1][1], m * xg - a[1][2] },
-		{ -a[2][0], m * xg - a[2][1], Iz - a[2][2] },
-	};
-	return solve3(M, b, acc);
+	const double (*inv)[3] = mass_inverse(e, a);
+	if (!inv)
+		return -1;
+	for (int i = 0; i < 3; i++)
+		acc[i] = inv[i][0] * b[0] + inv[i][1] * b[1] + inv[i][2] * b[2];
+	return 0;
 }
 
 int sim_eom_rhs(double t, const double y[], double dydt[], void *params)

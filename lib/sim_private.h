@@ -37,6 +37,12 @@ typedef struct sim_eom {
 	int paper_rigid;
 	sim_ramp rudder, engine;
 	long nrhs;
+	/* the inverse mass matrix of the last added-mass matrix seen: constant
+	 * for the usual models, so the 3 x 3 solve becomes a product */
+	struct sim_minv {
+		int valid;
+		double a[3][3], inv[3][3];
+	} minv;
 } sim_eom;
 
 /* gsl_odeiv2 right-hand side; params is a sim_eom. Returns GSL_SUCCESS, or
