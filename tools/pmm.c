@@ -14,6 +14,7 @@ static const struct pmm_command commands[] = {
 	{"sim", "simulate manoeuvres (turning circle, zig-zag, spiral, stopping ...) with a model", cmd_sim},
 	{"verify", "simulate trial manoeuvres and compare with the trial values", cmd_verify},
 	{"mc", "Monte Carlo confidence of predicted manoeuvres from a campaign fit (covariance or bootstrap)", cmd_mc},
+	{"remedies", "collinearity remedies: ridge (GCV) and truncated SVD beside the selected model, and their manoeuvres", cmd_remedies},
 	{"plot", "figures (SVG, PDF, PNG) of fits and manoeuvres from the other commands' CSV", cmd_plot},
 };
 
