@@ -180,6 +180,26 @@ static void exact_linear(void)
 
 /* The same pure-sway run logged in mm, deg, kN and kN*m with the sway force
  * sign flipped in the log: the channel map's units and factor undo it. */
+/* The first stroke to port (y0 = -ya sin wt): the phase reference is the
+ * measured motion, so the components, and the derivatives, are the same as
+ * for a first stroke to starboard. */
+static void port_first(void)
+{
+	struct logspec g = {"sway_port", 'C', -0.2, 0, 0, 1, 1, 1, 1, 1, 120, 20, 0, 0};
+	write_log(&g);
+	write_campaign("port.ini", "yaw = psi rad\n",
+		       "[run P1]\nfile = sway_port.csv\nmode = C\nh_T = 11.9\nspeed = 0.5848\nfrequency = 0.3768\n");
+	pmm_campaign *c = load("port.ini");
+	pmm_run_result r;
+	if (c && analyse(c, "P1", &r) == PMM_OK) {
+		CHECK_REL(r.sway_amp, 0.2, 1e-9);
+		CHECK_REL(r.Y.out / r.v_amp, YV, 1e-7);
+		CHECK_REL(-r.Y.in / r.vdot_amp, YVD, 1e-7);
+		CHECK_REL(r.N.out / r.v_amp, NV, 1e-7);
+	}
+	pmm_campaign_free(c);
+}
+
 static void units_and_signs(void)
 {
 	struct logspec g = {"sway_units", 'C', 0.2, 0, 0, 1e-3, M_PI / 180, 1e3, 1e3, -1, 120, 20, 0, 0};
@@ -277,6 +297,7 @@ int main(void)
 	}
 	exact_linear();
 	units_and_signs();
+	port_first();
 	noisy();
 	static_drift();
 	if (getenv("PMM_KEEP_TMP")) { printf("kept %s\n", dir); return CHECK_DONE(); }
