@@ -15,7 +15,14 @@
 #include <stdlib.h>
 #include <string.h>
 
+/* The read block. The fuzz build makes it small (-DPMM_SERIES_BLOCK=4096),
+ * both because a 1 MiB allocation per read dominates a run under ASan and so
+ * that lines longer than a block are common there. */
+#ifdef PMM_SERIES_BLOCK
+#define BLOCK ((size_t)PMM_SERIES_BLOCK)
+#else
 #define BLOCK (1u << 20)
+#endif
 
 /* The state shared with libcsv's callbacks while reading one file. */
 struct reader {
@@ -309,7 +316,11 @@ static int process_line(struct reader *r, struct csv_parser *p, const char *s, s
 		csv_set_delim(p, (unsigned char)r->delim);
 		if (csv_parse(p, s, len, header_field, header_row, r) != len)
 			return csv_failed(r, p);
-		csv_fini(p, header_field, header_row, r);
+		/* an unterminated quote makes csv_fini fail without ending the
+		 * row: the next line would otherwise be read as more header */
+		if (csv_fini(p, header_field, header_row, r) != 0)
+			return fail(r, PMM_EPARSE, 0,
+				    "unterminated quoted field in the header row%s%s", "", "");
 		if (r->status != PMM_OK)
 			return r->status;
 		r->nfield = r->nhdr;

@@ -1,0 +1,62 @@
+/* What a campaign read without error must hold (shared by the campaign and
+ * runs-list harnesses): the particulars and every run's values finite and in
+ * the ranges docs/campaign-format.md states, so that no later stage divides
+ * by a zero length or carries an infinity into a derivative. */
+#ifndef PMM_FUZZ_CAMPAIGN_CHECK_H
+#define PMM_FUZZ_CAMPAIGN_CHECK_H
+
+#include "fuzz_common.h"
+
+#include <pmm/campaign.h>
+
+#include <math.h>
+#include <string.h>
+
+static inline int fuzz_positive(double x)
+{
+	return isfinite(x) && x > 0;
+}
+
+static inline void fuzz_check_campaign(const pmm_campaign *c)
+{
+	const pmm_ship *s = &c->ship;
+	FUZZ_ASSERT(fuzz_positive(s->lpp) && fuzz_positive(s->beam) && fuzz_positive(s->draught),
+		    "dimensions %g %g %g", s->lpp, s->beam, s->draught);
+	FUZZ_ASSERT(fuzz_positive(s->mass), "mass %g", s->mass);
+	FUZZ_ASSERT(fuzz_positive(s->iz), "iz %g", s->iz);
+	FUZZ_ASSERT(isfinite(s->xg) && isfinite(s->kzz), "xg %g kzz %g", s->xg, s->kzz);
+	FUZZ_ASSERT(fuzz_positive(s->rho) && fuzz_positive(s->scale), "rho %g scale %g", s->rho,
+		    s->scale);
+	for (int i = 0; i < PMM_CH_COUNT; i++)
+		FUZZ_ASSERT(isfinite(c->channel[i].factor) && c->channel[i].factor != 0,
+			    "channel %d factor %g", i, c->channel[i].factor);
+	const pmm_analysis_opts *a = &c->analysis;
+	FUZZ_ASSERT(a->harmonics >= 1 && a->harmonics <= 8, "harmonics %d", a->harmonics);
+	FUZZ_ASSERT(isfinite(a->skip_periods) && isfinite(a->frequency_search) &&
+			    isfinite(a->max_frequency_error) && isfinite(a->min_snr) &&
+			    isfinite(a->max_higher_share) && isfinite(a->max_step_ratio) &&
+			    isfinite(a->steady_skip) && isfinite(a->max_trend) &&
+			    isfinite(a->static_sway_tol) && isfinite(a->static_yaw_tol),
+		    "an analysis setting is not finite");
+	FUZZ_ASSERT(c->nrun > 0 && c->run, "no runs");
+	for (size_t i = 0; i < c->nrun; i++) {
+		const pmm_run *r = &c->run[i];
+		FUZZ_ASSERT(r->mode >= 'A' && r->mode <= 'F', "mode %d", r->mode);
+		FUZZ_ASSERT(r->file[0] && memchr(r->file, '\0', sizeof r->file), "file");
+		FUZZ_ASSERT(memchr(r->id, '\0', sizeof r->id), "id not terminated");
+		FUZZ_ASSERT(isfinite(r->h_t) && r->h_t > 1, "h_T %g", r->h_t);
+		FUZZ_ASSERT(fuzz_positive(r->speed), "speed %g", r->speed);
+		/* NaN marks a nominal value not given (an amplitude, a static
+		 * run's frequency); an infinity is never a value. */
+		FUZZ_ASSERT(isfinite(r->drift) && isfinite(r->rudder) && isfinite(r->eta),
+			    "run %s: drift %g rudder %g eta %g", r->id, r->drift, r->rudder, r->eta);
+		FUZZ_ASSERT(!isinf(r->sway_amplitude) && !isinf(r->yaw_amplitude) &&
+				    !isinf(r->surge_amplitude) && !isinf(r->omega),
+			    "run %s: an infinite amplitude or frequency", r->id);
+		FUZZ_ASSERT(!pmm_mode_is_dynamic(r->mode) || r->omega > 0, "omega %g", r->omega);
+		for (size_t k = 0; k < i; k++)
+			FUZZ_ASSERT(strcmp(c->run[k].id, r->id) != 0, "run id %s twice", r->id);
+	}
+}
+
+#endif
