@@ -68,9 +68,9 @@ say "demo: 7/7 pictures"
 "$pmm" plot fit rudder -m "$model" "$out/harmonics.csv" -o "$out/fig/fit-rudder.svg"
 "$pmm" plot fit sway -m "$model" "$out/harmonics.csv" -o "$out/fig/fit-sway.svg"
 "$pmm" plot fit yaw -m "$model" "$out/harmonics.csv" -o "$out/fig/fit-yaw.svg"
-"$pmm" plot manoeuvre track "$out"/sim/h*-turn.csv -o "$out/fig/turns.svg"
+"$pmm" plot manoeuvre track "$out"/sim/h*-turn.csv --trials "$data/trials.csv" -o "$out/fig/turns.svg"
 "$pmm" plot manoeuvre history "$out"/sim/h*-turn.csv -o "$out/fig/turn-history.svg"
-"$pmm" plot manoeuvre zigzag "$out"/sim/h*-zigzag.csv -o "$out/fig/zigzags.svg"
+"$pmm" plot manoeuvre zigzag "$out"/sim/h*-zigzag.csv --trials "$data/trials.csv" -o "$out/fig/zigzags.svg"
 "$pmm" plot manoeuvre spiral "$out"/sim/h*-spiral.csv -o "$out/fig/spirals.svg"
 "$pmm" plot manoeuvre track "$out"/sim/h*-coast.csv -o "$out/fig/coasting.svg" 2>/dev/null || true
 
