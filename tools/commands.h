@@ -19,6 +19,7 @@ int cmd_sim(int argc, char **argv);
 int cmd_verify(int argc, char **argv);
 int cmd_mc(int argc, char **argv);
 int cmd_remedies(int argc, char **argv);
+int cmd_sensitivity(int argc, char **argv);
 int cmd_plot(int argc, char **argv);
 
 /* Exit codes of the program. */

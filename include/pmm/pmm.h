@@ -13,6 +13,7 @@
 #include <pmm/trials.h>
 #include <pmm/mc.h>
 #include <pmm/shrink.h>
+#include <pmm/sensitivity.h>
 #include <pmm/plot.h>
 
 #endif
