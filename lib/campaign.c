@@ -262,6 +262,8 @@ static int channel_key(struct parse *p, const char *section, const char *name, c
 	if (n == 3 && (pmm_cfg_number(tok[2], &f, msg, sizeof msg) != 0 || f == 0.0))
 		return bad_value(p, section, name, value,
 				 "the third item is a non-zero factor (e.g. -1 to flip the sign)");
+	if (!isfinite(uf * f) || uf * f == 0.0)
+		return bad_value(p, section, name, value, "the factor times the unit is out of range");
 	ch->mapped = 1;
 	snprintf(ch->column, sizeof ch->column, "%s", tok[0]);
 	snprintf(ch->unit, sizeof ch->unit, "%s", unit);
@@ -414,6 +416,10 @@ static int run_set(pmm_run *r, const char *dir, const char *key, const char *val
 				char list[160];
 				snprintf(msg, msgsize, "unknown %s unit '%s' (expected one of: %s)",
 					 pmm_dimension_name(num[i].q), unit, pmm_unit_list(num[i].q, list, sizeof list));
+				return -1;
+			}
+			if (!isfinite(v * f)) {
+				snprintf(msg, msgsize, "'%s %s' is out of range in SI units", value, unit);
 				return -1;
 			}
 			*num[i].dst = v * f;
@@ -650,6 +656,10 @@ static int finish_ship(struct parse *p)
 		ship->kzz = s->has_kzz ? s->kzz : 0.25 * s->lpp;
 		ship->iz_assumed = !s->has_kzz;
 		ship->iz = s->mass * (ship->kzz * ship->kzz + ship->xg * ship->xg);
+		if (!(ship->iz > 0) || !isfinite(ship->iz))
+			return pmm_error_set(p->err, PMM_EDATA, p->path, s->line_mass, 0,
+					     "[ship] Iz = mass (k^2 + xG^2) = %g kg*m^2 is not a positive "
+					     "finite number", ship->iz);
 	}
 	if (!ship->name[0])
 		snprintf(ship->name, sizeof ship->name, "%s", "model");

@@ -5,6 +5,7 @@
 
 #include <pmm/error.h>
 #include <pmm/series.h>
+#include <math.h>
 #include <stdio.h>
 #include <string.h>
 #include <strings.h>
@@ -68,6 +69,10 @@ int pmm_cfg_quantity(const char *text, pmm_dimension q, const char *def_unit, do
 		char list[160];
 		snprintf(msg, msgsize, "unknown %s unit '%s' (expected one of: %s)", pmm_dimension_name(q),
 			 unit, pmm_unit_list(q, list, sizeof list));
+		return -1;
+	}
+	if (!isfinite(v * f)) {  /* 1e308 km: finite number, infinite in SI */
+		snprintf(msg, msgsize, "'%s' is out of range in SI units", text);
 		return -1;
 	}
 	*si = v * f;

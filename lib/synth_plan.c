@@ -202,7 +202,12 @@ static int list_item(pmm_synth_list *l, const char *num, double factor, char *ms
 			snprintf(msg, size, "more than %d values", PMM_SYNTH_LIST_MAX);
 			return -1;
 		}
-		l->v[l->n++] = (v[0] + (double)i * v[1]) * factor;
+		double x = (v[0] + (double)i * v[1]) * factor;
+		if (!isfinite(x)) {  /* finite in the file's unit, not in SI */
+			snprintf(msg, size, "'%s' is out of range in SI units", num);
+			return -1;
+		}
+		l->v[l->n++] = x;
 	}
 	return 0;
 }
@@ -432,6 +437,8 @@ static int channel_key(struct reader *r, const char *name, const char *value)
 	}
 	if (n == 3 && (pmm_cfg_number(tok[2], &f, msg, sizeof msg) != 0 || f == 0.0))
 		return bad_value(r, name, "the third item is a non-zero factor (e.g. -1 to flip the sign)");
+	if (!isfinite(uf * f) || uf * f == 0.0)
+		return bad_value(r, name, "the factor times the unit is out of range");
 	for (int i = 0; i < PMM_CH_COUNT; i++)
 		if (i != id && r->p->channel[i].mapped && !strcmp(r->p->channel[i].column, tok[0]))
 			return bad_value(r, name, "column name already used by another channel");
