@@ -84,6 +84,11 @@ include "$out/verify.md"
 section "The same with the reference model itself"
 include "$out/verify-truth.md"
 
+section "What was not measured: sensitivity to I'z, x'G, rudder rate and eta"
+printf 'The paper blames the unknown mass distribution for its largest discrepancies. One parameter\nat a time, on the reference model (pmm sensitivity):\n\n' >>"$r"
+figure sensitivity.svg "sensitivity of the tactical diameter and the first overshoot"
+include "$out/sensitivity.md"
+
 section "The fits in pictures"
 figure fit-drift.svg "X', Y', N' against drift angle, data and fitted curves"
 figure fit-rudder.svg "X', Y', N' against rudder angle"
@@ -97,5 +102,5 @@ cat >>"$r" <<EOT
 - table2.md, table2.csv: the significance report
 - tables.md, model.csv: Tables 3-5 and the fitted model file; model-2.0.csv: h/T 2.0
 - sim/: measures (Markdown) and time histories (CSV) of every manoeuvre
-- verify.md: predicted, trial and difference; fig/: the pictures (SVG)
+- verify.md: predicted, trial and difference; sensitivity.csv: the sweeps; fig/: the pictures (SVG)
 EOT

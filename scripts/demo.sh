@@ -73,6 +73,9 @@ say "demo: 7/7 pictures"
 "$pmm" plot manoeuvre zigzag "$out"/sim/h*-zigzag.csv --trials "$data/trials.csv" -o "$out/fig/zigzags.svg"
 "$pmm" plot manoeuvre spiral "$out"/sim/h*-spiral.csv -o "$out/fig/spirals.svg"
 "$pmm" plot manoeuvre track "$out"/sim/h*-coast.csv -o "$out/fig/coasting.svg" 2>/dev/null || true
+"$pmm" sensitivity "$truth" -f csv >"$out/sensitivity.csv"
+"$pmm" sensitivity "$truth" -f markdown >"$out/sensitivity.md"
+"$pmm" plot sensitivity "$out/sensitivity.csv" -o "$out/fig/sensitivity.svg"
 
 sh "$here/scripts/demo-report.sh" "$out" "$nruns" "$nflag"
 end=$(date +%s)

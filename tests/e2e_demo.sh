@@ -22,7 +22,7 @@ check "report written" '[ -s "$R" ]'
 check "demo within a minute ($((end - start)) s)" '[ $((end - start)) -le 60 ]'
 for s in "## Assumptions" "## Table 2: the significance report" "## Tables 3-5: the fitted coefficients" \
 	"### Table 3:" "### Table 4:" "### Table 5:" "## Turning circles" "## 20/20 zig-zags" "## Spirals" \
-	"## Stopping" "## Comparison with the trials" "## The fits in pictures"; do
+	"## Stopping" "## Comparison with the trials" "## What was not measured" "## The fits in pictures"; do
 	check "section '$s'" 'grep -qF -- "$s" "$R"'
 done
 check "the cross-coupling reading is stated" 'grep -q "labels exchanged" "$R"'
@@ -33,7 +33,7 @@ check "Table 2 ends at model 4" 'grep -q "chosen: model 4" "$T/demo/table2.md"'
 check "Table 2 names model 4's terms" 'grep -qF "removed vnn" "$T/demo/table2.md"'
 check "trial overshoots 9.5, 11.2, 7.8 deg" 'grep -q "9.5" "$T/demo/verify.md" && grep -q "11.2" "$T/demo/verify.md" && grep -q "7.8" "$T/demo/verify.md"'
 check "fitted model file" '"$PMM" table "$T/demo/model.csv" -e N >/dev/null 2>&1'
-for f in fit-drift fit-rudder fit-sway fit-yaw turns turn-history zigzags spirals; do
+for f in fit-drift fit-rudder fit-sway fit-yaw turns turn-history zigzags spirals sensitivity; do
 	check "figure $f.svg" 'head -c 400 "$T/demo/fig/$f.svg" | grep -q "<svg"'
 	check "figure $f.svg is linked" 'grep -q "fig/$f.svg" "$R"'
 done

@@ -223,4 +223,12 @@ void pmm_plot_man_opts_default(pmm_plot_man_opts *o, int kind);
 int pmm_plot_manoeuvre(const char *const *paths, size_t n, const pmm_plot_man_opts *o,
 		       pmm_plot **out, pmm_error *err);
 
+/* ---- sensitivity (docs/plots.md) ---- */
+
+/* The figure of a `pmm sensitivity -f csv` table: the tactical diameter and
+ * the 20/20 first overshoot against the radius of gyration, x'G and the rudder
+ * rate, one series per depth. *out is the caller's (pmm_plot_free). Errors:
+ * the table's own (file, line, field), PMM_ENOTFOUND for a missing column. */
+int pmm_plot_sensitivity(const char *path, pmm_plot **out, pmm_error *err);
+
 #endif
