@@ -3,44 +3,25 @@
  * draw. splitmix64 (Steele, Lea, Flood 2014) spreads (seed, stream) into
  * the 256-bit state of xoshiro256** (Blackman, Vigna 2018); normal deviates
  * by Marsaglia's polar method. */
+#include "xoshiro.h"
+
 #include <pmm/mc.h>
 
 #include <math.h>
 
-static uint64_t splitmix64(uint64_t *x)
-{
-	uint64_t z = (*x += 0x9E3779B97F4A7C15ull);
-	z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-	z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-	return z ^ (z >> 31);
-}
-
 void pmm_mc_rng_init(pmm_mc_rng *r, uint64_t seed, uint64_t stream)
 {
 	uint64_t a = seed, b = stream ^ 0x6A09E667F3BCC909ull;
-	uint64_t x = splitmix64(&a) ^ splitmix64(&b);
+	uint64_t x = pmm_splitmix64(&a) ^ pmm_splitmix64(&b);
 	for (int i = 0; i < 4; i++)
-		r->s[i] = splitmix64(&x);
+		r->s[i] = pmm_splitmix64(&x);
 	r->have_spare = 0;
 	r->spare = 0.0;
 }
 
-static uint64_t rotl(uint64_t x, int k)
-{
-	return (x << k) | (x >> (64 - k));
-}
-
 uint64_t pmm_mc_rng_next(pmm_mc_rng *r)
 {
-	uint64_t *s = r->s;
-	uint64_t out = rotl(s[1] * 5, 7) * 9, t = s[1] << 17;
-	s[2] ^= s[0];
-	s[3] ^= s[1];
-	s[1] ^= s[2];
-	s[0] ^= s[3];
-	s[2] ^= t;
-	s[3] = rotl(s[3], 45);
-	return out;
+	return pmm_xoshiro_next(r->s);
 }
 
 double pmm_mc_rng_uniform(pmm_mc_rng *r)

@@ -10,6 +10,7 @@
  * noise generator (xoshiro256** seeded through splitmix64, Gaussian by
  * Marsaglia's polar method) is implemented here, not taken from a library, so
  * that a seed gives the same numbers everywhere. */
+#include "xoshiro.h"
 #include <pmm/synth.h>
 
 #include <math.h>
@@ -199,38 +200,17 @@ typedef struct rng {
 	double spare;
 } rng;
 
-static uint64_t splitmix64(uint64_t *x)
-{
-	uint64_t z = (*x += 0x9e3779b97f4a7c15ull);
-	z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-	z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-	return z ^ (z >> 31);
-}
-
 static void rng_seed(rng *g, uint64_t seed)
 {
 	for (int i = 0; i < 4; i++)
-		g->s[i] = splitmix64(&seed);
+		g->s[i] = pmm_splitmix64(&seed);
 	g->has_spare = 0;
 	g->spare = 0.0;
 }
 
-static uint64_t rotl(uint64_t x, int k)
-{
-	return (x << k) | (x >> (64 - k));
-}
-
 static uint64_t rng_next(rng *g)
 {
-	uint64_t *s = g->s;
-	uint64_t result = rotl(s[1] * 5, 7) * 9, t = s[1] << 17;
-	s[2] ^= s[0];
-	s[3] ^= s[1];
-	s[1] ^= s[2];
-	s[0] ^= s[3];
-	s[2] ^= t;
-	s[3] = rotl(s[3], 45);
-	return result;
+	return pmm_xoshiro_next(g->s);
 }
 
 /* Uniform in (-1, 1): 53 random bits, centred. */
@@ -263,8 +243,8 @@ uint64_t pmm_synth_run_seed(uint64_t plan_seed, const char *run_id)
 	uint64_t h = 0xcbf29ce484222325ull; /* FNV-1a of the id */
 	for (const char *p = run_id ? run_id : ""; *p; p++)
 		h = (h ^ (unsigned char)*p) * 0x100000001b3ull;
-	uint64_t x = plan_seed ^ rotl(h, 32);
-	return splitmix64(&x) ^ h;
+	uint64_t x = plan_seed ^ pmm_rotl64(h, 32);
+	return pmm_splitmix64(&x) ^ h;
 }
 
 int pmm_synth_run(const pmm_synth_setup *s, const pmm_synth_motion *m, double rate, size_t n,
