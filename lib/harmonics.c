@@ -62,7 +62,8 @@ typedef struct harm_normal {
  * addition, whose error grows only linearly with k. */
 /* Non-zero when the block's times are evenly spaced so closely that rotating
  * the first sample's phase by omega*h per step loses nothing (the phase error
- * of a time stamp off the grid stays below 1e-13 rad): then one cos and sin
+ * of a time stamp off the grid stays below 1e-13 rad, or within the stamps'
+ * own rounding): then one cos and sin
  * per block replace one per sample. Logs written by a clocked logger are like
  * that; jittered ones take the general path. */
 static int harm_even_block(const double *t, size_t len, double omega, double *h)
@@ -70,7 +71,9 @@ static int harm_even_block(const double *t, size_t len, double omega, double *h)
 	if (len < 4)
 		return 0;
 	*h = (t[len - 1] - t[0]) / (double)(len - 1);
-	const double tol = 1e-13 / omega;
+	/* off the grid by less than 1e-13 rad of phase, or than the rounding of
+	 * the time stamps themselves (a few ulp of t) */
+	const double tol = fmax(1e-13 / omega, 8 * DBL_EPSILON * fmax(fabs(t[0]), fabs(t[len - 1])));
 	for (size_t j = 1; j < len - 1; j++)
 		if (!(fabs(t[j] - (t[0] + (double)j * *h)) <= tol))  /* NaN too */
 			return 0;
