@@ -97,11 +97,32 @@ static int make_dir(const char *path, pmm_error *err)
 	return pmm_error_set(err, PMM_EIO, path, 0, 0, "cannot create the folder (%s)", strerror(errno));
 }
 
+/* Every file is written as PATH.tmp and renamed to PATH when complete, so
+ * that a failed write (disk full, a size limit) never leaves a half-written
+ * file under a name that looks finished. */
+static FILE *open_tmp(const char *path)
+{
+	char tmp[2 * PMM_PATH_MAX + 8];
+	snprintf(tmp, sizeof tmp, "%s.tmp", path);
+	return fopen(tmp, "w");
+}
+
 static int close_file(FILE *f, const char *path, pmm_error *err)
 {
+	char tmp[2 * PMM_PATH_MAX + 8];
+	snprintf(tmp, sizeof tmp, "%s.tmp", path);
 	int bad = ferror(f);
-	if (fclose(f) != 0 || bad)
-		return pmm_error_set(err, PMM_EIO, path, 0, 0, "write failed");
+	if (fclose(f) != 0 || bad) {
+		remove(tmp);
+		return pmm_error_set(err, PMM_EIO, path, 0, 0, "write failed (%s)",
+				     errno ? strerror(errno) : "I/O error");
+	}
+	if (rename(tmp, path) != 0) {
+		int e = errno;
+		remove(tmp);
+		return pmm_error_set(err, PMM_EIO, path, 0, 0, "cannot rename %s into place (%s)", tmp,
+				     strerror(e));
+	}
 	return PMM_OK;
 }
 
@@ -167,7 +188,7 @@ static int write_log(struct writer *w, const pmm_synth_planned *r)
 		free(buf);
 		return pmm_error_set(w->err, st, path, 0, 0, "cannot synthesise run %s", r->id);
 	}
-	FILE *f = fopen(path, "w");
+	FILE *f = open_tmp(path);
 	if (!f) {
 		free(buf);
 		return pmm_error_set(w->err, PMM_EIO, path, 0, 0, "cannot write (%s)", strerror(errno));
@@ -231,7 +252,7 @@ static int write_runs(struct writer *w, const pmm_synth_planned *run, size_t n)
 {
 	char path[2 * PMM_PATH_MAX];
 	snprintf(path, sizeof path, "%s/runs.csv", w->dir);
-	FILE *f = fopen(path, "w");
+	FILE *f = open_tmp(path);
 	if (!f)
 		return pmm_error_set(w->err, PMM_EIO, path, 0, 0, "cannot write (%s)", strerror(errno));
 	fprintf(f, "# runs of '%s' (pmm synth): nominal values; the logs hold the motion itself\n",
@@ -343,7 +364,7 @@ static int write_campaign(struct writer *w, const pmm_model *m, const pmm_synth_
 	const pmm_synth_plan *p = w->p;
 	char path[2 * PMM_PATH_MAX], b[40];
 	snprintf(path, sizeof path, "%s/campaign.ini", w->dir);
-	FILE *f = fopen(path, "w");
+	FILE *f = open_tmp(path);
 	if (!f)
 		return pmm_error_set(w->err, PMM_EIO, path, 0, 0, "cannot write (%s)", strerror(errno));
 	header_comments(f, w);
@@ -442,6 +463,15 @@ int pmm_synth_write(const pmm_model *model, const char *model_label, const pmm_s
 	st = make_dir(dir, err);
 	if (st == PMM_OK)
 		st = make_dir(runs_dir, err);
+	if (st == PMM_OK) {
+		/* campaign.ini is removed first and written last: a folder holding
+		 * one is a complete campaign, never a half-regenerated mixture */
+		char ini[2 * PMM_PATH_MAX];
+		snprintf(ini, sizeof ini, "%s/campaign.ini", dir);
+		if (remove(ini) != 0 && errno != ENOENT)
+			st = pmm_error_set(err, PMM_EIO, ini, 0, 0, "cannot remove the old campaign file (%s)",
+					   strerror(errno));
+	}
 	if (st == PMM_OK)
 		st = write_logs(&w, model, run, n);
 	if (st == PMM_OK)

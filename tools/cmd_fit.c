@@ -483,6 +483,8 @@ static int fit_all(const pmm_campaign *c, const struct opts *o)
 		if (st != PMM_OK) {
 			remove(tmp);
 			code = pmm_cli_report("fit", st, &err);
+			if (st == PMM_EIO)  /* the campaign was good: a failed write */
+				code = PMM_EXIT_FAIL;
 		} else {
 			fprintf(stderr, "pmm fit: model written to %s (%zu conditions)\n", o->output, f->ncond);
 		}

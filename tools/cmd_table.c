@@ -105,9 +105,22 @@ int cmd_table(int argc, char **argv)
 		m = r;
 		snprintf(note, sizeof note, "pmm %s table: %s interpolated to h/T %g (linear in T/h)%s",
 			 pmm_version(), argv[optind], h_t, outside ? ", EXTRAPOLATED" : "");
-		if (output && (st = pmm_model_write(m, output, &err)) != PMM_OK) {
-			pmm_model_free(m);
-			return pmm_cli_report("table", st, &err);
+		if (output) {
+			/* under a temporary name, renamed when complete (as pmm fit -o):
+			 * a failed write leaves no half-written model behind */
+			char tmp[4096];
+			if ((size_t)snprintf(tmp, sizeof tmp, "%s.tmp", output) >= sizeof tmp)
+				st = pmm_error_set(&err, PMM_EIO, output, 0, 0, "path too long");
+			else
+				st = pmm_model_write(m, tmp, &err);
+			if (st == PMM_OK && rename(tmp, output) != 0)
+				st = pmm_error_set(&err, PMM_EIO, output, 0, 0, "cannot rename %s into place", tmp);
+			if (st != PMM_OK) {
+				remove(tmp);
+				pmm_model_free(m);
+				int code = pmm_cli_report("table", st, &err);
+				return st == PMM_EIO ? PMM_EXIT_FAIL : code;  /* the input was good */
+			}
 		}
 	}
 	ro.note = note;
