@@ -399,18 +399,39 @@ static int estimate_frequency(const double *t, size_t n, const double *x, double
 	return st;
 }
 
-/* Fits a motion signal given as a position (pos) or as a rate (rate), and
- * returns the position series. */
-static int fit_motion(const double *t, size_t i0, size_t n, const double *pos, const double *rate,
-		      double omega, int K, pmm_fourier *out)
+/* Fits the motion signals present (sway and yaw, each given as a position
+ * or as a rate) in one pass over the shared time base, and turns rates into
+ * positions. has[c] says which of out[0] (sway) and out[1] (yaw) were
+ * fitted. */
+static int fit_motions(const double *t, size_t i0, size_t n, const double *pos[2],
+		       const double *rate[2], double omega, int K, pmm_fourier out[2], int has[2])
 {
-	const double *x = pos ? pos + i0 : rate + i0;
-	int st = pmm_harmonic_fit(t + i0, n, &x, 1, omega, 0.0, K, out);
-	if (st != PMM_OK || pos)
+	const double *x[2];
+	int which[2];
+	size_t nch = 0;
+	for (int c = 0; c < 2; c++) {
+		has[c] = 0;
+		if (pos[c] || rate[c]) {
+			x[nch] = (pos[c] ? pos[c] : rate[c]) + i0;
+			which[nch++] = c;
+		}
+	}
+	if (nch == 0)
+		return PMM_OK;
+	pmm_fourier f[2];
+	int st = pmm_harmonic_fit(t + i0, n, x, nch, omega, 0.0, K, f);
+	if (st != PMM_OK)
 		return st;
-	pmm_fourier vel = *out;
-	double drift;
-	pmm_fourier_integrate(&vel, out, &drift);
+	for (size_t j = 0; j < nch; j++) {
+		int c = which[j];
+		if (pos[c]) {
+			out[c] = f[j];
+		} else {
+			double drift;
+			pmm_fourier_integrate(&f[j], &out[c], &drift);
+		}
+		has[c] = 1;
+	}
 	return PMM_OK;
 }
 
@@ -568,13 +589,19 @@ static int analyse_dynamic(const pmm_campaign *c, const pmm_run *r, pmm_series *
 	} else {
 		mo.speed_const = speed ? window_stats(t, speed, i0, i1).mean : r->speed;
 	}
-	if (st == PMM_OK && (sway || swayv)) {
-		st = fit_motion(t, i0, m, sway, swayv, omega, K, &mo.sway);
-		mo.has_sway = (st == PMM_OK);
-	}
-	if (st == PMM_OK && (yaw || yawr)) {
-		st = fit_motion(t, i0, m, yaw, yawr, omega, K, &mo.yaw);
-		mo.has_yaw = (st == PMM_OK);
+	if (st == PMM_OK) {
+		const double *pos[2] = {sway, yaw}, *rate[2] = {swayv, yawr};
+		pmm_fourier fm[2];
+		int has[2];
+		st = fit_motions(t, i0, m, pos, rate, omega, K, fm, has);
+		if (st == PMM_OK && has[0]) {
+			mo.sway = fm[0];
+			mo.has_sway = 1;
+		}
+		if (st == PMM_OK && has[1]) {
+			mo.yaw = fm[1];
+			mo.has_yaw = 1;
+		}
 	}
 	if (st == PMM_OK && !yaw && !yawr)
 		mo.yaw_const = r->drift;
