@@ -54,37 +54,22 @@ const char *pmm_scan_number(const char *p, const char *end, double *out)
 		neg = (*p == '-');
 		p++;
 	}
+	/* All digits go into m; more than 19 of them (counting leading zeros)
+	 * could overflow it, and such numbers take the strtod path. */
 	uint64_t m = 0;
-	int nd = 0;         /* significant digits in m (leading zeros do not count) */
-	int exp10 = 0;
-	unsigned dropped = 0; /* non-zero digits beyond the 19 kept: value not exact */
 	const char *q = p;
-	for (; p < end && (unsigned)(*p - '0') < 10; p++) {
-		unsigned d = (unsigned)(*p - '0');
-		if (nd < 19) {
-			m = m * 10 + d;
-			nd += (m != 0);
-		} else {
-			exp10++;
-			dropped |= d;
-		}
-	}
-	int any = p > q;
+	for (unsigned d; p < end && (d = (unsigned)(*p - '0')) < 10; p++)
+		m = m * 10 + d;
+	long ndig = p - q;
+	int exp10 = 0;
 	if (p < end && *p == '.') {
-		q = ++p;
-		for (; p < end && (unsigned)(*p - '0') < 10; p++) {
-			unsigned d = (unsigned)(*p - '0');
-			if (nd < 19) {
-				m = m * 10 + d;
-				nd += (m != 0);
-				exp10--;
-			} else {
-				dropped |= d;
-			}
-		}
-		any |= p > q;
+		const char *f = ++p;
+		for (unsigned d; p < end && (d = (unsigned)(*p - '0')) < 10; p++)
+			m = m * 10 + d;
+		exp10 = (int)-(p - f);
+		ndig += p - f;
 	}
-	if (!any)
+	if (ndig == 0)
 		return NULL;
 	if (p < end && (*p == 'e' || *p == 'E')) {
 		p++;
@@ -101,11 +86,13 @@ const char *pmm_scan_number(const char *p, const char *end, double *out)
 				e = e * 10 + (*p - '0');
 		exp10 += eneg ? -e : e;
 	}
+	if (ndig > 19)
+		return parse_slow(s, (size_t)(p - s), out) == 0 ? p : NULL;
 	if (m == 0) {
 		*out = neg ? -0.0 : 0.0;
 		return p;
 	}
-	if (!dropped && m <= (UINT64_C(1) << 53) && exp10 >= -22 && exp10 <= 22) {
+	if (m <= (UINT64_C(1) << 53) && exp10 >= -22 && exp10 <= 22) {
 		double v = (double)m;
 		v = exp10 < 0 ? v / pow10_exact[-exp10] : v * pow10_exact[exp10];
 		*out = neg ? -v : v;
