@@ -752,6 +752,14 @@ int pmm_analyse_run_samples(const pmm_campaign *c, const pmm_run *r, pmm_run_res
 		st = pmm_error_set(err, PMM_EDATA, r->file, 0, 0,
 				   "run '%s': the mean carriage speed is %.4g m/s; the prime system needs U > 0",
 				   r->id, res->U);
+	/* a speed that is positive but tiny (1e-200 m/s) makes 1/2 rho U^2
+	 * underflow: the prime forces would be infinite, yet flagged ok */
+	const pmm_component *comp[] = {&res->X, &res->Y, &res->N};
+	for (int k = 0; st == PMM_OK && k < 3; k++)
+		if (!isfinite(comp[k]->mean) || !isfinite(comp[k]->in) || !isfinite(comp[k]->out))
+			st = pmm_error_set(err, PMM_EDATA, r->file, 0, 0,
+					   "run '%s': %c' is not finite in the prime system (mean carriage "
+					   "speed %.4g m/s)", r->id, "XYN"[k], res->U);
 	if (st == PMM_OK) {
 		res->fn = res->U / sqrt(G_ACCEL * c->ship.lpp);
 		res->lpp = c->ship.lpp;
