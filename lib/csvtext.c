@@ -108,7 +108,12 @@ int pmm_csv_each_row(const char *path, pmm_csv_row_fn fn, void *user, pmm_error 
 							 csv_strerror(csv_error(&p)));
 			break;
 		}
-		in_quote_row = r.n > 0; /* a quoted field runs on to the next line */
+		/* a quoted field runs on to the next line while the quotes seen in
+		 * the row are odd in number ("" inside a field counts twice); the
+		 * fields delivered so far (r.n) miss a first field that runs on,
+		 * whose next line would then be skipped as a comment or blank */
+		for (ssize_t k = 0; k < len; k++)
+			in_quote_row ^= line[k] == '"';
 	}
 	if (r.status == PMM_OK && ferror(fp))
 		r.status = pmm_error_set(err, PMM_EIO, path, r.line, 0, "read error");

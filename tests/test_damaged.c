@@ -1,7 +1,8 @@
 /* Damaged run logs through the library's reader (issue 9, docs/robustness.md):
  * a log that changes while it is read, truncated in every way a crashed
  * logger or a full disk leaves it, rows that straddle the reader's 1 MiB
- * read blocks, binary garbage, a folder in place of a file.
+ * read blocks, binary garbage, a folder in place of a file; and a runs list
+ * edited in a spreadsheet, with a cell that runs over several lines.
  *
  * "Changes while read" is made deterministic with a FIFO: a child process
  * is the logger, and however the scheduler interleaves its writes with the
@@ -11,6 +12,7 @@
  * file. */
 #include "check.h"
 
+#include <pmm/campaign.h>
 #include <pmm/series.h>
 
 #include <errno.h>
@@ -351,11 +353,36 @@ static void test_not_a_log(void)
 	      "missing: %d %s", st, err.text);
 }
 
+/* A spreadsheet cell with line breaks: a line inside the quotes that starts
+ * with '#', or is blank, is part of the cell, not a comment or a blank line
+ * (lib/csvtext.c once decided that from the fields already read, which
+ * missed a first field running over). */
+static void test_multiline_cell(void)
+{
+	put("ml.ini", "[campaign]\nname = ml\nruns = ml-runs.csv\n[ship]\nlpp = 8\nbeam = 1\n"
+		      "draught = 0.5\nmass = 4000\n");
+	put("ml-runs.csv", "id,file,mode,h_T,speed,note\n\"A1\n# part of the id\n\n\",r.csv,A,11.9,0.5,"
+			   "\"two\n\nlines\"\nA2,r.csv,A,11.9,0.5,\n");
+	char p[128];
+	path_of(p, sizeof p, "ml.ini");
+	pmm_campaign *c = NULL;
+	pmm_error err;
+	int st = pmm_campaign_read(p, &c, &err);
+	CHECK(st == PMM_OK, "multi-line cells: %s", err.text);
+	if (c) {
+		CHECK(c->nrun == 2, "%zu runs", c->nrun);
+		CHECK(!strcmp(c->run[0].id, "A1\n# part of the id\n\n"), "id [%s]", c->run[0].id);
+		CHECK(c->nrun == 2 && c->run[1].line == 8, "second run on line %ld",
+		      c->nrun == 2 ? c->run[1].line : 0L);
+	}
+	pmm_campaign_free(c);
+}
+
 static void cleanup(void)
 {
 	static const char *const files[] = {"whole.csv", "grow.fifo", "dies.fifo", "restart.fifo",
 					    "moving.csv", "cut.csv", "big.csv", "garbage.bin",
-					    "nul.csv"};
+					    "nul.csv", "ml.ini", "ml-runs.csv"};
 	char p[128];
 	for (size_t i = 0; i < sizeof files / sizeof files[0]; i++) {
 		path_of(p, sizeof p, files[i]);
@@ -379,6 +406,7 @@ int main(void)
 	test_truncated_last_row();
 	test_block_boundaries();
 	test_not_a_log();
+	test_multiline_cell();
 	cleanup();
 	return CHECK_DONE();
 }
