@@ -2,12 +2,14 @@
 #   make demo   install what is missing, build, run pmm on the shipped Esso Osaka campaign
 #   make test   install what is missing, build, run the whole test suite (ctest)
 # Others: make build, make test-sanitize (the suite under ASan+UBSan), make bench, make clean.
+# Hardening: make fuzz (each parser's libFuzzer harness for FUZZ_TIME s, fuzz/run.sh),
+#            make valgrind (the kept fuzz inputs and the end-to-end tests under valgrind).
 BUILD    ?= build
 ASANBUILD ?= build-sanitize
 JOBS     ?= $(shell nproc 2>/dev/null || echo 2)
 CMAKEFLAGS ?=
 
-.PHONY: all deps build demo test test-sanitize bench clean
+.PHONY: all deps build demo test test-sanitize bench clean fuzz valgrind
 
 all: build
 
@@ -34,6 +36,25 @@ test-sanitize: deps
 
 bench: build
 	sh scripts/bench.sh $(BUILD)
+
+fuzz: deps
+	sh fuzz/run.sh
+
+# The wrapper makes any memory error or definite leak exit 99, which every
+# end-to-end test reports as a wrong exit code; -q keeps stderr to pmm's own
+# messages, which the tests check.
+VALGRIND ?= valgrind -q --error-exitcode=99 --leak-check=full --show-leak-kinds=definite,indirect --errors-for-leak-kinds=definite,indirect
+valgrind: build
+	RUNNER="$(VALGRIND)" sh tests/regress_inputs.sh $(BUILD)
+	printf '#!/bin/sh\nexec $(VALGRIND) "%s" "$$@"\n' "$(abspath $(BUILD))/pmm" > $(BUILD)/pmm-valgrind
+	chmod +x $(BUILD)/pmm-valgrind
+	cd $(BUILD) && fail=0; for t in $(CURDIR)/tests/e2e_*.sh; do \
+		echo "valgrind: $$t"; sh $$t $(abspath $(BUILD))/pmm-valgrind $(CURDIR) >$$(basename $$t).valgrind.log 2>&1 \
+		|| { fail=1; echo "FAIL: $$t (see $(BUILD)/$$(basename $$t).valgrind.log)"; tail -n 20 $$(basename $$t).valgrind.log; }; \
+	done; for d in $(CURDIR)/testdata/bad/*/; do \
+		sh $(CURDIR)/tests/bad_input.sh $(abspath $(BUILD))/pmm-valgrind $$d >bad.valgrind.log 2>&1 \
+		|| { fail=1; echo "FAIL: $$d"; cat bad.valgrind.log; }; \
+	done; exit $$fail
 
 clean:
 	rm -rf $(BUILD) $(ASANBUILD)

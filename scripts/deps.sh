@@ -6,7 +6,7 @@
 set -eu
 
 PKGS="build-essential cmake pkg-config libgsl-dev libsuitesparse-dev libcsv-dev
-libinih-dev libplplot-dev libxml2-utils"
+libinih-dev libplplot-dev libxml2-utils clang libclang-rt-14-dev valgrind"
 
 missing=""
 for p in $PKGS; do
