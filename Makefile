@@ -43,12 +43,16 @@ fuzz: deps
 # The wrapper makes any memory error or definite leak exit 99, which every
 # end-to-end test reports as a wrong exit code; -q keeps stderr to pmm's own
 # messages, which the tests check.
+# e2e_demo is skipped: it checks that the demo takes under a minute, which
+# valgrind's slowdown (10-50x) makes false without any memory error.
 VALGRIND ?= valgrind -q --error-exitcode=99 --leak-check=full --show-leak-kinds=definite,indirect --errors-for-leak-kinds=definite,indirect
+VALGRIND_SKIP ?= e2e_demo
 valgrind: build
 	RUNNER="$(VALGRIND)" sh tests/regress_inputs.sh $(BUILD)
 	printf '#!/bin/sh\nexec $(VALGRIND) "%s" "$$@"\n' "$(abspath $(BUILD))/pmm" > $(BUILD)/pmm-valgrind
 	chmod +x $(BUILD)/pmm-valgrind
 	cd $(BUILD) && fail=0; for t in $(CURDIR)/tests/e2e_*.sh; do \
+		case " $(VALGRIND_SKIP) " in *" $$(basename $$t .sh) "*) echo "valgrind: skipped $$t"; continue;; esac; \
 		echo "valgrind: $$t"; sh $$t $(abspath $(BUILD))/pmm-valgrind $(CURDIR) >$$(basename $$t).valgrind.log 2>&1 \
 		|| { fail=1; echo "FAIL: $$t (see $(BUILD)/$$(basename $$t).valgrind.log)"; tail -n 20 $$(basename $$t).valgrind.log; }; \
 	done; for d in $(CURDIR)/testdata/bad/*/; do \
