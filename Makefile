@@ -43,9 +43,11 @@ fuzz: deps
 # The wrapper makes any memory error or definite leak exit 99, which every
 # end-to-end test reports as a wrong exit code; -q keeps stderr to pmm's own
 # messages, which the tests check.
-# e2e_demo is skipped: it checks that the demo takes under a minute, which
+# fuzz/valgrind.supp holds the leaks of third-party start-up code (Qt under
+# PLplot's qt driver). e2e_demo is skipped: it checks that the demo takes under a minute, which
 # valgrind's slowdown (10-50x) makes false without any memory error.
-VALGRIND ?= valgrind -q --error-exitcode=99 --leak-check=full --show-leak-kinds=definite,indirect --errors-for-leak-kinds=definite,indirect
+VALGRIND ?= valgrind -q --error-exitcode=99 --leak-check=full --show-leak-kinds=definite,indirect \
+	--errors-for-leak-kinds=definite,indirect --suppressions=$(CURDIR)/fuzz/valgrind.supp
 VALGRIND_SKIP ?= e2e_demo
 valgrind: build
 	RUNNER="$(VALGRIND)" sh tests/regress_inputs.sh $(BUILD)
