@@ -7,6 +7,7 @@
 #include <math.h>
 #include <stdarg.h>
 #include <stdlib.h>
+#include <string.h>
 
 int pmm_cli_flush_stdout(void)
 {
@@ -72,5 +73,18 @@ int pmm_cli_parse_int(const char *s, long lo, long hi, long *out)
 	if (errno || *end || v < lo || v > hi)
 		return -1;
 	*out = v;
+	return 0;
+}
+
+int pmm_cli_parse_format(const char *cmd, const char *s, enum pmm_cli_fmt *fmt)
+{
+	if (!strcmp(s, "csv"))
+		*fmt = FMT_CSV;
+	else if (!strcmp(s, "text"))
+		*fmt = FMT_TEXT;
+	else if (!strcmp(s, "markdown") || !strcmp(s, "md"))
+		*fmt = FMT_MD;
+	else
+		return pmm_cli_usage_error(cmd, "unknown format '%s' (csv, text or markdown)", s);
 	return 0;
 }

@@ -42,10 +42,9 @@ static const char usage_text[] =
 	"\n"
 	"Exit status: 0 ok, 1 a failed computation or write, 2 bad usage or bad input.\n";
 
-enum fmt { FMT_CSV, FMT_TEXT, FMT_MD };
 
 struct opts {
-	enum fmt fmt;
+	enum pmm_cli_fmt fmt;
 	int linear, keep_going;
 	char **only;
 	int nonly;
@@ -148,7 +147,7 @@ static void people_table(const pmm_campaign *c, const pmm_run_result *res, size_
 	}
 }
 
-static void linear_table(const pmm_campaign *c, const pmm_linear *lin, size_t n, enum fmt fmt)
+static void linear_table(const pmm_campaign *c, const pmm_linear *lin, size_t n, enum pmm_cli_fmt fmt)
 {
 	int inertia = 0;
 	for (size_t i = 0; i < n; i++)
@@ -203,14 +202,8 @@ static int parse_args(int argc, char **argv, struct opts *o)
 	while ((ch = getopt_long(argc, argv, "f:lr:kh", longopts, NULL)) != -1) {
 		switch (ch) {
 		case 'f':
-			if (!strcmp(optarg, "csv"))
-				o->fmt = FMT_CSV;
-			else if (!strcmp(optarg, "text"))
-				o->fmt = FMT_TEXT;
-			else if (!strcmp(optarg, "markdown") || !strcmp(optarg, "md"))
-				o->fmt = FMT_MD;
-			else
-				return pmm_cli_usage_error("harmonics", "unknown format '%s' (csv, text, markdown)", optarg);
+			if (pmm_cli_parse_format("harmonics", optarg, &o->fmt))
+				return PMM_EXIT_USAGE;
 			break;
 		case 'l':
 			o->linear = 1;

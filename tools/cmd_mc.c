@@ -46,11 +46,11 @@ static const char usage_text[] =
 	"statistics; the first one's message is printed. Exit status: 0 ok, 1 a failed\n"
 	"computation, 2 bad usage or bad input.\n";
 
-enum fmt { FMT_CSV, FMT_TEXT, FMT_MD };
 
 struct opts {
 	const char *campaign, *values;
-	int method, fmt, quiet, procedure, have_depth;
+	int method, quiet, procedure, have_depth;
+	enum pmm_cli_fmt fmt;
 	double depth, speed_kn;
 	pmm_mc_opts mc;
 };
@@ -128,15 +128,7 @@ static int option(struct opts *o, int ch, const char *arg, int *nman_default)
 	case 'R': return num("--rudder-rate", arg, &o->mc.cfg.rudder_rate);
 	case 't': return num("--rtol", arg, &o->mc.cfg.rtol);
 	case 'f':
-		if (!strcmp(arg, "csv"))
-			o->fmt = FMT_CSV;
-		else if (!strcmp(arg, "text"))
-			o->fmt = FMT_TEXT;
-		else if (!strcmp(arg, "markdown") || !strcmp(arg, "md"))
-			o->fmt = FMT_MD;
-		else
-			return pmm_cli_usage_error("mc", "format '%s': csv, text or markdown", arg);
-		return 0;
+		return pmm_cli_parse_format("mc", arg, &o->fmt);
 	case 'v': o->values = arg; return 0;
 	case 'q': o->quiet = 1; return 0;
 	case 'h': fputs(usage_text, stdout); return -1;

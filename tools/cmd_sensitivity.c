@@ -35,12 +35,12 @@ static const char usage_text[] =
 	"Exit status: 0 ok (a diverging run is reported in its row), 1 a failed\n"
 	"computation, 2 bad usage or bad input.\n";
 
-enum fmt { FMT_CSV, FMT_TEXT, FMT_MD };
 #define MAXV 32
 
 struct opts {
 	const char *model;
-	int fmt, have_depth;
+	enum pmm_cli_fmt fmt;
+	int have_depth;
 	double depth, speed_kn;
 	double v[PMM_SENS_PARAMS][MAXV];
 	size_t nv[PMM_SENS_PARAMS];
@@ -111,14 +111,7 @@ static int parse_args(int argc, char **argv, struct opts *o)
 				st = pmm_cli_usage_error("sensitivity", "--speed: a speed > 0 in kn");
 			break;
 		case 'f':
-			if (!strcmp(optarg, "csv"))
-				o->fmt = FMT_CSV;
-			else if (!strcmp(optarg, "text"))
-				o->fmt = FMT_TEXT;
-			else if (!strcmp(optarg, "markdown") || !strcmp(optarg, "md"))
-				o->fmt = FMT_MD;
-			else
-				st = pmm_cli_usage_error("sensitivity", "format '%s': csv, text or markdown", optarg);
+			st = pmm_cli_parse_format("sensitivity", optarg, &o->fmt);
 			break;
 		case 'q': break;
 		case 'h': fputs(usage_text, stdout); return -1;

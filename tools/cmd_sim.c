@@ -62,7 +62,6 @@ static const char usage_text[] =
 	"Exit status: 0 ok, 1 the simulation diverged or failed (the message says\n"
 	"what ran away and when), 2 bad usage or bad input.\n";
 
-enum fmt { FMT_CSV, FMT_TEXT, FMT_MD };
 enum out { OUT_MEASURES, OUT_HISTORY, OUT_TRACK, OUT_EVENTS, OUT_SPIRAL };
 
 struct opts {

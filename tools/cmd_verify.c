@@ -32,10 +32,9 @@ static const char usage_text[] =
 	"Exit status: 0 ok, 1 a simulation diverged or failed, 2 bad usage or input\n"
 	"(also when the model has no condition at a trial's h/T).\n";
 
-enum fmt { FMT_TEXT, FMT_CSV, FMT_MD };
 
 struct opts {
-	int fmt;
+	enum pmm_cli_fmt fmt;
 	pmm_sim_config cfg;
 	const char *model, *trials;
 };
@@ -52,14 +51,8 @@ static int parse_args(int argc, char **argv, struct opts *o)
 	while ((ch = getopt_long(argc, argv, "f:t:h", longopts, NULL)) != -1) {
 		switch (ch) {
 		case 'f':
-			if (!strcmp(optarg, "text"))
-				o->fmt = FMT_TEXT;
-			else if (!strcmp(optarg, "csv"))
-				o->fmt = FMT_CSV;
-			else if (!strcmp(optarg, "markdown") || !strcmp(optarg, "md"))
-				o->fmt = FMT_MD;
-			else
-				return pmm_cli_usage_error("verify", "unknown format '%s'", optarg);
+			if (pmm_cli_parse_format("verify", optarg, &o->fmt))
+				return PMM_EXIT_USAGE;
 			break;
 		case 't':
 			if (pmm_cli_parse_double(optarg, &o->cfg.rtol))
@@ -214,6 +207,7 @@ int cmd_verify(int argc, char **argv)
 {
 	struct opts o;
 	memset(&o, 0, sizeof o);
+	o.fmt = FMT_TEXT;
 	pmm_sim_config_default(&o.cfg);
 	int st = parse_args(argc, argv, &o);
 	if (st)

@@ -22,6 +22,13 @@ int cmd_remedies(int argc, char **argv);
 int cmd_sensitivity(int argc, char **argv);
 int cmd_plot(int argc, char **argv);
 
+/* Output formats of the commands that write tables. */
+enum pmm_cli_fmt { FMT_CSV = 0, FMT_TEXT = 1, FMT_MD = 2 };
+
+/* Parses "csv", "text", "markdown" (or "md") into *fmt and returns 0;
+ * otherwise prints the usage error of command cmd and returns 2. */
+int pmm_cli_parse_format(const char *cmd, const char *s, enum pmm_cli_fmt *fmt);
+
 /* Exit codes of the program. */
 enum { PMM_EXIT_OK = 0, PMM_EXIT_FAIL = 1, PMM_EXIT_USAGE = 2 };
 
