@@ -123,16 +123,70 @@ static double force_mean(const pmm_run_result *r, int eq)
 	return eq == PMM_EQ_X ? r->X.mean : eq == PMM_EQ_Y ? r->Y.mean : r->N.mean;
 }
 
+/* One measured cycle sampled for quadrature: the state at each of the J
+ * points and cos, sin of k theta there, computed once per run and shared by
+ * all the terms of a design (the states cost trigonometry and the kinematics;
+ * evaluating a term is cheap). */
+struct cycle {
+	int K;
+	pmm_state s[PMM_DESIGN_QUADRATURE];
+	double c[PMM_DESIGN_QUADRATURE][PMM_HARMONICS_MAX + 1];
+	double sn[PMM_DESIGN_QUADRATURE][PMM_HARMONICS_MAX + 1];
+};
+
+static struct cycle *cycle_build(const pmm_run_result *r, int K)
+{
+	struct cycle *cy = malloc(sizeof *cy);
+	if (!cy)
+		return NULL;
+	cy->K = K;
+	const int J = PMM_DESIGN_QUADRATURE;
+	const double w = r->omega, t0 = r->fy.t0;
+	for (int j = 0; j < J; j++) {
+		double th = 2 * M_PI * j / J;
+		pmm_design_state(r, t0 + th / w, &cy->s[j]);
+		for (int k = 1; k <= K; k++) {
+			cy->c[j][k] = cos(k * th);
+			cy->sn[j][k] = sin(k * th);
+		}
+	}
+	return cy;
+}
+
+static void cycle_term(const struct cycle *cy, const pmm_term *t, double *mean, double *a, double *b)
+{
+	const int J = PMM_DESIGN_QUADRATURE, K = cy->K;
+	double sum = 0;
+	double ca[PMM_HARMONICS_MAX + 1] = {0}, sb[PMM_HARMONICS_MAX + 1] = {0};
+	for (int j = 0; j < J; j++) {
+		double v = pmm_term_value(t, &cy->s[j]);
+		sum += v;
+		for (int k = 1; k <= K; k++) {
+			ca[k] += v * cy->c[j][k];
+			sb[k] += v * cy->sn[j][k];
+		}
+	}
+	*mean = sum / J;
+	for (int k = 1; k <= K; k++) {
+		a[k] = 2 * ca[k] / J;
+		b[k] = 2 * sb[k] / J;
+	}
+}
+
 int pmm_design_add_steady(pmm_design *d, const pmm_run_result *r, int run_index)
 {
 	pmm_state s;
 	if (pmm_mode_is_dynamic(r->mode)) {
 		/* the mean of each term over the cycle, not the term at the mean state */
-		long i = new_row(d);
-		if (i < 0)
+		struct cycle *cy = cycle_build(r, 0);
+		long i = cy ? new_row(d) : -1;
+		if (i < 0) {
+			free(cy);
 			return PMM_ENOMEM;
+		}
 		for (size_t j = 0; j < d->p; j++)
-			pmm_design_term_harmonics(r, &d->term[j], 0, &d->X[(size_t)i * d->p + j], NULL, NULL);
+			cycle_term(cy, &d->term[j], &d->X[(size_t)i * d->p + j], NULL, NULL);
+		free(cy);
 		d->y[i] = force_mean(r, d->eq);
 		d->row[i] = (pmm_row_info){run_index, 'm', 0, 0, force_fit(r, d->eq)->se_c0};
 		return PMM_OK;
@@ -145,26 +199,15 @@ int pmm_design_add_steady(pmm_design *d, const pmm_run_result *r, int run_index)
 void pmm_design_term_harmonics(const pmm_run_result *r, const pmm_term *t, int K, double *mean,
 			       double *a, double *b)
 {
-	const int J = PMM_DESIGN_QUADRATURE;
-	double sum = 0;
-	double ca[PMM_HARMONICS_MAX + 1] = {0}, sb[PMM_HARMONICS_MAX + 1] = {0};
-	const double w = r->omega, t0 = r->fy.t0;
-	for (int j = 0; j < J; j++) {
-		double th = 2 * M_PI * j / J;
-		pmm_state s;
-		pmm_design_state(r, t0 + th / w, &s);
-		double v = pmm_term_value(t, &s);
-		sum += v;
-		for (int k = 1; k <= K; k++) {
-			ca[k] += v * cos(k * th);
-			sb[k] += v * sin(k * th);
-		}
+	struct cycle *cy = cycle_build(r, K);
+	if (!cy) {
+		*mean = NAN;
+		for (int k = 1; k <= K; k++)
+			a[k] = b[k] = NAN;
+		return;
 	}
-	*mean = sum / J;
-	for (int k = 1; k <= K; k++) {
-		a[k] = 2 * ca[k] / J;
-		b[k] = 2 * sb[k] / J;
-	}
+	cycle_term(cy, t, mean, a, b);
+	free(cy);
 }
 
 int pmm_design_add_harmonic(pmm_design *d, const pmm_run_result *r, int run_index, int K,
@@ -173,13 +216,19 @@ int pmm_design_add_harmonic(pmm_design *d, const pmm_run_result *r, int run_inde
 	const pmm_fourier *f = force_fit(r, d->eq);
 	if (!pmm_mode_is_dynamic(r->mode) || K < 0 || K > f->K)
 		return PMM_EINVAL;
+	struct cycle *cy = cycle_build(r, K);
+	if (!cy)
+		return PMM_ENOMEM;
 	size_t first = d->n, nrows = (size_t)(2 * K + (with_mean ? 1 : 0));
 	for (size_t i = 0; i < nrows; i++)
-		if (new_row(d) < 0)
+		if (new_row(d) < 0) {
+			d->n = first;
+			free(cy);
 			return PMM_ENOMEM;
+		}
 	double a[PMM_HARMONICS_MAX + 1], b[PMM_HARMONICS_MAX + 1], mean;
 	for (size_t j = 0; j < d->p; j++) {
-		pmm_design_term_harmonics(r, &d->term[j], K, &mean, a, b);
+		cycle_term(cy, &d->term[j], &mean, a, b);
 		size_t i = first;
 		if (with_mean)
 			d->X[i++ * d->p + j] = mean;
@@ -188,6 +237,7 @@ int pmm_design_add_harmonic(pmm_design *d, const pmm_run_result *r, int run_inde
 			d->X[i++ * d->p + j] = b[k];
 		}
 	}
+	free(cy);
 	size_t i = first;
 	if (with_mean) {
 		d->y[i] = f->c0;
