@@ -105,7 +105,12 @@ int main(int argc, char **argv)
 	       sum.nsamples, p->rate, sum.nbytes / 1e9, now() - t0);
 	char path[600];
 	snprintf(path, sizeof path, "%s/campaign.ini", out);
-	int rc = measure("large campaign", path, sum.nbytes / 1e6);
+	/* twice: the first pass may read part of the logs from disk (a page cache
+	 * smaller than the campaign); the second is the in-memory figure that the
+	 * ingest benchmark's is comparable to */
+	int rc = measure("large campaign, first pass", path, sum.nbytes / 1e6);
+	if (rc == 0)
+		rc = measure("large campaign, second pass", path, sum.nbytes / 1e6);
 	char cmd[700];
 	snprintf(cmd, sizeof cmd, "rm -rf '%s'", out);
 	if (system(cmd) != 0)

@@ -378,12 +378,12 @@ static int reference_channel(int mode, const struct columns *cols)
 /* The frequency of the reference motion. Its precision comes from the
  * length of the record, not the number of samples, and the motion channels
  * are clean, so a long record is searched on every k-th sample (at most
- * 20 000): the search costs many fits, and at high sampling rates it cost
+ * 4 000): the search costs many fits, and at high sampling rates it cost
  * more than reading the log. */
 static int estimate_frequency(const double *t, size_t n, const double *x, double omega0, double range,
 			      int K, double *omega)
 {
-	const size_t most = 20000;
+	const size_t most = 4000;
 	if (n <= most)
 		return pmm_harmonic_estimate_omega(t, n, x, omega0, range, K, omega);
 	size_t k = (n + most - 1) / most, m = (n + k - 1) / k;
@@ -621,9 +621,27 @@ static int analyse_dynamic(const pmm_campaign *c, const pmm_run *r, pmm_series *
 	double *X = channel(s, cols, PMM_CH_X) + i0, *Y = channel(s, cols, PMM_CH_Y) + i0;
 	double *N = channel(s, cols, PMM_CH_N) + i0;
 	double vmax = 0;
+	/* evenly sampled: rotate the motion's phase from sample to sample (one
+	 * cos and sin every 1024 samples keeps the rotation exact) */
+	const int even = res->jitter < 1e-9;
+	const double h = (t[i1 - 1] - t[i0]) / (double)(m > 1 ? m - 1 : 1);
+	const double cr = cos(omega * h), sr = sin(omega * h);
+	double cp = 1, sp = 0;
 	for (size_t i = 0; i < m; i++) {
 		pmm_kin k;
-		pmm_kinematics_at(&mo, t[i0 + i], &k);
+		if (!even) {
+			pmm_kinematics_at(&mo, t[i0 + i], &k);
+		} else {
+			if (i % 1024 == 0) {
+				cp = cos(omega * t[i0 + i]);
+				sp = sin(omega * t[i0 + i]);
+			} else {
+				double cn = cp * cr - sp * sr;
+				sp = sp * cr + cp * sr;
+				cp = cn;
+			}
+			pmm_kinematics_at_phase(&mo, cp, sp, &k);
+		}
 		if (fabs(k.v + mo.yaw.c0 * k.u) > vmax)  /* v oscillation about the mean drift */
 			vmax = fabs(k.v + mo.yaw.c0 * k.u);
 		if (c->remove_inertia) {

@@ -19,12 +19,57 @@ static void signal_at(int has, const pmm_fourier *f, double c, double t, double 
 	}
 }
 
+/* A Fourier series and its two derivatives at the phase (c1, s1), harmonics
+ * by angle addition (as pmm_fourier_eval does from cos and sin of its own). */
+static void series_at_phase(int has, const pmm_fourier *f, double cst, double c1, double s1, double *x,
+			    double *d, double *dd)
+{
+	if (!has) {
+		*x = cst;
+		*d = *dd = 0.0;
+		return;
+	}
+	double c = c1, s = s1, v = f->c0, d1 = 0, d2 = 0;
+	for (int k = 1; k <= f->K; k++) {
+		double wk = k * f->omega;
+		double in = f->a[k] * c + f->b[k] * s, qu = -f->a[k] * s + f->b[k] * c;
+		v += in;
+		d1 += wk * qu;
+		d2 -= wk * wk * in;
+		double cn = c * c1 - s * s1;
+		s = s * c1 + c * s1;
+		c = cn;
+	}
+	*x = v;
+	*d = d1;
+	*dd = d2;
+}
+
+static void ship_axes(double y, double yd, double ydd, double psi, double psid, double psidd, double U,
+		      double Ud, pmm_kin *k);
+
+void pmm_kinematics_at_phase(const pmm_motion *m, double c1, double s1, pmm_kin *k)
+{
+	double y, yd, ydd, psi, psid, psidd, U, Ud, Udd;
+	series_at_phase(m->has_sway, &m->sway, m->sway_const, c1, s1, &y, &yd, &ydd);
+	series_at_phase(m->has_yaw, &m->yaw, m->yaw_const, c1, s1, &psi, &psid, &psidd);
+	series_at_phase(m->has_speed, &m->speed, m->speed_const, c1, s1, &U, &Ud, &Udd);
+	ship_axes(y, yd, ydd, psi, psid, psidd, U, Ud, k);
+}
+
 void pmm_kinematics_at(const pmm_motion *m, double t, pmm_kin *k)
 {
 	double y, yd, ydd, psi, psid, psidd, U, Ud, Udd;
 	signal_at(m->has_sway, &m->sway, m->sway_const, t, &y, &yd, &ydd);
 	signal_at(m->has_yaw, &m->yaw, m->yaw_const, t, &psi, &psid, &psidd);
 	signal_at(m->has_speed, &m->speed, m->speed_const, t, &U, &Ud, &Udd);
+	ship_axes(y, yd, ydd, psi, psid, psidd, U, Ud, k);
+}
+
+/* Earth-fixed motion to ship axes (pmm/kinematics.h). */
+static void ship_axes(double y, double yd, double ydd, double psi, double psid, double psidd, double U,
+		      double Ud, pmm_kin *k)
+{
 	double c = cos(psi), s = sin(psi);
 	k->psi = psi;
 	k->u = U * c + yd * s;

@@ -41,6 +41,13 @@ typedef struct pmm_kin {
 /* Evaluates the motion at time t. */
 void pmm_kinematics_at(const pmm_motion *m, double t, pmm_kin *k);
 
+/* The same with the phase given: c1, s1 = cos, sin of omega (t - t0) for the
+ * omega and t0 that every fitted signal of m shares (a caller stepping
+ * through evenly spaced samples rotates them instead of calling cos and sin
+ * per sample). The signals must share omega and t0; pmm_kinematics_at is the
+ * general form. */
+void pmm_kinematics_at_phase(const pmm_motion *m, double c1, double s1, pmm_kin *k);
+
 /* The rigid-body forces of the model for kinematics k (see above). */
 void pmm_rigid_body(const pmm_ship *ship, const pmm_kin *k, double *x, double *y, double *n);
 
