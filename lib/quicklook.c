@@ -25,9 +25,21 @@ static double slope(const struct acc *a, int j, double sign)
 	return a->sxx > 0 ? sign * a->sxy[j] / a->sxx : NAN;
 }
 
-static size_t condition_index(pmm_linear *lin, size_t *nlin, size_t maxlin, double h_t, double fn)
+void pmm_run_condition(const pmm_run_result *r, double *h_t, double *fn)
 {
-	double h = round(h_t * 100) / 100, f = round(fn * 1e4) / 1e4;
+	*h_t = round(r->h_t * 100) / 100;
+	*fn = round(r->fn * 1e4) / 1e4;
+}
+
+int pmm_run_in_condition(const pmm_run_result *r, double h_t, double fn)
+{
+	return fabs(r->h_t - h_t) < 0.005 && fabs(r->fn - fn) < 5e-4;
+}
+
+static size_t condition_index(pmm_linear *lin, size_t *nlin, size_t maxlin, const pmm_run_result *r)
+{
+	double h, f;
+	pmm_run_condition(r, &h, &f);
 	for (size_t i = 0; i < *nlin; i++)
 		if (lin[i].h_t == h && lin[i].fn == f)
 			return i;
@@ -60,7 +72,7 @@ int pmm_linear_quicklook(const pmm_run_result *res, size_t n, pmm_linear *lin, s
 		int yaw = r->mode == 'D' && fabs(r->beta) < 1e-3;
 		if ((!sway && !yaw) || r->flags)
 			continue;
-		size_t k = condition_index(lin, nlin, maxlin, r->h_t, r->fn);
+		size_t k = condition_index(lin, nlin, maxlin, r);
 		if (k == (size_t)-1)
 			return PMM_ERANGE;
 		lin[k].inertia_included |= r->inertia_included;

@@ -108,6 +108,12 @@ typedef void (*pmm_sample_fn)(void *user, double t, const pmm_state *s, const do
 int pmm_analyse_run_samples(const pmm_campaign *c, const pmm_run *r, pmm_run_result *out,
 			    pmm_sample_fn fn, void *user, pmm_error *err);
 
+/* The test condition of a run as the fits group runs: h/T to 0.01 and Fn
+ * to 1e-4 (*h_t, *fn), and whether a run belongs to the condition (h_t, fn)
+ * so keyed. One rule for the quick look, pmm fit and the campaign fit. */
+void pmm_run_condition(const pmm_run_result *r, double *h_t, double *fn);
+int pmm_run_in_condition(const pmm_run_result *r, double h_t, double fn);
+
 /* Linear derivatives from pure sway and pure yaw (the quick look): per
  * condition (h/T rounded to 0.01, Fn to 0.0001) the least-squares slope
  * through the origin of the components against the amplitudes:
