@@ -51,11 +51,6 @@ static int is_static_term(const pmm_term *t)
 	       pmm_term_accel_degree(t) == 0;
 }
 
-static int same_condition(const pmm_run_result *r, double h_t, double fn)
-{
-	return fabs(r->h_t - h_t) < 0.005 && fabs(r->fn - fn) < 5e-4;
-}
-
 struct ctx {
 	const pmm_campaign *c;
 	const pmm_campaign_fit_opts *o;
@@ -70,7 +65,7 @@ static int add_rows(const struct ctx *x, pmm_design *d, const pmm_fit_condition 
 {
 	for (size_t i = 0; i < x->nres; i++) {
 		const pmm_run_result *r = &x->res[i];
-		if (r->flags || !same_condition(r, fc->h_t, fc->fn))
+		if (r->flags || !pmm_run_in_condition(r, fc->h_t, fc->fn))
 			continue;
 		int dyn = pmm_mode_is_dynamic(r->mode);
 		int st = PMM_OK;
@@ -93,17 +88,6 @@ static const char *eq_name(int eq)
 	return eq == PMM_EQ_X ? "X" : eq == PMM_EQ_Y ? "Y" : "N";
 }
 
-/* The constant term is an intercept (centred statistics) only where its
- * column is constant: in steady rows, not in harmonic rows, where it is 1 in
- * the mean rows and 0 in the cos and sin rows. */
-static int column_is_constant(const pmm_design *d, size_t j)
-{
-	for (size_t i = 0; i < d->n; i++)
-		if (d->X[i * d->p + j] != d->X[j] || d->X[j] == 0)
-			return 0;
-	return d->n > 0;
-}
-
 /* Selects and fits one stage; fills final and chosen. */
 static int run_stage(const struct ctx *x, pmm_fit_stage *s, const pmm_fit_condition *fc, int sparse)
 {
@@ -113,10 +97,7 @@ static int run_stage(const struct ctx *x, pmm_fit_stage *s, const pmm_fit_condit
 				     "h/T %g, Fn %.4f, equation %s, %s stage: %zu observation rows for %zu terms: "
 				     "too few runs for the model", fc->h_t, fc->fn, eq_name(s->eq), s->name, d->n, d->p);
 	pmm_select_opts so = x->o->sel;
-	so.intercept_col = -1;
-	for (size_t j = 0; j < d->p; j++)
-		if (pmm_term_degree(&d->term[j]) == 0 && column_is_constant(d, j))
-			so.intercept_col = (int)j;
+	so.intercept_col = pmm_design_intercept(d);
 	pmm_error e;
 	int st = pmm_select(d, &so, &s->sel, &e);
 	if (st != PMM_OK && !(st == PMM_ESINGULAR && s->sel))
@@ -317,7 +298,7 @@ static int count_runs(const struct ctx *x, const pmm_fit_condition *fc, int dyna
 {
 	int n = 0;
 	for (size_t i = 0; i < x->nres; i++)
-		if (!x->res[i].flags && same_condition(&x->res[i], fc->h_t, fc->fn) &&
+		if (!x->res[i].flags && pmm_run_in_condition(&x->res[i], fc->h_t, fc->fn) &&
 		    pmm_mode_is_dynamic(x->res[i].mode) == dynamic)
 			n++;
 	return n;
@@ -460,11 +441,10 @@ static int analyse_all(const pmm_campaign *c, pmm_run_result *res, pmm_campaign_
 			continue;
 		}
 		size_t k = 0;
-		while (k < f->ncond && !same_condition(&res[i], f->cond[k].h_t, f->cond[k].fn))
+		while (k < f->ncond && !pmm_run_in_condition(&res[i], f->cond[k].h_t, f->cond[k].fn))
 			k++;
 		if (k == f->ncond) {
-			f->cond[k].h_t = round(res[i].h_t * 100) / 100;
-			f->cond[k].fn = round(res[i].fn * 1e4) / 1e4;
+			pmm_run_condition(&res[i], &f->cond[k].h_t, &f->cond[k].fn);
 			f->ncond++;
 		}
 		f->cond[k].U += res[i].U;

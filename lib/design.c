@@ -87,6 +87,20 @@ static int add_row(pmm_design *d, const pmm_state *s, double y, pmm_row_info inf
 	return PMM_OK;
 }
 
+int pmm_design_intercept(const pmm_design *d)
+{
+	for (size_t j = 0; j < d->p; j++) {
+		if (pmm_term_degree(&d->term[j]) != 0 || d->n == 0 || d->X[j] == 0)
+			continue;
+		size_t i = 1;
+		while (i < d->n && d->X[i * d->p + j] == d->X[j])
+			i++;
+		if (i == d->n)
+			return (int)j;
+	}
+	return -1;
+}
+
 int pmm_design_add_row(pmm_design *d, const double *x, double y, pmm_row_info info)
 {
 	long i = new_row(d);

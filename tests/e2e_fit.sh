@@ -84,6 +84,8 @@ expect 2 "collinear terms" "collinear terms" "$PMM" fit "$C" -e N -m C --h-t 1.5
 expect 2 "breaks the parity rule" "parity" "$PMM" fit "$C" -e N -m A --terms "v vv"
 expect 2 "cannot open" "missing campaign" "$PMM" fit "$T/nothing.ini" -e N -m A
 expect 0 "" "help" "$PMM" fit --help
+# the constant term among harmonic rows is a regressor, not an intercept
+expect 0 "" "constant term with harmonic rows" "$PMM" fit "$C" -e N -m C --h-t 1.5 --terms "0 v v. v|v|"
 
 echo "$pass passed, $fails failed"
 [ "$fails" -eq 0 ]

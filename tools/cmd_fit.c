@@ -312,7 +312,7 @@ struct condition {
 
 static int same_condition(const pmm_run_result *r, const struct condition *c)
 {
-	return fabs(r->h_t - c->h_t) < 0.005 && fabs(r->fn - c->fn) < 5e-4;
+	return pmm_run_in_condition(r, c->h_t, c->fn);
 }
 
 static int add_rows(pmm_design *d, const pmm_campaign *c, const pmm_run_result *res, int i,
@@ -370,10 +370,7 @@ static int fit_condition(const pmm_campaign *c, const pmm_run_result *res, size_
 	pmm_select_opts so = o->sel;
 	so.force_in = fin;
 	so.force_out = fout;
-	so.intercept_col = -1;
-	for (size_t j = 0; j < p; j++)
-		if (pmm_term_degree(&terms[j]) == 0)
-			so.intercept_col = (int)j;
+	so.intercept_col = pmm_design_intercept(d);
 	char title[200], note[400];
 	snprintf(title, sizeof title, "Table 2: equation %c, mode %s, h/T %g, Fn %.4f: %zu runs, %zu rows",
 		 "XYN"[o->eq], o->modes, cond->h_t, cond->fn, nruns, d->n);
@@ -534,7 +531,8 @@ int cmd_fit(int argc, char **argv)
 			fprintf(stderr, "pmm fit: run '%s' left out: flagged %s by the harmonic analysis\n",
 				r->id, pmm_flags_text(res[nres].flags, f, sizeof f));
 		}
-		struct condition here = {round(res[nres].h_t * 100) / 100, round(res[nres].fn * 1e4) / 1e4};
+		struct condition here;
+		pmm_run_condition(&res[nres], &here.h_t, &here.fn);
 		size_t k = 0;
 		while (k < ncond && !same_condition(&res[nres], &cond[k]))
 			k++;

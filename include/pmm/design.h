@@ -83,6 +83,12 @@ int pmm_design_add_samples(pmm_design *d, const pmm_campaign *c, const pmm_run *
 /* Appends a row given directly: x[0..p) against y. */
 int pmm_design_add_row(pmm_design *d, const double *x, double y, pmm_row_info info);
 
+/* The column of the constant term `0` when it can serve as the intercept
+ * (centred statistics): its column is constant and non-zero, as in steady
+ * rows; in harmonic rows it is 1 in the mean rows and 0 in the cos and sin
+ * rows, so it is no intercept there. -1 otherwise. */
+int pmm_design_intercept(const pmm_design *d);
+
 /* The harmonic components of one term over the cycle of run r: mean, a[k]
  * (cos) and b[k] (sin) for k = 1..K. */
 void pmm_design_term_harmonics(const pmm_run_result *r, const pmm_term *t, int K, double *mean,
