@@ -2,6 +2,8 @@
 # program, the tests (ctest) and the benchmarks. Options:
 #   PMM_WERROR    warnings are errors (on in CI through the Makefile)
 #   PMM_SANITIZE  build everything with AddressSanitizer and UBSan
+#   PMM_SANITIZE_THREAD  build everything with ThreadSanitizer (the threaded
+#                 stages: the analysis of a campaign's runs, the Monte Carlo draws)
 cmake_minimum_required(VERSION 3.18)
 project(pmm VERSION 0.1.0 LANGUAGES C)
 
@@ -14,6 +16,7 @@ endif()
 
 option(PMM_WERROR "Treat warnings as errors" OFF)
 option(PMM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(PMM_SANITIZE_THREAD "Build with ThreadSanitizer" OFF)
 
 add_compile_options(-Wall -Wextra -Wshadow -Wstrict-prototypes -Wno-unused-parameter)
 add_compile_definitions(_DEFAULT_SOURCE)  # POSIX plus M_PI and madvise
@@ -24,9 +27,18 @@ if(PMM_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
+if(PMM_SANITIZE_THREAD)
+  if(PMM_SANITIZE)
+    message(FATAL_ERROR "PMM_SANITIZE and PMM_SANITIZE_THREAD cannot be combined")
+  endif()
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
+endif()
 
 # ---- dependencies: each one named by its Debian package when missing ----
 find_package(PkgConfig)
+set(THREADS_PREFER_PTHREAD_FLAG ON)
+find_package(Threads REQUIRED)
 if(NOT PKG_CONFIG_FOUND)
   message(FATAL_ERROR "pkg-config not found: install the Debian package 'pkg-config' (or run scripts/deps.sh)")
 endif()
@@ -61,7 +73,7 @@ add_library(pmm STATIC ${PMM_LIB_SOURCES})
 target_include_directories(pmm PUBLIC ${CMAKE_SOURCE_DIR}/include ${CMAKE_BINARY_DIR}/include
   PRIVATE ${CMAKE_SOURCE_DIR}/lib ${CSV_INCLUDE_DIR} ${SPQR_INCLUDE_DIR})
 target_link_libraries(pmm PUBLIC PkgConfig::GSL PkgConfig::INIH PkgConfig::PLPLOT
-  ${CSV_LIBRARY} ${SPQR_LIBRARY} ${CHOLMOD_LIBRARY} ${SSCONFIG_LIBRARY} m)
+  ${CSV_LIBRARY} ${SPQR_LIBRARY} ${CHOLMOD_LIBRARY} ${SSCONFIG_LIBRARY} Threads::Threads m)
 
 # ---- the pmm program ----
 file(GLOB PMM_TOOL_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tools/*.c)

@@ -1,15 +1,17 @@
 # The two commands a new user needs (see README.md):
 #   make demo   install what is missing, build, run pmm on the shipped Esso Osaka campaign
 #   make test   install what is missing, build, run the whole test suite (ctest)
-# Others: make build, make test-sanitize (the suite under ASan+UBSan), make bench, make clean.
+# Others: make build, make test-sanitize (the suite under ASan+UBSan), make test-threads
+#         (the suite under ThreadSanitizer), make bench, make clean.
 # Hardening: make fuzz (each parser's libFuzzer harness for FUZZ_TIME s, fuzz/run.sh),
 #            make valgrind (the kept fuzz inputs and the end-to-end tests under valgrind).
 BUILD    ?= build
 ASANBUILD ?= build-sanitize
+TSANBUILD ?= build-tsan
 JOBS     ?= $(shell nproc 2>/dev/null || echo 2)
 CMAKEFLAGS ?=
 
-.PHONY: all deps build demo test test-sanitize bench clean fuzz valgrind
+.PHONY: all deps build demo test test-sanitize test-threads bench clean fuzz valgrind
 
 all: build
 
@@ -33,6 +35,12 @@ test-sanitize: deps
 	cmake --build $(ASANBUILD) -j $(JOBS)
 	cd $(ASANBUILD) && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
 		ctest --output-on-failure -j $(JOBS)
+
+# a race is an error: halt_on_error makes the racing process exit 66
+test-threads: deps
+	cmake -S . -B $(TSANBUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPMM_WERROR=ON -DPMM_SANITIZE_THREAD=ON $(CMAKEFLAGS)
+	cmake --build $(TSANBUILD) -j $(JOBS)
+	cd $(TSANBUILD) && TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1 ctest --output-on-failure -j $(JOBS)
 
 bench: build
 	sh scripts/bench.sh $(BUILD)
@@ -63,4 +71,4 @@ valgrind: build
 	done; exit $$fail
 
 clean:
-	rm -rf $(BUILD) $(ASANBUILD)
+	rm -rf $(BUILD) $(ASANBUILD) $(TSANBUILD)

@@ -1,10 +1,13 @@
 /* Benchmark: the whole campaign, harmonics through Tables 3-5 (pmm fit --all
  * in the library), in seconds and with peak memory, for the shipped simulated
  * Esso Osaka campaign and for a generated large one (at least 1 GB of time
- * series: the shipped plan sampled at a higher rate). Each fit runs in a
- * forked child so that its peak RSS is its own (wait4's ru_maxrss).
+ * series: the shipped plan sampled at a higher rate). The runs are analysed
+ * on the online cores, as `pmm fit --all` does by default, and, for the
+ * large campaign, also on one thread. Each fit runs in a forked child so
+ * that its peak RSS is its own (wait4's ru_maxrss).
  * Usage: bench_campaign [GB (default 1.0; 0 skips the large campaign)] [dir] */
 #include <pmm/campaignfit.h>
+#include <pmm/parallel.h>
 #include <pmm/report.h>
 #include <pmm/synth.h>
 
@@ -27,7 +30,7 @@ static double now(void)
 }
 
 /* The whole chain in this process: read, analyse every run, fit, tables. */
-static int whole_campaign(const char *path)
+static int whole_campaign(const char *path, int nthreads)
 {
 	pmm_error e;
 	pmm_campaign *c = NULL;
@@ -37,6 +40,7 @@ static int whole_campaign(const char *path)
 	}
 	pmm_campaign_fit_opts o;
 	pmm_campaign_fit_defaults(&o);
+	o.nthreads = nthreads;
 	pmm_campaign_fit *f = NULL;
 	if (pmm_campaign_fit_run(c, &o, &f, &e) != PMM_OK) {
 		fprintf(stderr, "fit: %s\n", e.text);
@@ -53,7 +57,7 @@ static int whole_campaign(const char *path)
 	return 0;
 }
 
-static int measure(const char *label, const char *path, double mb)
+static int measure(const char *label, const char *path, double mb, int nthreads)
 {
 	double t0 = now();
 	pid_t pid = fork();
@@ -61,7 +65,7 @@ static int measure(const char *label, const char *path, double mb)
 		/* the allocator settings of the pmm program (tools/pmm.c) */
 		mallopt(M_MMAP_THRESHOLD, 256 << 20);
 		mallopt(M_TRIM_THRESHOLD, 512 << 20);
-		_exit(whole_campaign(path));
+		_exit(whole_campaign(path, nthreads));
 	}
 	int status;
 	struct rusage ru;
@@ -70,8 +74,9 @@ static int measure(const char *label, const char *path, double mb)
 		return 1;
 	}
 	double dt = now() - t0;
-	printf("%s: %.1f MB of logs, harmonics through Tables 3-5 in %.2f s (%.0f MB/s), peak RSS %.0f MiB\n",
-	       label, mb, dt, mb / dt, ru.ru_maxrss / 1024.0);
+	printf("%s, %d thread%s: %.1f MB of logs, harmonics through Tables 3-5 in %.2f s (%.0f MB/s), "
+	       "peak RSS %.0f MiB\n", label, nthreads, nthreads > 1 ? "s" : "", mb, dt, mb / dt,
+	       ru.ru_maxrss / 1024.0);
 	return 0;
 }
 
@@ -80,7 +85,8 @@ int main(int argc, char **argv)
 	double gb = argc > 1 ? atof(argv[1]) : 1.0;
 	const char *dir = argc > 2 ? argv[2] : "/tmp";
 	pmm_error e;
-	if (measure("shipped campaign", "testdata/esso-osaka/campaign/campaign.ini", 4.7))
+	int cores = pmm_online_cores();
+	if (measure("shipped campaign", "testdata/esso-osaka/campaign/campaign.ini", 4.7, cores))
 		return 1;
 	if (!(gb > 0))
 		return 0;
@@ -108,9 +114,11 @@ int main(int argc, char **argv)
 	/* twice: the first pass may read part of the logs from disk (a page cache
 	 * smaller than the campaign); the second is the in-memory figure that the
 	 * ingest benchmark's is comparable to */
-	int rc = measure("large campaign, first pass", path, sum.nbytes / 1e6);
+	int rc = measure("large campaign, first pass", path, sum.nbytes / 1e6, cores);
 	if (rc == 0)
-		rc = measure("large campaign, second pass", path, sum.nbytes / 1e6);
+		rc = measure("large campaign, second pass", path, sum.nbytes / 1e6, cores);
+	if (rc == 0 && cores > 1)
+		rc = measure("large campaign, for comparison", path, sum.nbytes / 1e6, 1);
 	char cmd[700];
 	snprintf(cmd, sizeof cmd, "rm -rf '%s'", out);
 	if (system(cmd) != 0)

@@ -18,6 +18,7 @@ void pmm_campaign_fit_defaults(pmm_campaign_fit_opts *o)
 	o->K[PMM_EQ_X] = 2;  /* X oscillates at 2w in sway and yaw */
 	o->K[PMM_EQ_Y] = 3;  /* cubic terms reach 3w */
 	o->K[PMM_EQ_N] = 3;
+	o->nthreads = 1;
 }
 
 static void stage_free(pmm_fit_stage *s)
@@ -423,12 +424,14 @@ static int build_model(const pmm_campaign *c, pmm_campaign_fit *f)
 
 /* ---- the whole ---- */
 
-static int analyse_all(const pmm_campaign *c, pmm_run_result *res, pmm_campaign_fit *f, pmm_error *err)
+static int analyse_all(const pmm_campaign *c, int nthreads, pmm_run_result *res, pmm_campaign_fit *f,
+		       pmm_error *err)
 {
+	pmm_run_batch b = {.nthreads = nthreads, .res = res};
+	int st = pmm_analyse_runs(c, &b, err);
+	if (st != PMM_OK)
+		return st;
 	for (size_t i = 0; i < c->nrun; i++) {
-		int st = pmm_analyse_run(c, &c->run[i], &res[i], err);
-		if (st != PMM_OK)
-			return st;
 		if (res[i].inertia_included)
 			return pmm_error_set(err, PMM_EDATA, c->path, 0, 0,
 					     "run '%s': the forces include the model's inertia; a model file needs "
@@ -472,7 +475,7 @@ int pmm_campaign_fit_run(const pmm_campaign *c, const pmm_campaign_fit_opts *o,
 		pmm_campaign_fit_free(f);
 		return pmm_error_set(err, PMM_ENOMEM, NULL, 0, 0, "out of memory");
 	}
-	int st = analyse_all(c, res, f, err);
+	int st = analyse_all(c, o->nthreads, res, f, err);
 	struct ctx x = {c, o, res, c->nrun, err};
 	for (size_t k = 0; st == PMM_OK && k < f->ncond; k++)
 		for (int e = 0; st == PMM_OK && e < 3; e++)

@@ -4,6 +4,7 @@
 #include <pmm/version.h>
 
 #include <gsl/gsl_errno.h>
+#include <pthread.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <string.h>
@@ -88,7 +89,15 @@ char *pmm_error_format(const pmm_error *err, char *buf, size_t size)
 	return buf;
 }
 
-void pmm_gsl_quiet(void)
+static void gsl_handler_off(void)
 {
 	gsl_set_error_handler_off();
+}
+
+/* GSL's handler is one global: set once, so that threads calling this at
+ * once (the analysis of several runs, the Monte Carlo draws) do not race. */
+void pmm_gsl_quiet(void)
+{
+	static pthread_once_t once = PTHREAD_ONCE_INIT;
+	pthread_once(&once, gsl_handler_off);
 }

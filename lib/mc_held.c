@@ -14,15 +14,13 @@ int mc_analyse_runs(const pmm_campaign *c, pmm_run_result **res, pmm_error *err)
 	*res = calloc(c->nrun ? c->nrun : 1, sizeof **res);
 	if (!*res)
 		return PMM_ENOMEM;
-	for (size_t i = 0; i < c->nrun; i++) {
-		int st = pmm_analyse_run(c, &c->run[i], &(*res)[i], err);
-		if (st) {
-			free(*res);
-			*res = NULL;
-			return st;
-		}
+	pmm_run_batch b = {.nthreads = 1, .res = *res};
+	int st = pmm_analyse_runs(c, &b, err);
+	if (st) {
+		free(*res);
+		*res = NULL;
 	}
-	return PMM_OK;
+	return st;
 }
 
 /* The components of every held term over the cycle of run r, up to

@@ -87,14 +87,6 @@ typedef struct mc_engine {
 int mc_engine_run(const pmm_mc_source *src, const pmm_mc_opts *o,
 		  const mc_engine *e, double *values, int *status);
 
-/* Runs fn(user, i) for i in [0, n) on nthreads threads (calling thread =
- * worker 0), chunked; stop early when fn returns nonzero (the first such
- * code, by index, is returned). progress may be NULL. */
-typedef int (*mc_task_fn)(void *user, void *ws, size_t i);
-int mc_parallel(size_t n, int nthreads, mc_task_fn fn, void *user,
-		int (*ws_new)(void *user, void **ws), void (*ws_free)(void *ws),
-		pmm_mc_progress_fn progress, void *puser);
-
 /* ---- sequential fits: the static terms on the dynamic rows ---- */
 
 /* H (d->n x nterm, row-major) = the terms held[0..nterm) on the rows of

@@ -87,5 +87,21 @@ expect 0 "" "help" "$PMM" fit --help
 # the constant term among harmonic rows is a regressor, not an intercept
 expect 0 "" "constant term with harmonic rows" "$PMM" fit "$C" -e N -m C --h-t 1.5 --terms "0 v v. v|v|"
 
+# threads: the same bytes whatever the number of threads, and --threads checked
+"$PMM" fit "$C" --all -j 1 -o "$T/m1.csv" >"$T/all1.txt" 2>"$T/err1" || fail "fit --all -j 1"
+"$PMM" fit "$C" --all -j 3 -o "$T/m3.csv" >"$T/all3.txt" 2>"$T/err3" || fail "fit --all -j 3"
+if cmp -s "$T/m1.csv" "$T/m3.csv" && cmp -s "$T/all1.txt" "$T/all3.txt" &&
+	[ "$(sed 's/m1[.]csv/M/' "$T/err1")" = "$(sed 's/m3[.]csv/M/' "$T/err3")" ]; then ok
+else fail "fit --all: 1 and 3 threads differ"; fi
+"$PMM" fit "$C" -e N -m A -j 1 --format csv >"$T/a1.csv" 2>&1 || fail "fit -e N -m A -j 1"
+"$PMM" fit "$C" -e N -m A -j 4 --format csv >"$T/a4.csv" 2>&1 || fail "fit -e N -m A -j 4"
+if cmp -s "$T/a1.csv" "$T/a4.csv"; then ok; else fail "fit -e N -m A: 1 and 4 threads differ"; fi
+"$PMM" harmonics "$C" -j 1 >"$T/h1.csv" || fail "harmonics -j 1"
+"$PMM" harmonics "$C" -j 2 >"$T/h2.csv" || fail "harmonics -j 2"
+if cmp -s "$T/h1.csv" "$T/h2.csv"; then ok; else fail "harmonics: 1 and 2 threads differ"; fi
+expect 2 "--threads: a whole number from 1 to 64" "--threads 0" "$PMM" fit "$C" --all -j 0
+expect 2 "--threads: a whole number from 1 to 64" "--threads 65" "$PMM" harmonics "$C" --threads 65
+expect 2 "--threads: a whole number from 1 to 64" "--threads two" "$PMM" harmonics "$C" --threads two
+
 echo "$pass passed, $fails failed"
 [ "$fails" -eq 0 ]

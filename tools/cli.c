@@ -3,6 +3,8 @@
  * checked flush of stdout so that a failed write is never silent. */
 #include "commands.h"
 
+#include <pmm/parallel.h>
+
 #include <errno.h>
 #include <math.h>
 #include <stdarg.h>
@@ -73,6 +75,15 @@ int pmm_cli_parse_int(const char *s, long lo, long hi, long *out)
 	if (errno || *end || v < lo || v > hi)
 		return -1;
 	*out = v;
+	return 0;
+}
+
+int pmm_cli_parse_threads(const char *cmd, const char *s, int *n)
+{
+	long v;
+	if (pmm_cli_parse_int(s, 1, PMM_MAX_THREADS, &v))
+		return pmm_cli_usage_error(cmd, "--threads: a whole number from 1 to %d", PMM_MAX_THREADS);
+	*n = (int)v;
 	return 0;
 }
 

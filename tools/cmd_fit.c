@@ -60,6 +60,8 @@ static const char usage_text[] =
 	"  -k, --harmonics K     harmonics used in harmonic/rebuilt rows (default 1)\n"
 	"  -f, --format FMT      text (default), markdown, csv or latex\n"
 	"      --vif             a VIF row under each model\n"
+	"  -j, --threads N       analyse N runs at once (default: the online cores);\n"
+	"                        the results are the same for any N\n"
 	"  -h, --help            this help\n"
 	"\n"
 	"Flagged runs (pmm harmonics) are left out and listed. Coefficients are shown\n"
@@ -85,6 +87,7 @@ struct opts {
 	char *force_in[MAXTERMS], *force_out[MAXTERMS];
 	int nin, nout;
 	int all, procedure, show, reports;
+	int nthreads;
 	const char *output;
 	const char *eq_terms[3];
 };
@@ -120,14 +123,14 @@ static int parse_args(int argc, char **argv, struct opts *o)
 		{"output", required_argument, NULL, 'o'},    {"show", required_argument, NULL, OPT_SHOW},
 		{"reports", no_argument, NULL, OPT_REPORTS}, {"x-terms", required_argument, NULL, OPT_XT},
 		{"y-terms", required_argument, NULL, OPT_YT}, {"n-terms", required_argument, NULL, OPT_NT},
-		{NULL, 0, NULL, 0}};
+		{"threads", required_argument, NULL, 'j'},  {NULL, 0, NULL, 0}};
 	static const char *const methods[] = {"none", "backward", "forward", "stepwise", "subsets"};
 	static const char *const crits[] = {"adjr2", "aic", "bic", "cp", "press"};
 	int ch;
 	long k;
 	double v;
 	optind = 1;
-	while ((ch = getopt_long(argc, argv, "e:m:t:s:c:a:r:k:f:o:h", longopts, NULL)) != -1) {
+	while ((ch = getopt_long(argc, argv, "e:m:t:s:c:a:r:k:f:o:j:h", longopts, NULL)) != -1) {
 		switch (ch) {
 		case OPT_ALL:
 			o->all = 1;
@@ -237,6 +240,10 @@ static int parse_args(int argc, char **argv, struct opts *o)
 			break;
 		case OPT_VIF:
 			o->rep.show_vif = 1;
+			break;
+		case 'j':
+			if (pmm_cli_parse_threads("fit", optarg, &o->nthreads))
+				return PMM_EXIT_USAGE;
 			break;
 		case 'h':
 			fputs(usage_text, stdout);
@@ -414,6 +421,7 @@ static int fit_all(const pmm_campaign *c, const struct opts *o)
 	pmm_campaign_fit_opts fo;
 	pmm_campaign_fit_defaults(&fo);
 	fo.procedure = o->procedure;
+	fo.nthreads = o->nthreads;
 	fo.sel = o->sel;
 	pmm_term terms[3][MAXTERMS];
 	for (int eq = 0; eq < 3; eq++) {
@@ -492,7 +500,7 @@ static int fit_all(const pmm_campaign *c, const struct opts *o)
 
 int cmd_fit(int argc, char **argv)
 {
-	struct opts o = {.eq = -1, .rows = 'h', .K = 1, .h_t = NAN};
+	struct opts o = {.eq = -1, .rows = 'h', .K = 1, .h_t = NAN, .nthreads = pmm_online_cores()};
 	pmm_select_defaults(&o.sel);
 	pmm_report_defaults(&o.rep);
 	int st = parse_args(argc, argv, &o);
@@ -513,19 +521,27 @@ int cmd_fit(int argc, char **argv)
 		pmm_campaign_free(c);
 		return code ? code : wr;
 	}
-	pmm_run_result *res = calloc(c->nrun, sizeof *res);
+	size_t nrun = c->nrun ? c->nrun : 1;
+	pmm_run_result *res = calloc(nrun, sizeof *res);
+	unsigned char *want = calloc(nrun, 1);
 	struct condition cond[MAXCOND];
 	size_t nres = 0, ncond = 0;
-	int code = res ? PMM_EXIT_OK : PMM_EXIT_FAIL;
-	for (size_t i = 0; res && i < c->nrun && code == PMM_EXIT_OK; i++) {
+	int code = res && want ? PMM_EXIT_OK : PMM_EXIT_FAIL;
+	for (size_t i = 0; code == PMM_EXIT_OK && i < c->nrun; i++) {
 		const pmm_run *r = &c->run[i];
-		if (!strchr(o.modes, r->mode) || (!isnan(o.h_t) && fabs(r->h_t - o.h_t) > 0.005))
-			continue;
-		st = pmm_analyse_run(c, r, &res[nres], &err);
-		if (st != PMM_OK) {
+		want[i] = strchr(o.modes, r->mode) && (isnan(o.h_t) || fabs(r->h_t - o.h_t) <= 0.005);
+	}
+	if (code == PMM_EXIT_OK) {
+		pmm_run_batch b = {.want = want, .nthreads = o.nthreads, .res = res};
+		if ((st = pmm_analyse_runs(c, &b, &err)) != PMM_OK)
 			code = pmm_cli_report("fit", st, &err);
-			break;
-		}
+	}
+	for (size_t i = 0; code == PMM_EXIT_OK && i < c->nrun; i++) {
+		const pmm_run *r = &c->run[i];
+		if (!want[i])
+			continue;
+		if (nres < i)
+			res[nres] = res[i];
 		if (res[nres].flags) {
 			char f[128];
 			fprintf(stderr, "pmm fit: run '%s' left out: flagged %s by the harmonic analysis\n",
@@ -549,6 +565,7 @@ int cmd_fit(int argc, char **argv)
 		code = fit_condition(c, res, nres, &cond[k], terms, p, &o);
 	int wr = pmm_cli_flush_stdout();
 	free(res);
+	free(want);
 	pmm_campaign_free(c);
 	return code ? code : wr;
 }

@@ -2,8 +2,9 @@
  * first-harmonic in-phase and out-of-phase components (modes C-F) of X', Y',
  * N', with the kinematic amplitudes and quality flags; or, with --linear, the
  * linear derivatives of pure sway and pure yaw per condition. Runs are
- * analysed one at a time; the table is written only when every run succeeded
- * (or, with --keep-going, marked incomplete). */
+ * analysed on --threads threads (the output does not depend on them); the
+ * table is written only when every run succeeded (or, with --keep-going,
+ * marked incomplete). */
 #include "commands.h"
 
 #include <pmm/analysis.h>
@@ -32,6 +33,8 @@ static const char usage_text[] =
 	"  -r, --run ID       analyse only this run (may be repeated)\n"
 	"  -k, --keep-going   analyse the other runs when one fails; the table is then\n"
 	"                     marked incomplete and the exit code is still 2\n"
+	"  -j, --threads N    analyse N runs at once (default: the online cores); the\n"
+	"                     output is the same for any N\n"
 	"  -h, --help         this help\n"
 	"\n"
 	"Conventions (docs/harmonics.md): X' = X/(0.5 rho U^2 L^2), N' = N/(0.5 rho U^2 L^3),\n"
@@ -45,7 +48,7 @@ static const char usage_text[] =
 
 struct opts {
 	enum pmm_cli_fmt fmt;
-	int linear, keep_going;
+	int linear, keep_going, nthreads;
 	char **only;
 	int nonly;
 };
@@ -196,10 +199,11 @@ static int parse_args(int argc, char **argv, struct opts *o)
 	static const struct option longopts[] = {
 		{"format", required_argument, NULL, 'f'}, {"linear", no_argument, NULL, 'l'},
 		{"run", required_argument, NULL, 'r'},    {"keep-going", no_argument, NULL, 'k'},
-		{"help", no_argument, NULL, 'h'},         {NULL, 0, NULL, 0}};
+		{"threads", required_argument, NULL, 'j'}, {"help", no_argument, NULL, 'h'},
+		{NULL, 0, NULL, 0}};
 	int ch;
 	optind = 1;
-	while ((ch = getopt_long(argc, argv, "f:lr:kh", longopts, NULL)) != -1) {
+	while ((ch = getopt_long(argc, argv, "f:lr:kj:h", longopts, NULL)) != -1) {
 		switch (ch) {
 		case 'f':
 			if (pmm_cli_parse_format("harmonics", optarg, &o->fmt))
@@ -213,6 +217,10 @@ static int parse_args(int argc, char **argv, struct opts *o)
 			break;
 		case 'k':
 			o->keep_going = 1;
+			break;
+		case 'j':
+			if (pmm_cli_parse_threads("harmonics", optarg, &o->nthreads))
+				return PMM_EXIT_USAGE;
 			break;
 		case 'h':
 			fputs(usage_text, stdout);
@@ -229,7 +237,7 @@ static int parse_args(int argc, char **argv, struct opts *o)
 
 int cmd_harmonics(int argc, char **argv)
 {
-	struct opts o = {.fmt = FMT_CSV};
+	struct opts o = {.fmt = FMT_CSV, .nthreads = pmm_online_cores()};
 	o.only = calloc((size_t)argc, sizeof *o.only);
 	if (!o.only)
 		return PMM_EXIT_FAIL;
@@ -252,25 +260,41 @@ int cmd_harmonics(int argc, char **argv)
 			pmm_campaign_free(c);
 			return PMM_EXIT_USAGE;
 		}
-	pmm_run_result *res = calloc(c->nrun, sizeof *res);
-	size_t n = 0, failed = 0;
+	size_t nrun = c->nrun ? c->nrun : 1, n = 0, failed = 0;
+	pmm_run_result *res = calloc(nrun, sizeof *res);
+	unsigned char *want = calloc(nrun, 1);
+	int *status = calloc(nrun, sizeof *status);
+	pmm_error *errs = o.keep_going ? calloc(nrun, sizeof *errs) : NULL;
 	int exit_code = PMM_EXIT_OK;
-	for (size_t i = 0; res && i < c->nrun; i++) {
-		if (!selected(&o, c->run[i].id))
-			continue;
-		st = pmm_analyse_run(c, &c->run[i], &res[n], &err);
-		if (st == PMM_OK) {
-			n++;
-			continue;
-		}
-		exit_code = pmm_cli_report("harmonics", st, &err);
-		failed++;
-		if (!o.keep_going)
-			break;
-	}
-	if (!res)
+	if (!res || !want || !status || (o.keep_going && !errs)) {
+		fprintf(stderr, "pmm harmonics: out of memory\n");
 		exit_code = PMM_EXIT_FAIL;
-	if (res && (failed == 0 || o.keep_going)) {
+		free(res);
+		res = NULL;
+	} else {
+		for (size_t i = 0; i < c->nrun; i++)
+			want[i] = (unsigned char)selected(&o, c->run[i].id);
+		pmm_run_batch b = {want, o.nthreads, o.keep_going, res, status, errs};
+		st = pmm_analyse_runs(c, &b, &err);
+		/* the failures in run order, as a serial loop would report them;
+		 * without --keep-going only the first */
+		for (size_t i = 0; i < c->nrun && (o.keep_going || !failed); i++) {
+			if (status[i] == PMM_OK) {
+				if (n < i)
+					res[n] = res[i];
+				n++;
+			} else if (status[i] != PMM_RUN_NOT_ANALYSED) {
+				exit_code = pmm_cli_report("harmonics", status[i], errs ? &errs[i] : &err);
+				failed++;
+			}
+		}
+		if (st != PMM_OK && !failed) /* the batch's own failure */
+			exit_code = pmm_cli_report("harmonics", st, &err);
+	}
+	free(want);
+	free(status);
+	free(errs);
+	if (res && (failed ? o.keep_going : exit_code == PMM_EXIT_OK)) {
 		if (o.linear) {
 			pmm_linear lin[64];
 			size_t nlin = 0;

@@ -16,7 +16,6 @@
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
-#include <unistd.h>
 
 static const char usage_text[] =
 	"Usage: pmm mc [OPTIONS] CAMPAIGN\n"
@@ -105,10 +104,7 @@ static int option(struct opts *o, int ch, const char *arg, int *nman_default)
 		o->mc.seed = (uint64_t)n;
 		return 0;
 	case 'j':
-		if (pmm_cli_parse_int(arg, 1, PMM_MC_MAX_THREADS, &n))
-			return pmm_cli_usage_error("mc", "--threads: 1 to %d", PMM_MC_MAX_THREADS);
-		o->mc.nthreads = (int)n;
-		return 0;
+		return pmm_cli_parse_threads("mc", arg, &o->mc.nthreads);
 	case 'd': o->have_depth = 1; return num("--depth", arg, &o->depth);
 	case 'm':
 		if (*nman_default) {
@@ -161,8 +157,8 @@ static int parse_args(int argc, char **argv, struct opts *o)
 	return 0;
 }
 
-int pmm_cli_fit_campaign(const char *cmd, const char *path, int procedure, pmm_campaign **c,
-			 pmm_campaign_fit **f)
+int pmm_cli_fit_campaign(const char *cmd, const char *path, int procedure, int nthreads,
+			 pmm_campaign **c, pmm_campaign_fit **f)
 {
 	pmm_error err;
 	*c = NULL;
@@ -173,6 +169,7 @@ int pmm_cli_fit_campaign(const char *cmd, const char *path, int procedure, pmm_c
 	pmm_campaign_fit_opts fo;
 	pmm_campaign_fit_defaults(&fo);
 	fo.procedure = procedure;
+	fo.nthreads = nthreads;
 	st = pmm_campaign_fit_run(*c, &fo, f, &err);
 	if (st) {
 		pmm_campaign_free(*c);
@@ -372,14 +369,13 @@ int cmd_mc(int argc, char **argv)
 	struct opts o;
 	memset(&o, 0, sizeof o);
 	pmm_mc_defaults(&o.mc);
-	long ncpu = sysconf(_SC_NPROCESSORS_ONLN);
-	o.mc.nthreads = ncpu < 1 ? 1 : ncpu > PMM_MC_MAX_THREADS ? PMM_MC_MAX_THREADS : (int)ncpu;
+	o.mc.nthreads = pmm_online_cores();
 	int st = parse_args(argc, argv, &o);
 	if (st)
 		return st < 0 ? pmm_cli_flush_stdout() : st;
 	pmm_campaign *c;
 	pmm_campaign_fit *f;
-	if ((st = pmm_cli_fit_campaign("mc", o.campaign, o.procedure, &c, &f)))
+	if ((st = pmm_cli_fit_campaign("mc", o.campaign, o.procedure, o.mc.nthreads, &c, &f)))
 		return st;
 	FILE *vf = NULL;
 	if (o.values && !(vf = fopen(o.values, "w"))) {

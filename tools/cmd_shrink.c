@@ -6,6 +6,8 @@
  * 20/20 zig-zag with the model of each method. */
 #include "commands.h"
 
+#include <pmm/parallel.h>
+
 #include <pmm/campaign.h>
 #include <pmm/shrink.h>
 #include <pmm/sim.h>
@@ -186,7 +188,7 @@ int cmd_remedies(int argc, char **argv)
 		return st < 0 ? pmm_cli_flush_stdout() : st;
 	pmm_campaign *c;
 	pmm_campaign_fit *f;
-	if ((st = pmm_cli_fit_campaign("remedies", o.campaign, o.procedure, &c, &f)))
+	if ((st = pmm_cli_fit_campaign("remedies", o.campaign, o.procedure, pmm_online_cores(), &c, &f)))
 		return st;
 	printf("%spmm %s remedies: campaign %s, %s procedure; ridge penalty on unit-length columns, chosen by "
 	       "GCV = n RSS/(n - df)^2; TSVD directions by GCV\n", o.ro.format == PMM_REPORT_CSV ? "# " : "",

@@ -29,6 +29,10 @@ enum pmm_cli_fmt { FMT_CSV = 0, FMT_TEXT = 1, FMT_MD = 2 };
  * otherwise prints the usage error of command cmd and returns 2. */
 int pmm_cli_parse_format(const char *cmd, const char *s, enum pmm_cli_fmt *fmt);
 
+/* Parses --threads N (1..PMM_MAX_THREADS) into *n and returns 0; otherwise
+ * prints the usage error of command cmd and returns 2. */
+int pmm_cli_parse_threads(const char *cmd, const char *s, int *n);
+
 /* Exit codes of the program. */
 enum { PMM_EXIT_OK = 0, PMM_EXIT_FAIL = 1, PMM_EXIT_USAGE = 2 };
 
@@ -49,11 +53,12 @@ int pmm_cli_usage_error(const char *cmd, const char *fmt, ...)
 int pmm_cli_parse_double(const char *s, double *out);
 int pmm_cli_parse_int(const char *s, long lo, long hi, long *out);
 
-/* Reads and fits a campaign as `pmm fit --all` does (tools/cmd_mc.c); on
- * failure reports it and returns the exit code, else 0. */
+/* Reads and fits a campaign as `pmm fit --all` does (tools/cmd_mc.c), the
+ * runs analysed on nthreads threads; on failure reports it and returns the
+ * exit code, else 0. */
 struct pmm_campaign;
 struct pmm_campaign_fit;
-int pmm_cli_fit_campaign(const char *cmd, const char *path, int procedure,
+int pmm_cli_fit_campaign(const char *cmd, const char *path, int procedure, int nthreads,
 			 struct pmm_campaign **c, struct pmm_campaign_fit **f);
 
 #endif

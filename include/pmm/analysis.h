@@ -21,6 +21,7 @@
 #include <pmm/campaign.h>
 #include <pmm/harmonics.h>
 #include <pmm/kinematics.h>
+#include <pmm/parallel.h>
 #include <pmm/term.h>
 
 /* Quality flags of a run (bits). A flagged run is reported, not dropped:
@@ -97,6 +98,28 @@ typedef struct pmm_run_result {
  * a record. err says file, line and what was expected. */
 int pmm_analyse_run(const pmm_campaign *c, const pmm_run *r, pmm_run_result *out,
 		    pmm_error *err);
+
+#define PMM_RUN_NOT_ANALYSED 1
+
+/* Several runs of a campaign analysed at once, on POSIX threads: the runs
+ * are independent, so the results are those of pmm_analyse_run run by run,
+ * bit for bit, whatever the number of threads. */
+typedef struct pmm_run_batch {
+	const unsigned char *want; /* NULL: every run; else want[i] != 0 selects run i */
+	int nthreads;              /* 1..PMM_MAX_THREADS (pmm/parallel.h); < 1 means 1 */
+	int keep_going;            /* 0: stop at the first failing run, in run order */
+	pmm_run_result *res;       /* c->nrun slots: res[i] is run i's result */
+	int *status;               /* optional, c->nrun: PMM_OK, the failure's code
+				    * (negative), or PMM_RUN_NOT_ANALYSED */
+	pmm_error *errs;           /* optional, c->nrun: errs[i] is failed run i's error */
+} pmm_run_batch;
+
+/* Analyses the selected runs of c into b->res. Returns PMM_OK, or the code
+ * of the first failing run in run order with its error in *err. Without
+ * keep_going the batch stops as a serial loop would: every selected run
+ * before the first failing one is analysed, later ones may not be (status
+ * PMM_RUN_NOT_ANALYSED). PMM_ENOMEM and PMM_ERANGE (too many threads) are the batch's own. */
+int pmm_analyse_runs(const pmm_campaign *c, pmm_run_batch *b, pmm_error *err);
 
 /* Called for every sample of the analysis window with its time (s), its
  * prime-system state (pmm_design_state's convention; kinematics from the

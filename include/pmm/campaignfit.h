@@ -31,6 +31,8 @@ typedef struct pmm_campaign_fit_opts {
 	const pmm_term *terms[3];   /* candidate terms per equation, NULL: eq. (5) */
 	size_t nterms[3];
 	int K[3];                   /* harmonics of the dynamic rows per equation (2, 3, 3) */
+	int nthreads;               /* threads for the analysis of the runs, 1..PMM_MAX_THREADS
+				     * (default 1; the result does not depend on it) */
 } pmm_campaign_fit_opts;
 
 void pmm_campaign_fit_defaults(pmm_campaign_fit_opts *o);

@@ -56,8 +56,10 @@ int pmm_error_set(pmm_error *err, int code, const char *file, long line,
 char *pmm_error_format(const pmm_error *err, char *buf, size_t size);
 
 /* Switches off GSL's default error handler (which aborts) for the whole
- * process. libpmm calls it before every use of GSL; it is idempotent and
- * exposed for programs that call GSL themselves. */
+ * process, once: libpmm calls it before every use of GSL, from any thread;
+ * only the first call sets the handler (a program that installs its own
+ * GSL handler afterwards keeps it). Exposed for programs that call GSL
+ * themselves. */
 void pmm_gsl_quiet(void);
 
 #endif

@@ -29,6 +29,7 @@
 #define PMM_MC_H
 
 #include <pmm/campaignfit.h>
+#include <pmm/parallel.h>
 #include <pmm/sim.h>
 #include <stdint.h>
 
@@ -38,7 +39,7 @@ enum pmm_mc_method {
 };
 
 #define PMM_MC_DEFAULT_DRAWS 1000
-#define PMM_MC_MAX_THREADS 64
+#define PMM_MC_MAX_THREADS PMM_MAX_THREADS
 #define PMM_MC_MAX_MANOEUVRES 8
 /* draws per work unit handed to a thread */
 #define PMM_MC_CHUNK 16
