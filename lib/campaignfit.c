@@ -40,6 +40,7 @@ void pmm_campaign_fit_free(pmm_campaign_fit *f)
 				stage_free(&f->cond[k].stage[e][s]);
 	free(f->cond);
 	free(f->left);
+	free(f->run);
 	pmm_model_free(f->model);
 	free(f);
 }
@@ -482,7 +483,8 @@ int pmm_campaign_fit_run(const pmm_campaign *c, const pmm_campaign_fit_opts *o,
 			st = fit_equation(&x, &f->cond[k], e);
 	if (st == PMM_OK)
 		st = build_model(c, f);
-	free(res);
+	f->nrun = c->nrun;
+	f->run = res;
 	if (st != PMM_OK) {
 		if (st == PMM_ENOMEM)
 			pmm_error_set(err, PMM_ENOMEM, NULL, 0, 0, "out of memory");

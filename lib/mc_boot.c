@@ -115,8 +115,8 @@ int pmm_mc_source_bootstrap(const pmm_campaign *c, const pmm_campaign_fit *fit,
 	if (st)
 		return st;
 	const pmm_fit_condition *fc = &fit->cond[cond];
-	pmm_run_result *res = NULL;
-	st = mc_analyse_runs(c, &res, err);
+	const pmm_run_result *res = mc_fit_runs(c, fit, err);
+	st = res ? PMM_OK : PMM_EINVAL;
 	size_t b = 0;
 	for (int e = 0; !st && e < 3; e++)
 		for (int g = 0; !st && g < fc->nstage[e]; g++, b++)
@@ -132,7 +132,6 @@ int pmm_mc_source_bootstrap(const pmm_campaign *c, const pmm_campaign_fit *fit,
 				 "%smode %c has a single run: it is in every resample as it is, so its scatter "
 				 "is not in the draws", len ? "; " : "", s->group[g].mode);
 		}
-	free(res);
 	if (st) {
 		pmm_mc_source_free(s);
 		return st;

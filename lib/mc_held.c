@@ -9,18 +9,15 @@
 
 #include <stdlib.h>
 
-int mc_analyse_runs(const pmm_campaign *c, pmm_run_result **res, pmm_error *err)
+const pmm_run_result *mc_fit_runs(const pmm_campaign *c, const pmm_campaign_fit *fit, pmm_error *err)
 {
-	*res = calloc(c->nrun ? c->nrun : 1, sizeof **res);
-	if (!*res)
-		return PMM_ENOMEM;
-	pmm_run_batch b = {.nthreads = 1, .res = *res};
-	int st = pmm_analyse_runs(c, &b, err);
-	if (st) {
-		free(*res);
-		*res = NULL;
+	if (!fit->run || fit->nrun != c->nrun) {
+		pmm_error_set(err, PMM_EINVAL, c->path, 0, 0,
+			      "the fit has %zu runs, the campaign %zu: it is not a fit of this campaign",
+			      fit->nrun, c->nrun);
+		return NULL;
 	}
-	return st;
+	return fit->run;
 }
 
 /* The components of every held term over the cycle of run r, up to

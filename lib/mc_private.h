@@ -96,8 +96,9 @@ int mc_engine_run(const pmm_mc_source *src, const pmm_mc_opts *o,
 int mc_held_columns(const pmm_design *d, const pmm_run_result *res,
 		    const pmm_term *held, size_t nterm, double *H);
 
-/* Analyses every run of c (as the campaign fit does). *res (c->nrun) is
- * the caller's (free). */
-int mc_analyse_runs(const pmm_campaign *c, pmm_run_result **res, pmm_error *err);
+/* The analysis of every run of c, as the campaign fit made it and keeps it
+ * (fit->run, c->nrun results by run index); NULL, with err set, when fit is
+ * not a fit of c. */
+const pmm_run_result *mc_fit_runs(const pmm_campaign *c, const pmm_campaign_fit *fit, pmm_error *err);
 
 #endif

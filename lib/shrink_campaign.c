@@ -143,10 +143,10 @@ int pmm_shrink_condition_run(const pmm_campaign *c, const pmm_campaign_fit *fit,
 		return PMM_ENOMEM;
 	s->h_t = fc->h_t;
 	s->fn = fc->fn;
-	pmm_run_result *res = NULL;
+	const pmm_run_result *res = NULL;
 	int st = PMM_OK;
 	if (fit->cond[cond].nstage[0] > 1 || fit->cond[cond].nstage[1] > 1 || fit->cond[cond].nstage[2] > 1)
-		st = mc_analyse_runs(c, &res, err);
+		st = (res = mc_fit_runs(c, fit, err)) ? PMM_OK : PMM_EINVAL;
 	for (int e = 0; !st && e < 3; e++) {
 		size_t first = s->nstage;
 		for (int g = 0; !st && g < fc->nstage[e]; g++) {
@@ -156,7 +156,6 @@ int pmm_shrink_condition_run(const pmm_campaign *c, const pmm_campaign_fit *fit,
 	}
 	for (int m = 0; !st && m < PMM_SHRINK_METHODS; m++)
 		st = build_model(fit, fc, s, m);
-	free(res);
 	if (st) {
 		pmm_shrink_condition_free(s);
 		return st;

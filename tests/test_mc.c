@@ -257,6 +257,14 @@ static void test_bootstrap(const pmm_campaign *c, const pmm_campaign_fit *f, siz
 	free(count);
 	free(b);
 	pmm_mc_source_free(src);
+	/* the resampled runs are the fit's own analysis: a campaign the fit is
+	 * not of is refused, not silently paired with another's runs */
+	pmm_campaign other = *c;
+	other.nrun = c->nrun - 1;
+	src = NULL;
+	CHECK(pmm_mc_source_bootstrap(&other, f, k, &src, &err) == PMM_EINVAL && !src &&
+		      strstr(err.text, "not a fit of this campaign"),
+	      "a fit of another campaign: %s", err.text);
 }
 
 static int progress_calls;

@@ -66,6 +66,10 @@ typedef struct pmm_campaign_fit {
 	size_t nleft;
 	pmm_left_out *left;
 	pmm_model *model;           /* owned; one condition per (h/T, Fn) */
+	size_t nrun;                /* the campaign's runs */
+	pmm_run_result *run;        /* owned: the analysis of every run, by run index
+				     * (flagged runs included), for the stages that
+				     * reuse it (bootstrap, remedies) */
 } pmm_campaign_fit;
 
 /* Fits campaign c. *out is owned by the caller (pmm_campaign_fit_free).
