@@ -24,6 +24,8 @@ typedef struct mc_block {
 	int *run;             /* n: run index of each row (rows of a run are contiguous) */
 	int held;             /* index of the block whose terms are held (sequential dynamic), -1 */
 	double *H;            /* n x k_held: the held terms on these rows */
+	double *G;            /* covariance source, k x k_held: the gain (X'X)^-1 X'H by which
+			       * the held coefficients' error moves these, b -= G (b_held* - b_held) */
 	int has_intercept;    /* the constant column is an intercept */
 	size_t intercept_col;
 } mc_block;
@@ -100,5 +102,19 @@ int mc_held_columns(const pmm_design *d, const pmm_run_result *res,
  * (fit->run, c->nrun results by run index); NULL, with err set, when fit is
  * not a fit of c. */
 const pmm_run_result *mc_fit_runs(const pmm_campaign *c, const pmm_campaign_fit *fit, pmm_error *err);
+
+/* B's rows on its chosen columns: B->n, X, y, run (from the stage's design). */
+int mc_block_rows(const pmm_fit_stage *st, mc_block *B);
+
+/* For every sequential dynamic block of s (rows already attached): held =
+ * the equation's static block and H = its terms on the dynamic rows. */
+int mc_attach_held(const pmm_fit_condition *fc, pmm_mc_source *s, const pmm_run_result *res);
+
+/* Least squares of y on X (n x k) by GSL's truncated SVD, with the
+ * regression's rank rule: PMM_ESINGULAR when X is rank deficient. */
+int mc_ols(const double *X, const double *y, size_t n, size_t k, double *b);
+
+/* B->G = (X'X)^-1 X' H for dynamic block B holding static block S. */
+int mc_held_gain(mc_block *B, const mc_block *S);
 
 #endif

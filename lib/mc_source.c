@@ -3,7 +3,15 @@
  * and the two ways of drawing a coefficient vector: a multivariate normal
  * from each block's estimate and covariance s^2 (X'X)^-1 (lower Cholesky
  * factor, or the symmetric square root when rounding has left the matrix
- * semi-definite), or a bootstrap over runs (lib/mc_boot.c). */
+ * semi-definite), or a bootstrap over runs (lib/mc_boot.c).
+ *
+ * In the sequential procedure the dynamic stage was fitted to responses from
+ * which the static terms, held at their estimates, were subtracted:
+ * b_D = (X'X)^-1 X' (y - H b_S). An error in b_S therefore moves b_D by
+ * -G (b_S* - b_S), G = (X'X)^-1 X' H, and the covariance draw carries it:
+ * b_S* = b_S + L_S z_S, then b_D* = b_D - G (b_S* - b_S) + L_D z_D (the
+ * stages' data are different runs, so z_S and z_D are independent). The
+ * joint covariance is then Cov(b_D) = S_D + G S_S G', Cov(b_D, b_S) = -G S_S. */
 #include "mc_private.h"
 
 #include <gsl/gsl_eigen.h>
@@ -22,6 +30,7 @@ static void block_free(mc_block *b)
 	free(b->y);
 	free(b->run);
 	free(b->H);
+	free(b->G);
 }
 
 void pmm_mc_source_free(pmm_mc_source *s)
@@ -218,6 +227,52 @@ int mc_source_blocks(const pmm_campaign_fit *fit, size_t cond, int method,
 	return PMM_OK;
 }
 
+/* The gain G of every sequential dynamic block on its static block (the
+ * rows and held columns are only needed to make it, and are released). */
+static int attach_gains(const pmm_campaign_fit *fit, const pmm_fit_condition *fc, pmm_mc_source *s,
+			pmm_error *err)
+{
+	int sequential = 0;
+	for (int e = 0; e < 3; e++)
+		sequential |= fc->nstage[e] > 1;
+	if (!sequential)
+		return PMM_OK;
+	if (!fit->run)
+		return pmm_error_set(err, PMM_EINVAL, NULL, 0, 0,
+				     "the fit holds no run analysis: the static stage's uncertainty cannot "
+				     "be carried into the dynamic stage");
+	size_t b = 0;
+	for (int e = 0; e < 3; e++)
+		for (int g = 0; g < fc->nstage[e]; g++, b++)
+			if (g > 0) {
+				int st = mc_block_rows(&fc->stage[e][g], &s->block[b]);
+				if (st)
+					return st;
+			}
+	int st = mc_attach_held(fc, s, fit->run);
+	for (size_t k = 0; !st && k < s->nblock; k++) {
+		mc_block *B = &s->block[k];
+		if (B->held >= 0 && B->k > 0 && s->block[B->held].k > 0) {
+			st = mc_held_gain(B, &s->block[B->held]);
+			if (st == PMM_ESINGULAR)
+				st = pmm_error_set(err, PMM_ESINGULAR, NULL, 0, 0,
+						   "equation %c: the dynamic stage's chosen terms are collinear "
+						   "on its rows: no gain for the static stage's uncertainty",
+						   "XYN"[B->eq]);
+		}
+		free(B->X);
+		free(B->y);
+		free(B->run);
+		free(B->H);
+		B->X = B->y = B->H = NULL;
+		B->run = NULL;
+		B->n = 0;
+		if (!B->G)
+			B->held = -1;
+	}
+	return st;
+}
+
 int pmm_mc_source_covariance(const pmm_campaign_fit *fit, size_t cond,
 			     pmm_mc_source **out, pmm_error *err)
 {
@@ -237,6 +292,8 @@ int pmm_mc_source_covariance(const pmm_campaign_fit *fit, size_t cond,
 			if (s->block[b].k)
 				st = block_covariance(&fc->stage[e][g], &s->block[b], idx, err);
 		}
+	if (!st)
+		st = attach_gains(fit, fc, s, err);
 	if (st) {
 		pmm_mc_source_free(s);
 		return st;
@@ -251,6 +308,7 @@ int pmm_mc_source_covariance_matrix(const pmm_mc_source *s, double *cov)
 		return PMM_EINVAL;
 	size_t n = s->ncoef;
 	memset(cov, 0, n * n * sizeof *cov);
+	/* each block's own S = scale L L' */
 	for (size_t b = 0; b < s->nblock; b++) {
 		const mc_block *B = &s->block[b];
 		for (size_t i = 0; i < B->k; i++)
@@ -260,6 +318,35 @@ int pmm_mc_source_covariance_matrix(const pmm_mc_source *s, double *cov)
 					v += B->chol[i * B->k + q] * B->chol[j * B->k + q];
 				cov[(B->first + i) * n + B->first + j] = s->scale * v;
 			}
+	}
+	/* a dynamic block D holding S: Cov(D, S) = -G S_S, Cov(D) += G S_S G'
+	 * (S is a static block, itself holding nothing, so S_S is final) */
+	for (size_t b = 0; b < s->nblock; b++) {
+		const mc_block *D = &s->block[b];
+		if (D->held < 0 || !D->G)
+			continue;
+		const mc_block *S = &s->block[D->held];
+		size_t kd = D->k, ks = S->k;
+		double *GS = malloc((kd * ks + 1) * sizeof *GS);
+		if (!GS)
+			return PMM_ENOMEM;
+		for (size_t i = 0; i < kd; i++)
+			for (size_t j = 0; j < ks; j++) {
+				double v = 0;
+				for (size_t q = 0; q < ks; q++)
+					v += D->G[i * ks + q] * cov[(S->first + q) * n + S->first + j];
+				GS[i * ks + j] = v;
+				cov[(D->first + i) * n + S->first + j] = -v;
+				cov[(S->first + j) * n + D->first + i] = -v;
+			}
+		for (size_t i = 0; i < kd; i++)
+			for (size_t j = 0; j < kd; j++) {
+				double v = 0;
+				for (size_t q = 0; q < ks; q++)
+					v += GS[i * ks + q] * D->G[j * ks + q];
+				cov[(D->first + i) * n + D->first + j] += v;
+			}
+		free(GS);
 	}
 	return PMM_OK;
 }
@@ -280,6 +367,16 @@ static void draw_normal(const pmm_mc_source *s, pmm_mc_rng *r, double *coef)
 			for (size_t j = i + 1; j < B->k; j++)
 				v += B->chol[i * B->k + j] * z[j];
 			coef[B->first + i] = B->value[i] + f * v;
+		}
+		/* a dynamic block moves with the static one it holds (drawn before it) */
+		if (B->held >= 0 && B->G) {
+			const mc_block *S = &s->block[B->held];
+			for (size_t i = 0; i < B->k; i++) {
+				double v = 0;
+				for (size_t j = 0; j < S->k; j++)
+					v += B->G[i * S->k + j] * (coef[S->first + j] - S->value[j]);
+				coef[B->first + i] -= v;
+			}
 		}
 	}
 }

@@ -1,8 +1,10 @@
 /* Tests of the Monte Carlo (pmm/mc.h) on the shipped simulated Esso Osaka
  * campaign, against things computed independently of the draw code:
  * - a linear-in-parameters measure a'b: its Monte Carlo SD against the
- *   exact value sqrt(a' S a), S built here from the fit's own s^2 (X'X)^-1,
- *   within the sampling error of an SD, and the mean against a'b;
+ *   exact value sqrt(a' S a), S built here from the fit's own s^2 (X'X)^-1
+ *   with the static stage's covariance carried into the dynamic stage
+ *   through a gain computed here, within the sampling error of an SD, and
+ *   the mean against a'b; and pmm_mc_source_covariance_matrix against S;
  * - the tactical diameter of the 35 deg turn: the Monte Carlo SD against the
  *   delta method (gradient by central differences of the simulator on
  *   models perturbed here, one coefficient at a time);
@@ -17,6 +19,7 @@
 #include "mc_private.h"
 
 #include <pmm/campaign.h>
+#include <gsl/gsl_linalg.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -29,13 +32,84 @@ static const pmm_regress_result *stage_fit(const pmm_fit_stage *s)
 	return s->final ? s->final : s->sel->step[s->sel->chosen].fit;
 }
 
+/* The chosen estimable columns of a stage (design column indices, in the
+ * source's order); returns their number. */
+static size_t stage_cols(const pmm_fit_stage *st, size_t *col)
+{
+	const pmm_regress_result *f = stage_fit(st);
+	size_t k = 0;
+	for (size_t j = 0, q = 0; j < st->design->p; j++) {
+		if (!st->chosen[j])
+			continue;
+		if (!f->coef[q++].aliased)
+			col[k++] = j;
+	}
+	return k;
+}
+
+/* The gain G = (X'X)^-1 X'H (kd x ks) of a sequential dynamic stage D on its
+ * static stage S, made here from the public API: H is S's chosen terms on
+ * harmonic rows built for D's runs with pmm_design_add_harmonic (as the
+ * campaign fit builds D's own), and the solve is by normal equations and
+ * GSL's Cholesky (the library uses the SVD). */
+static double *held_gain(const pmm_campaign_fit *f, const pmm_fit_stage *S, const pmm_fit_stage *D)
+{
+	size_t scol[128], dcol[128];
+	size_t ks = stage_cols(S, scol), kd = stage_cols(D, dcol);
+	pmm_term sterm[128];
+	for (size_t j = 0; j < ks; j++)
+		sterm[j] = S->design->term[scol[j]];
+	const pmm_design *d = D->design;
+	pmm_design *h = pmm_design_alloc(D->eq, sterm, ks);
+	for (size_t i = 0; i < d->n;) {
+		size_t e = i;
+		int K = 0, with_mean = d->row[i].kind == 'm';
+		while (e < d->n && d->row[e].run == d->row[i].run) {
+			if (d->row[e].kind != 'm' && d->row[e].harmonic > K)
+				K = d->row[e].harmonic;
+			e++;
+		}
+		CHECK(pmm_design_add_harmonic(h, &f->run[d->row[i].run], d->row[i].run, K, with_mean) == PMM_OK,
+		      "held rows of run %d", d->row[i].run);
+		i = e;
+	}
+	CHECK(h->n == d->n, "held rows: %zu for %zu dynamic rows", h->n, d->n);
+	gsl_matrix *A = gsl_matrix_calloc(kd, kd), *B = gsl_matrix_calloc(kd, ks);
+	for (size_t r = 0; r < d->n && r < h->n; r++)
+		for (size_t a = 0; a < kd; a++) {
+			double xa = d->X[r * d->p + dcol[a]];
+			for (size_t b = 0; b < kd; b++)
+				*gsl_matrix_ptr(A, a, b) += xa * d->X[r * d->p + dcol[b]];
+			for (size_t b = 0; b < ks; b++)
+				*gsl_matrix_ptr(B, a, b) += xa * h->X[r * h->p + b];
+		}
+	CHECK(gsl_linalg_cholesky_decomp1(A) == GSL_SUCCESS, "dynamic normal matrix");
+	double *G = malloc(kd * ks * sizeof *G);
+	gsl_vector *x = gsl_vector_alloc(kd);
+	for (size_t b = 0; b < ks; b++) {
+		gsl_vector_view col = gsl_matrix_column(B, b);
+		gsl_linalg_cholesky_solve(A, &col.vector, x);
+		for (size_t a = 0; a < kd; a++)
+			G[a * ks + b] = gsl_vector_get(x, a);
+	}
+	gsl_vector_free(x);
+	gsl_matrix_free(A);
+	gsl_matrix_free(B);
+	pmm_design_free(h);
+	return G;
+}
+
 /* The covariance of the condition's coefficients, in the source's order
- * (X, Y, N, stage by stage, chosen estimable terms), from the fit itself. */
-static double *fit_covariance(const pmm_fit_condition *fc, size_t n)
+ * (X, Y, N, stage by stage, chosen estimable terms), from the fit itself:
+ * each stage's s^2 (X'X)^-1, and for a sequential dynamic stage the static
+ * stage's covariance carried through the gain: Cov(D, S) = -G S_S and
+ * Cov(D) = S_D + G S_S G'. */
+static double *fit_covariance(const pmm_campaign_fit *fit, const pmm_fit_condition *fc, size_t n)
 {
 	double *S = calloc(n * n, sizeof *S);
 	size_t off = 0;
-	for (int e = 0; e < 3; e++)
+	for (int e = 0; e < 3; e++) {
+		size_t off_static = off, k_static = 0;
 		for (int g = 0; g < fc->nstage[e]; g++) {
 			const pmm_regress_result *f = stage_fit(&fc->stage[e][g]);
 			size_t idx[128], k = 0;
@@ -46,8 +120,29 @@ static double *fit_covariance(const pmm_fit_condition *fc, size_t n)
 				for (size_t j = 0; j < k; j++)
 					S[(off + i) * n + off + j] =
 						f->s * f->s * f->cov_unscaled[idx[i] * f->ncol + idx[j]];
+			if (g == 0)
+				k_static = k;
+			if (g > 0 && k_static > 0 && k > 0) {
+				double *G = held_gain(fit, &fc->stage[e][0], &fc->stage[e][g]);
+				for (size_t i = 0; i < k; i++)
+					for (size_t j = 0; j < k_static; j++) {
+						double v = 0;
+						for (size_t q = 0; q < k_static; q++)
+							v += G[i * k_static + q] * S[(off_static + q) * n + off_static + j];
+						S[(off + i) * n + off_static + j] = S[(off_static + j) * n + off + i] = -v;
+					}
+				for (size_t i = 0; i < k; i++)
+					for (size_t j = 0; j < k; j++) {
+						double v = 0;
+						for (size_t q = 0; q < k_static; q++)
+							v += -S[(off + i) * n + off_static + q] * G[j * k_static + q];
+						S[(off + i) * n + off + j] += v;
+					}
+				free(G);
+			}
 			off += k;
 		}
+	}
 	CHECK(off == n, "covariance order: %zu of %zu coefficients", off, n);
 	return S;
 }
@@ -73,7 +168,7 @@ static void test_linear(const pmm_campaign_fit *f, size_t k)
 	pmm_error err;
 	CHECK(pmm_mc_source_covariance(f, k, &src, &err) == PMM_OK, "%s", err.text);
 	size_t n = pmm_mc_source_ncoef(src);
-	double *S = fit_covariance(&f->cond[k], n);
+	double *S = fit_covariance(f, &f->cond[k], n);
 	double *a = malloc(n * sizeof *a), mean0 = 0;
 	for (size_t i = 0; i < n; i++) {
 		double v, se;
@@ -85,6 +180,20 @@ static void test_linear(const pmm_campaign_fit *f, size_t k)
 	for (size_t i = 0; i < n; i++)
 		for (size_t j = 0; j < n; j++)
 			var += a[i] * a[j] * S[i * n + j];
+	/* the library's matrix is the one made here, cross-stage blocks included */
+	double *C = malloc(n * n * sizeof *C), worst = 0;
+	size_t ncross = 0;
+	CHECK(pmm_mc_source_covariance_matrix(src, C) == PMM_OK, "covariance matrix");
+	for (size_t i = 0; i < n; i++)
+		for (size_t j = 0; j < n; j++) {
+			double scale = sqrt(S[i * n + i] * S[j * n + j]);
+			worst = fmax(worst, fabs(C[i * n + j] - S[i * n + j]) / scale);
+			ncross += S[i * n + j] != 0 && C[i * n + j] != 0;
+		}
+	printf("covariance matrix: largest difference %.2g (correlation units), %zu nonzero entries\n", worst,
+	       ncross);
+	CHECK(worst < 1e-8, "the source's covariance matrix against the one made here: %.3g", worst);
+	free(C);
 	pmm_mc_opts o;
 	pmm_mc_defaults(&o);
 	o.ndraws = 40000;
@@ -151,7 +260,7 @@ static void test_delta_turn(const pmm_campaign_fit *f, size_t k)
 	pmm_error err;
 	pmm_mc_source_covariance(f, k, &src, &err);
 	size_t n = pmm_mc_source_ncoef(src);
-	double *S = fit_covariance(&f->cond[k], n), *J = malloc(n * sizeof *J);
+	double *S = fit_covariance(f, &f->cond[k], n), *J = malloc(n * sizeof *J);
 	pmm_sim_config cfg;
 	pmm_sim_config_default(&cfg);
 	for (size_t j = 0; j < n; j++) {

@@ -354,7 +354,7 @@ static void preamble(const struct opts *o, const pmm_campaign_fit *f)
 	printf("%spmm %s mc: campaign %s, %s procedure; %s draws: %zu, seed %llu, %d thread%s\n", lead,
 	       pmm_version(), o->campaign, o->procedure == PMM_FIT_JOINT ? "joint" : "sequential",
 	       o->method == PMM_MC_BOOTSTRAP ? "bootstrap (runs resampled within each mode, chosen terms refitted)"
-					     : "covariance (multivariate normal per equation and stage)",
+					     : "covariance (multivariate normal per equation, the static stage carried into the dynamic)",
 	       o->mc.ndraws, (unsigned long long)o->mc.seed, o->mc.nthreads, o->mc.nthreads > 1 ? "s" : "");
 	printf("%sfull scale; rudder rate %g deg/s; rtol %g; eta = (n/n0)(U0/u); m' %.6g, I'z %.6g (%s), x'G %g\n",
 	       lead, o->mc.cfg.rudder_rate, o->mc.cfg.rtol, c->mass[PMM_MASS_M].value, c->mass[PMM_MASS_IZ].value,

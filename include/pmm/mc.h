@@ -50,20 +50,23 @@ typedef struct pmm_mc_source pmm_mc_source;
 
 /* A covariance source for condition cond (index into fit->cond) of fit.
  * Every stage's chosen, estimable coefficients enter with their covariance
- * s^2 cov_unscaled; stages are independent of each other (the sequential
- * procedure's dynamic SEs leave out the held static terms' uncertainty: the
- * bootstrap does not). *out is the caller's (pmm_mc_source_free). Codes:
- * PMM_EINVAL, PMM_EDATA (a saturated stage: no residual scatter, no
- * covariance), PMM_ENOMEM. The fit must outlive nothing: the source copies
- * what it needs. */
+ * s^2 cov_unscaled. In the sequential procedure the dynamic stage was fitted
+ * with the static terms held at their estimates, so a draw of the static
+ * coefficients moves the dynamic ones by -G (b_S* - b_S), G = (X'X)^-1 X'H
+ * with H the static terms on the dynamic rows (from fit->run): the static
+ * stage's uncertainty is carried into the dynamic stage, as the bootstrap
+ * carries it. *out is the caller's (pmm_mc_source_free). Codes: PMM_EINVAL,
+ * PMM_EDATA (a saturated stage: no residual scatter, no covariance),
+ * PMM_ESINGULAR (a dynamic stage collinear on its rows), PMM_ENOMEM. The fit
+ * must outlive nothing: the source copies what it needs. */
 int pmm_mc_source_covariance(const pmm_campaign_fit *fit, size_t cond,
 			     pmm_mc_source **out, pmm_error *err);
 
 /* A bootstrap source for condition cond of fit, which must be the fit of
- * campaign c (the runs are analysed again to rebuild, for the sequential
- * procedure, the static terms on the dynamic rows). A mode with a single
- * run is in every resample as it is (pmm_mc_source_note says so). Codes:
- * those of the run analysis, PMM_EINVAL, PMM_ENOMEM. */
+ * campaign c (its run analysis, fit->run, rebuilds for the sequential
+ * procedure the static terms on the dynamic rows; a fit of another campaign
+ * is refused). A mode with a single run is in every resample as it is
+ * (pmm_mc_source_note says so). Codes: PMM_EINVAL, PMM_ENOMEM. */
 int pmm_mc_source_bootstrap(const pmm_campaign *c, const pmm_campaign_fit *fit,
 			    size_t cond, pmm_mc_source **out, pmm_error *err);
 
@@ -93,9 +96,11 @@ int pmm_mc_source_scale(pmm_mc_source *s, double factor);
 int pmm_mc_source_draw(const pmm_mc_source *s, uint64_t seed, uint64_t i,
 		       double *coef);
 
-/* The covariance of the source's coefficients (ncoef x ncoef, row major,
- * block diagonal by stage), as the draws use it (scale included):
- * covariance sources only (PMM_EINVAL otherwise). */
+/* The covariance of the source's coefficients (ncoef x ncoef, row major),
+ * as the draws use it (scale included): block diagonal by equation, with
+ * the static-dynamic cross blocks of a sequential fit (-G S_S) and the
+ * dynamic blocks S_D + G S_S G'. Covariance sources only (PMM_EINVAL
+ * otherwise). */
 int pmm_mc_source_covariance_matrix(const pmm_mc_source *s, double *cov);
 
 /* ---- random streams ---- */

@@ -99,8 +99,8 @@ typedef struct pmm_shrink_condition {
 					       * stage's fit failed) */
 } pmm_shrink_condition;
 
-/* Refits condition cond of fit (of campaign c; the runs are analysed again
- * for the sequential procedure's static terms on the dynamic rows) by the
+/* Refits condition cond of fit (of campaign c; the fit's run analysis gives
+ * the sequential procedure's static terms on the dynamic rows) by the
  * three methods, per stage on all its candidate terms, and builds the
  * models. *out is the caller's (pmm_shrink_condition_free). */
 int pmm_shrink_condition_run(const pmm_campaign *c, const pmm_campaign_fit *fit,
