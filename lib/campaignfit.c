@@ -329,6 +329,28 @@ static int fit_equation(const struct ctx *x, pmm_fit_condition *fc, int eq)
 	} else {
 		pmm_structure_terms(eq, 0, cand, PMM_FIT_MAX_TERMS, &nc);
 	}
+	if (fc->regime == PMM_REGIME_ASTERN) {
+		/* the astern block: X on its terms in eta, from the steady runs */
+		if (eq != PMM_EQ_X)
+			return PMM_OK;
+		size_t k = 0;
+		for (size_t j = 0; j < nc; j++)
+			if (pmm_structure_astern_term(&cand[j]))
+				cand[k++] = cand[j];
+		if (k == 0)
+			return pmm_error_set(x->err, PMM_EDATA, NULL, 0, 0,
+					     "condition h/T %g Fn %g (propeller astern): no X term in eta alone "
+					     "among the candidates", fc->h_t, fc->fn);
+		if (count_runs(x, fc, 0) == 0)
+			return pmm_error_set(x->err, PMM_EDATA, NULL, 0, 0,
+					     "condition h/T %g Fn %g (propeller astern): no steady run to fit "
+					     "the astern block on", fc->h_t, fc->fn);
+		pmm_fit_stage *s = new_stage(fc, eq, "astern", cand, k);
+		if (!s)
+			return PMM_ENOMEM;
+		int st = add_rows(x, s->design, fc, 1, 0);
+		return st == PMM_OK ? run_stage(x, s, fc, 0) : st;
+	}
 	int nstat = count_runs(x, fc, 0), ndyn = count_runs(x, fc, 1);
 	if (x->o->procedure == PMM_FIT_JOINT) {
 		pmm_fit_stage *s = new_stage(fc, eq, "joint", cand, nc);
@@ -402,7 +424,7 @@ static int build_model(const pmm_campaign *c, pmm_campaign_fit *f)
 	pmm_model_set_ship(f->model, PMM_SHIP_RHO, sh->rho, PMM_SOURCE_MEASURED, NULL, 0);
 	for (size_t k = 0; k < f->ncond; k++) {
 		pmm_fit_condition *fc = &f->cond[k];
-		int st = pmm_model_add_condition(f->model, fc->h_t, fc->fn, PMM_REGIME_AHEAD, &fc->model_index);
+		int st = pmm_model_add_condition(f->model, fc->h_t, fc->fn, fc->regime, &fc->model_index);
 		if (st != PMM_OK)
 			return st;
 		size_t ci = fc->model_index;
@@ -453,9 +475,12 @@ static int analyse_all(const pmm_campaign *c, int nthreads, pmm_run_result *res,
 		}
 		f->cond[k].U += res[i].U;
 		f->cond[k].nruns++;
+		f->cond[k].nahead += !(res[i].eta < 0);
 	}
-	for (size_t k = 0; k < f->ncond; k++)
+	for (size_t k = 0; k < f->ncond; k++) {
 		f->cond[k].U /= (double)f->cond[k].nruns;
+		f->cond[k].regime = f->cond[k].nahead == 0 ? PMM_REGIME_ASTERN : PMM_REGIME_AHEAD;
+	}
 	return PMM_OK;
 }
 

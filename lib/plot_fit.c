@@ -169,6 +169,10 @@ static size_t find_group(struct fit *f, const struct run *r)
 static int keep_run(const struct fit *f, const struct run *r, pmm_plot_fit_info *info)
 {
 	const pmm_plot_fit_opts *o = f->o;
+	if (r->eta < 0) {
+		info->runs_astern++;
+		return 0;
+	}
 	if (!f->k->dynamic && !isnan(o->eta) && !(fabs(r->eta - o->eta) <= 0.01)) {
 		info->runs_filtered++;
 		return 0;

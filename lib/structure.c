@@ -71,3 +71,11 @@ int pmm_structure_terms(int eq, int mode, pmm_term *out, size_t max, size_t *n)
 		return PMM_EINVAL;
 	return pmm_terms_parse_list(s, out, max, n, NULL);
 }
+
+int pmm_structure_astern_term(const pmm_term *t)
+{
+	for (int f = 0; f < PMM_F_COUNT; f++)
+		if (t->e[f] && f != PMM_F_N && f != PMM_F_AN)
+			return 0;
+	return 1;
+}

@@ -120,8 +120,29 @@ static size_t sample_count(const pmm_synth_plan *p, const pmm_synth_motion *m)
 	return n < MAX_SAMPLES ? (size_t)n : MAX_SAMPLES;
 }
 
-static int expand_grid(const pmm_synth_plan *p, const pmm_synth_grid *g, double h, double Fn,
-		       size_t cond, double U0, struct expansion *e)
+/* The astern condition at depth h: the overlay of runs with the propeller
+ * reversed (eta < 0). */
+static int find_astern(const pmm_model *m, const pmm_synth_plan *p, double h, const char *run,
+		       size_t *index, pmm_error *err)
+{
+	double best = INFINITY;
+	for (size_t i = 0; i < pmm_model_condition_count(m); i++) {
+		const pmm_condition *c = pmm_model_condition(m, i);
+		double d = fabs(c->h_T - h);
+		if (c->regime == PMM_REGIME_ASTERN && d <= COND_TOL * fmax(1.0, h) && d < best) {
+			best = d;
+			*index = i;
+		}
+	}
+	if (isfinite(best))
+		return PMM_OK;
+	return pmm_error_set(err, PMM_ENOTFOUND, p->path[0] ? p->path : NULL, 0, 0,
+			     "run %s has eta < 0 (propeller astern), but the model has no astern condition "
+			     "at h/T %g to sail it", run, h);
+}
+
+static int expand_grid(const pmm_model *model, const pmm_synth_plan *p, const pmm_synth_grid *g,
+		       double h, double Fn, size_t cond, double U0, struct expansion *e, pmm_error *err)
 {
 	pmm_synth_list d[9];
 	const pmm_synth_list *l[9] = {
@@ -143,17 +164,31 @@ static int expand_grid(const pmm_synth_plan *p, const pmm_synth_grid *g, double 
 		m->rudder = l[3]->v[idx[3]];
 		m->drift = l[4]->v[idx[4]];
 		m->phase = g->mode == 'E' ? l[8]->v[idx[8]] : 0;
-		double a[3] = {l[5]->v[idx[5]], l[6]->v[idx[6]], l[7]->v[idx[7]]};
+		double a3[3] = {l[5]->v[idx[5]], l[6]->v[idx[6]], l[7]->v[idx[7]]};
 		if (pmm_mode_is_dynamic(g->mode)) {
-			amplitudes(g, a, p->ship.lpp, m);
+			amplitudes(g, a3, p->ship.lpp, m);
 			m->ramp = p->transient_periods * 2 * M_PI / m->omega;
 		}
 		r.h_T = h;
 		r.Fn = Fn;
 		r.condition = cond;
-		r.nsamples = sample_count(p, m);
+		r.overlay = PMM_MODEL_NO_OVERLAY;
 		int k = ++e->count[g->mode - 'A'];
 		snprintf(r.id, sizeof r.id, "h%g-%c%02d", h, g->mode, k);
+		if (m->eta < 0) {
+			int st = find_astern(model, p, h, r.id, &r.overlay, err);
+			if (st != PMM_OK)
+				return st;
+			const pmm_condition *a = pmm_model_condition(model, r.overlay);
+			r.Fn = a->Fn;
+			if (g->speed.n == 0 && isfinite(a->speed.value))
+				m->speed = a->speed.value;
+			if (pmm_mode_is_dynamic(g->mode)) {
+				amplitudes(g, a3, p->ship.lpp, m);
+				m->ramp = p->transient_periods * 2 * M_PI / m->omega;
+			}
+		}
+		r.nsamples = sample_count(p, m);
 		if (push(e, &r) != PMM_OK)
 			return PMM_ENOMEM;
 		int j = 8;  /* odometer: the last list turns fastest */
@@ -197,7 +232,7 @@ int pmm_synth_expand(const pmm_model *model, const pmm_synth_plan *p, pmm_synth_
 		}
 		memset(e.count, 0, sizeof e.count);
 		for (size_t i = 0; st == PMM_OK && i < p->ngrid; i++)
-			st = expand_grid(p, &p->grid[i], c->h_T, c->Fn, ci, U0, &e);
+			st = expand_grid(model, p, &p->grid[i], c->h_T, c->Fn, ci, U0, &e, err);
 		if (st == PMM_ENOMEM)
 			pmm_error_set(err, st, NULL, 0, 0, "out of memory");
 	}

@@ -290,7 +290,8 @@ static void condition_comment(FILE *f, const pmm_model *m, size_t ci)
 {
 	const pmm_condition *c = pmm_model_condition(m, ci);
 	char b[3][40];
-	fprintf(f, "# Condition h/T %g Fn %g: U0 %s m/s; model file m' %s, I'z %s\n", c->h_T, c->Fn,
+	fprintf(f, "# Condition h/T %g Fn %g%s: U0 %s m/s; model file m' %s, I'z %s\n", c->h_T, c->Fn,
+		c->regime == PMM_REGIME_ASTERN ? " astern (propeller reversed; over the ahead condition)" : "",
 		nominal(b[0], 40, c->speed.value), nominal(b[1], 40, c->mass[PMM_MASS_M].value),
 		nominal(b[2], 40, c->mass[PMM_MASS_IZ].value));
 }
@@ -368,9 +369,13 @@ static int write_campaign(struct writer *w, const pmm_model *m, const pmm_synth_
 	if (!f)
 		return pmm_error_set(w->err, PMM_EIO, path, 0, 0, "cannot write (%s)", strerror(errno));
 	header_comments(f, w);
-	for (size_t i = 0; i < n; i++)
+	for (size_t i = 0; i < n; i++) {
 		if (i == 0 || run[i].condition != run[i - 1].condition)
 			condition_comment(f, m, run[i].condition);
+		if (run[i].overlay != PMM_MODEL_NO_OVERLAY &&
+		    (i == 0 || run[i].overlay != run[i - 1].overlay))
+			condition_comment(f, m, run[i].overlay);
+	}
 	noise_comment(f, p);
 	fprintf(f, "\n[campaign]\nname = %s\n", p->name);
 	if (p->description[0])
@@ -407,10 +412,10 @@ static int write_logs(struct writer *w, const pmm_model *m, const pmm_synth_plan
 	pmm_model_compiled *c = NULL;
 	int st = PMM_OK;
 	for (size_t i = 0; st == PMM_OK && i < n; i++) {
-		if (i == 0 || run[i].condition != run[i - 1].condition) {
+		if (i == 0 || run[i].condition != run[i - 1].condition || run[i].overlay != run[i - 1].overlay) {
 			pmm_model_compiled_free(c);
 			c = NULL;
-			st = pmm_model_compile(m, run[i].condition, PMM_MODEL_NO_OVERLAY, &c);
+			st = pmm_model_compile(m, run[i].condition, run[i].overlay, &c);
 			if (st != PMM_OK) {
 				pmm_error_set(w->err, PMM_EDATA, NULL, 0, 0,
 					      "cannot compile the model's condition h/T %g Fn %g (%s)",
@@ -418,7 +423,9 @@ static int write_logs(struct writer *w, const pmm_model *m, const pmm_synth_plan
 				st = PMM_EDATA;
 				break;
 			}
-			const pmm_condition *cd = pmm_model_condition(m, run[i].condition);
+			/* astern: the overlay's U0, the speed its coefficients refer to */
+			const pmm_condition *cd = pmm_model_condition(
+				m, run[i].overlay != PMM_MODEL_NO_OVERLAY ? run[i].overlay : run[i].condition);
 			w->setup.model = c;
 			w->setup.U0 = isfinite(cd->speed.value) ? cd->speed.value : w->p->speed;
 			w->sum.nconditions++;

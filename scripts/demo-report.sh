@@ -65,7 +65,7 @@ figure spirals.svg "steady yaw rate against rudder angle"
 for h in 11.9 1.5 1.2; do printf '### h/T %s\n\n' "$h" >>"$r"; include "$out/sim/h$h-spiral.md"; done
 
 section "Stopping from 3.5 kn with 35 deg rudder, coasting and accelerating turns"
-printf 'Stopping reverses the propeller; the simulated campaign has no runs with the propeller\nreversed (the second X block of Table 3), so the stopping manoeuvres are sailed on the\nreference model, which has that block; coasting and accelerating turns use the fitted model.\n\n' >>"$r"
+printf 'Stopping reverses the propeller: the fitted model switches to its astern block (X'"'"'0,\nX'"'"'eta, X'"'"'eta eta at Fn 0.0319, the second X block of Table 3), fitted from the campaign'"'"'s\nstraight runs with the propeller reversed (the `astern overlay` row says it was used).\nCoasting and accelerating turns use the fitted ahead model.\n\n' >>"$r"
 figure coasting.svg "coasting turns"
 for kind in stop coast accel; do
 	for h in 11.9 1.5 1.2; do

@@ -51,9 +51,9 @@ for h in 11.9 1.5 1.2; do
 	"$pmm" sim "$model" zigzag -d "$h" -V 7.3 -o history >"$s-zigzag.csv"
 	"$pmm" sim "$model" reverse-spiral -d "$h" -o spiral >"$s-spiral.csv"
 	"$pmm" sim "$model" reverse-spiral -d "$h" -f markdown >"$s-spiral.md"
-	# the campaign has no reversed-propeller runs (Table 3's second X block),
-	# so stopping uses the reference model, which has it
-	"$pmm" sim "$truth" stop -d "$h" -V 3.5 -r 35 -f markdown >"$s-stop.md" 2>"$s-stop.err" || true
+	# stopping reverses the propeller: the fitted model's astern block (from
+	# the campaign's reversed-propeller runs, Table 3's second X block)
+	"$pmm" sim "$model" stop -d "$h" -V 3.5 -r 35 -f markdown >"$s-stop.md" 2>"$s-stop.err" || true
 	"$pmm" sim "$model" coast -d "$h" -f markdown >"$s-coast.md" 2>"$s-coast.err" || true
 	"$pmm" sim "$model" coast -d "$h" -o history >"$s-coast.csv" 2>/dev/null || true
 	"$pmm" sim "$model" accel -d "$h" -f markdown >"$s-accel.md" 2>"$s-accel.err" || true

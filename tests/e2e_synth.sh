@@ -38,7 +38,7 @@ done
 
 # the shipped campaign, regenerated exactly as its README says
 expect 0 "regenerate" "$PMM" synth "$MODEL" "$PLAN" -o "$T/campaign"
-grep -q "228 runs of 3 condition" "$T/out" || fail "summary: $(cat "$T/out")"
+grep -q "246 runs of 6 condition" "$T/out" || fail "summary: $(cat "$T/out")"
 if ! diff -r -x README.md "$SHIPPED" "$T/campaign" >"$T/diff"; then
 	fail "the shipped campaign differs from a fresh one (regenerate it, see its README):"
 	head -20 "$T/diff" >&2
@@ -70,6 +70,11 @@ expect 2 "unknown mode" "$PMM" synth "$MODEL" "$T/badmode.ini" -o "$T/x"
 grep -q "unknown mode" "$T/err" || fail "unknown mode message: $(cat "$T/err")"
 expect 2 "missing condition" "$PMM" synth --depth 2.0 "$MODEL" "$PLAN" -o "$T/x"
 grep -q "no ahead condition at h/T 2" "$T/err" || fail "missing condition message: $(cat "$T/err")"
+# propeller astern on a model without an astern condition (the Table-2 model)
+expect 2 "astern runs, no astern block" "$PMM" synth --depth 1.5 "$SRC/testdata/table2/model-4.csv" "$PLAN" -o "$T/x"
+grep -q "run h1.5-A34 has eta < 0 (propeller astern), but the model has no astern condition at h/T 1.5" "$T/err" ||
+	fail "astern message: $(cat "$T/err")"
+[ -e "$T/x/campaign.ini" ] && fail "astern runs without a block: a campaign was written"
 expect 2 "no -o" "$PMM" synth "$MODEL" "$PLAN"
 expect 2 "bad --noise" "$PMM" synth --noise -1 "$MODEL" "$PLAN" -o "$T/x"
 expect 2 "bad --seed" "$PMM" synth --seed x "$MODEL" "$PLAN" -o "$T/x"

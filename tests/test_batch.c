@@ -1,6 +1,6 @@
 /* The analysis of a campaign's runs on several threads (pmm_analyse_runs)
  * against the serial loop it replaces: on the shipped simulated Esso Osaka
- * campaign (228 runs) every result equals pmm_analyse_run's byte for byte
+ * campaign (246 runs) every result equals pmm_analyse_run's byte for byte
  * for 1, 2, 3 and 7 threads; with runs broken on purpose (their logs
  * pointed at missing files) the failure reported is the first in run order
  * whatever the threads, every run before it is analysed, and --keep-going
@@ -140,7 +140,7 @@ int main(void)
 		fprintf(stderr, "%s\n", e.text);
 		return 1;
 	}
-	CHECK(c->nrun == 228, "the shipped campaign has %zu runs", c->nrun);
+	CHECK(c->nrun == 246, "the shipped campaign has %zu runs", c->nrun);
 	serial = calloc(c->nrun, sizeof *serial);
 	test_equal_to_serial(c);
 	test_failures(c);

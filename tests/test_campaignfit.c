@@ -5,7 +5,8 @@
  * - every term whose true t ratio is clearly significant (|true / SE| >= 5,
  *   SE from the stage's full candidate fit) is selected; the linear
  *   derivatives (v, r, d) come back within 2 %, the others within 4 of their
- *   standard errors;
+ *   standard errors; the astern blocks (runs with the propeller reversed,
+ *   Table 3's second X block) as one condition each, X alone;
  * - the Table-2 case: N in mode A at h/T 1.5 with the paper's six candidates
  *   selects the paper's model 4 (v, vn, v|v|);
  * - the joint and sequential procedures agree within their standard errors;
@@ -59,8 +60,8 @@ static void against_truth(const pmm_campaign_fit *f, const pmm_model *truth)
 	for (size_t k = 0; k < f->ncond; k++) {
 		const pmm_fit_condition *fc = &f->cond[k];
 		size_t tk;
-		if (pmm_model_find(truth, fc->h_t, fc->fn, PMM_REGIME_AHEAD, 1e-3, &tk) != PMM_OK) {
-			CHECK(0, "no true condition h/T %g", fc->h_t);
+		if (pmm_model_find(truth, fc->h_t, fc->fn, fc->regime, 1e-3, &tk) != PMM_OK) {
+			CHECK(0, "no true condition h/T %g Fn %g regime %d", fc->h_t, fc->fn, fc->regime);
 			continue;
 		}
 		const pmm_condition *tc = pmm_model_condition(truth, tk);
@@ -100,7 +101,7 @@ static void joint_vs_sequential(const pmm_campaign_fit *seq, const pmm_campaign_
 	for (size_t k = 0; k < seq->ncond; k++) {
 		const pmm_condition *a = pmm_model_condition(seq->model, seq->cond[k].model_index);
 		size_t jk;
-		if (pmm_model_find(joint->model, a->h_T, a->Fn, PMM_REGIME_AHEAD, 1e-6, &jk) != PMM_OK) {
+		if (pmm_model_find(joint->model, a->h_T, a->Fn, a->regime, 1e-6, &jk) != PMM_OK) {
 			CHECK(0, "joint lacks h/T %g", a->h_T);
 			continue;
 		}
@@ -248,7 +249,19 @@ int main(void)
 	st = pmm_campaign_fit_run(c, &o, &joint, &e);
 	CHECK(st == PMM_OK, "joint: %s", e.text);
 	if (seq) {
-		CHECK(seq->ncond == 3 && seq->nleft >= 1, "%zu conditions, %zu runs left out", seq->ncond, seq->nleft);
+		size_t nastern = 0;
+		for (size_t k = 0; k < seq->ncond; k++)
+			if (seq->cond[k].regime == PMM_REGIME_ASTERN) {
+				nastern++;
+				/* the astern block: X alone, on its terms in eta */
+				CHECK(seq->cond[k].nstage[0] == 1 && seq->cond[k].nstage[1] == 0 &&
+					      seq->cond[k].nstage[2] == 0 && fabs(seq->cond[k].fn - 0.0319) < 2e-4,
+				      "astern condition h/T %g: stages %d %d %d, Fn %g", seq->cond[k].h_t,
+				      seq->cond[k].nstage[0], seq->cond[k].nstage[1], seq->cond[k].nstage[2],
+				      seq->cond[k].fn);
+			}
+		CHECK(seq->ncond == 6 && nastern == 3 && seq->nleft >= 1,
+		      "%zu conditions (%zu astern), %zu runs left out", seq->ncond, nastern, seq->nleft);
 		against_truth(seq, truth);
 	}
 	if (joint)

@@ -211,7 +211,10 @@ static void test_campaign(void)
 	pmm_campaign_fit *f;
 	CHECK(pmm_campaign_fit_run(c, &fo, &f, &err) == PMM_OK, "%s", err.text);
 	pmm_shrink_condition *s = NULL;
-	CHECK(pmm_shrink_condition_run(c, f, 1, &s, &err) == PMM_OK, "%s", err.text);
+	size_t k = 0; /* h/T 1.5, ahead */
+	while (k + 1 < f->ncond && (fabs(f->cond[k].h_t - 1.5) > 1e-6 || f->cond[k].regime != PMM_REGIME_AHEAD))
+		k++;
+	CHECK(pmm_shrink_condition_run(c, f, k, &s, &err) == PMM_OK, "%s", err.text);
 	if (s) {
 		CHECK(s->nstage == 6, "six stages: %zu", s->nstage);
 		for (size_t i = 0; i < s->nstage; i++)

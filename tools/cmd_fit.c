@@ -315,6 +315,7 @@ static int term_index(const pmm_term *terms, size_t p, const char *s, const char
 
 struct condition {
 	double h_t, fn;
+	size_t nahead;  /* runs with eta >= 0; none: a propeller-astern condition */
 };
 
 static int same_condition(const pmm_run_result *r, const struct condition *c)
@@ -547,13 +548,15 @@ int cmd_fit(int argc, char **argv)
 			fprintf(stderr, "pmm fit: run '%s' left out: flagged %s by the harmonic analysis\n",
 				r->id, pmm_flags_text(res[nres].flags, f, sizeof f));
 		}
-		struct condition here;
+		struct condition here = {0};
 		pmm_run_condition(&res[nres], &here.h_t, &here.fn);
 		size_t k = 0;
 		while (k < ncond && !same_condition(&res[nres], &cond[k]))
 			k++;
 		if (k == ncond && ncond < MAXCOND)
 			cond[ncond++] = here;
+		if (k < ncond)
+			cond[k].nahead += !(res[nres].eta < 0);
 		nres++;
 	}
 	if (code == PMM_EXIT_OK && ncond == 0) {
@@ -561,8 +564,26 @@ int cmd_fit(int argc, char **argv)
 			isnan(o.h_t) ? "" : " at that h/T", c->path);
 		code = PMM_EXIT_USAGE;
 	}
-	for (size_t k = 0; k < ncond && code == PMM_EXIT_OK; k++)
-		code = fit_condition(c, res, nres, &cond[k], terms, p, &o);
+	for (size_t k = 0; k < ncond && code == PMM_EXIT_OK; k++) {
+		if (cond[k].nahead > 0) {
+			code = fit_condition(c, res, nres, &cond[k], terms, p, &o);
+			continue;
+		}
+		/* propeller astern: X on its terms in eta alone, as pmm fit --all */
+		pmm_term aterms[MAXTERMS];
+		size_t na = 0;
+		for (size_t j = 0; o.eq == PMM_EQ_X && j < p; j++)
+			if (pmm_structure_astern_term(&terms[j]))
+				aterms[na++] = terms[j];
+		if (na == 0) {
+			fprintf(stderr, "pmm fit: condition h/T %g Fn %.4f left out: its runs have the propeller "
+					"astern (eta < 0), which identifies X in eta alone (X'0, X'eta, X'eta eta) "
+					"and nothing of %c\n", cond[k].h_t, cond[k].fn,
+				"XYN"[o.eq]);
+			continue;
+		}
+		code = fit_condition(c, res, nres, &cond[k], aterms, na, &o);
+	}
 	int wr = pmm_cli_flush_stdout();
 	free(res);
 	free(want);

@@ -391,7 +391,9 @@ int cmd_mc(int argc, char **argv)
 				    "h/T,manoeuvre,draw,measures...\n");
 	}
 	for (size_t k = 0; !st && k < f->ncond; k++) {
-		if (o.have_depth && fabs(f->cond[k].h_t - o.depth) > 1e-6)
+		/* an astern block is an overlay, sailed with its ahead condition */
+		if (f->cond[k].regime == PMM_REGIME_ASTERN ||
+		    (o.have_depth && fabs(f->cond[k].h_t - o.depth) > 1e-6))
 			continue;
 		st = one_condition(&o, c, f, k, vf);
 		done++;

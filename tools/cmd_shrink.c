@@ -195,7 +195,9 @@ int cmd_remedies(int argc, char **argv)
 	       pmm_version(), o.campaign, o.procedure == PMM_FIT_JOINT ? "joint" : "sequential");
 	size_t done = 0;
 	for (size_t k = 0; !st && k < f->ncond; k++) {
-		if (o.have_depth && fabs(f->cond[k].h_t - o.depth) > 1e-6)
+		/* an astern block is an overlay, sailed with its ahead condition */
+		if (f->cond[k].regime == PMM_REGIME_ASTERN ||
+		    (o.have_depth && fabs(f->cond[k].h_t - o.depth) > 1e-6))
 			continue;
 		st = one_condition(&o, c, f, k);
 		done++;

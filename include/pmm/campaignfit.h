@@ -49,7 +49,12 @@ typedef struct pmm_fit_stage {
 
 typedef struct pmm_fit_condition {
 	double h_t, fn, U;
+	int regime;                 /* PMM_REGIME_AHEAD, or PMM_REGIME_ASTERN when every run of
+				     * the condition has eta < 0 (propeller reversed): then only X
+				     * is fitted, on its terms in eta alone (X'0, X'eta, X'eta eta
+				     * of eq. (5)), and the model gets an astern overlay */
 	size_t nruns;
+	size_t nahead;              /* runs with eta >= 0 (0 for an astern condition) */
 	pmm_fit_stage stage[3][2];  /* per equation, up to two stages */
 	int nstage[3];
 	size_t model_index;         /* condition index in the model */

@@ -25,6 +25,12 @@
  * PMM_EINVAL (bad equation or mode) or PMM_ERANGE (max too small). */
 int pmm_structure_terms(int eq, int mode, pmm_term *out, size_t max, size_t *n);
 
+/* Whether t belongs to an astern block: a term in eta alone (the constant,
+ * eta, eta^2, |eta| ...), what changes when the propeller turns astern and
+ * what straight runs with the propeller reversed identify (Table 3's second
+ * X block: X'0, X'eta, X'eta eta). */
+int pmm_structure_astern_term(const pmm_term *t);
+
 /* The same as a space-separated string of canonical terms. */
 const char *pmm_structure_text(int eq, int mode);
 

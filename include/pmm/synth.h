@@ -221,14 +221,20 @@ typedef struct pmm_synth_summary {
 typedef struct pmm_synth_planned {
 	char id[PMM_NAME_MAX];
 	double h_T, Fn;
-	size_t condition;       /* index in the model */
+	size_t condition;       /* index in the model: the ahead condition */
+	size_t overlay;         /* propeller astern (eta < 0): the model's astern condition
+				 * at the same h/T, compiled over the ahead one (Fn and U0
+				 * are the astern condition's); else PMM_MODEL_NO_OVERLAY */
 	pmm_synth_motion motion;
 	size_t nsamples;
 } pmm_synth_planned;
 
 /* Expands the plan against the model: every run of every depth, in the order
  * they are written. *out (owned by the caller, free()) holds *n runs.
- * Errors: PMM_ENOTFOUND (the model lacks a depth's condition; err names it),
+ * Runs with eta < 0 sail the model's astern condition of their depth over
+ * the ahead one (at its U0 when the grid gives no speed).
+ * Errors: PMM_ENOTFOUND (the model lacks a depth's condition, or the astern
+ * condition a run with eta < 0 needs; err names it),
  * PMM_EDATA (no speed for a condition, too many samples), PMM_ENOMEM. */
 int pmm_synth_expand(const pmm_model *model, const pmm_synth_plan *p, pmm_synth_planned **out,
 		     size_t *n, pmm_error *err);
