@@ -47,12 +47,11 @@ static int copy_terms(pmm_model *out, size_t ci, const pmm_condition *a, const p
 	return PMM_OK;
 }
 
-int pmm_model_interpolate(const pmm_model *m, double h_t, double fn, int regime, pmm_model **out,
-			  int *outside, pmm_error *err)
+int pmm_model_interpolate_add(const pmm_model *m, double h_t, double fn, int regime, pmm_model *r,
+			      int *outside, pmm_error *err)
 {
-	if (!m || !out || !outside || !(h_t > 1.0))
+	if (!m || !r || !outside || !(h_t > 1.0))
 		return pmm_error_set(err, PMM_EINVAL, NULL, 0, 0, "interpolation needs a model and h/T > 1");
-	*out = NULL;
 	*outside = 0;
 	size_t nc = pmm_model_condition_count(m), idx[256], n = 0;
 	for (size_t k = 0; k < nc && n < 256; k++) {
@@ -95,14 +94,6 @@ int pmm_model_interpolate(const pmm_model *m, double h_t, double fn, int regime,
 		*outside = (w < 0.0 || w > 1.0);
 	}
 	const pmm_condition *a = pmm_model_condition(m, idx[ia]), *b = pmm_model_condition(m, idx[ib]);
-	pmm_model *r = pmm_model_alloc();
-	if (!r)
-		return pmm_error_set(err, PMM_ENOMEM, NULL, 0, 0, "out of memory");
-	for (int s = 0; s < PMM_SHIP_COUNT; s++) {
-		const pmm_quantity *q = pmm_model_ship(m, s);
-		if (q && q->source != PMM_SOURCE_NONE)
-			pmm_model_set_ship(r, s, q->value, q->source, q->note, 0);
-	}
 	char note[160];
 	if (exact)
 		snprintf(note, sizeof note, "tested condition h/T %g", h_t);
@@ -120,9 +111,30 @@ int pmm_model_interpolate(const pmm_model *m, double h_t, double fn, int regime,
 						a->mass[q].source, a->mass[q].note, 0);
 	if (st == PMM_OK)
 		st = copy_terms(r, ci, a, b, w, exact ? NULL : note);
+	if (st != PMM_OK)
+		return pmm_error_set(err, st, NULL, 0, 0, "interpolation failed: %s", pmm_strerror(st));
+	return PMM_OK;
+}
+
+int pmm_model_interpolate(const pmm_model *m, double h_t, double fn, int regime, pmm_model **out,
+			  int *outside, pmm_error *err)
+{
+	if (!m || !out || !outside || !(h_t > 1.0))
+		return pmm_error_set(err, PMM_EINVAL, NULL, 0, 0, "interpolation needs a model and h/T > 1");
+	*out = NULL;
+	*outside = 0;
+	pmm_model *r = pmm_model_alloc();
+	if (!r)
+		return pmm_error_set(err, PMM_ENOMEM, NULL, 0, 0, "out of memory");
+	for (int s = 0; s < PMM_SHIP_COUNT; s++) {
+		const pmm_quantity *q = pmm_model_ship(m, s);
+		if (q && q->source != PMM_SOURCE_NONE)
+			pmm_model_set_ship(r, s, q->value, q->source, q->note, 0);
+	}
+	int st = pmm_model_interpolate_add(m, h_t, fn, regime, r, outside, err);
 	if (st != PMM_OK) {
 		pmm_model_free(r);
-		return pmm_error_set(err, st, NULL, 0, 0, "interpolation failed: %s", pmm_strerror(st));
+		return st;
 	}
 	*out = r;
 	return PMM_OK;

@@ -2,7 +2,8 @@
  * on the Esso Osaka reference model (esso-osaka-reading.md): a tested depth is
  * reproduced bit for bit; h/T 2.0 lies between 1.5 and 11.9 by the weight
  * w = (1/2 - 1/1.5) / (1/11.9 - 1/1.5); outside the tested range the result is
- * flagged; the table shows the paper's numbers times 1e5. */
+ * flagged; the astern block is interpolated beside the ahead condition; the
+ * table shows the paper's numbers times 1e5. */
 #include "check.h"
 
 #include <pmm/interp.h>
@@ -71,6 +72,32 @@ int main(void)
 	pmm_model_free(r);
 	st = pmm_model_interpolate(m, 2.0, 0.2, PMM_REGIME_AHEAD, &r, &outside, &e);
 	CHECK(st == PMM_ENOTFOUND, "no condition at Fn 0.2: %d", st);
+
+	/* the astern block (Table 3's second X block, Fn 0.0319) added beside
+	 * the ahead condition: X'eta = 90 at h/T 1.5 and 138 at 11.9 */
+	st = pmm_model_interpolate(m, 2.0, 0.0655, PMM_REGIME_AHEAD, &r, &outside, &e);
+	int aout = -1;
+	if (st == PMM_OK)
+		st = pmm_model_interpolate_add(m, 2.0, 0.0319, PMM_REGIME_ASTERN, r, &aout, &e);
+	CHECK(st == PMM_OK && aout == 0 && pmm_model_condition_count(r) == 2, "astern at 2.0: %s", e.text);
+	if (st == PMM_OK) {
+		double w = (0.5 - 1 / 1.5) / (1 / 11.9 - 1 / 1.5);
+		const pmm_condition *ac = pmm_model_condition(r, 1);
+		CHECK(ac->regime == PMM_REGIME_ASTERN && ac->h_T == 2.0 && ac->ncoef[PMM_EQ_X] == 3 &&
+			      ac->ncoef[PMM_EQ_Y] == 0,
+		      "astern condition: regime %d, %zu X terms", ac->regime, ac->ncoef[PMM_EQ_X]);
+		CHECK_REL(coef(r, 1, PMM_EQ_X, "n"), 90e-5 + w * (138e-5 - 90e-5), 1e-12);
+		CHECK_REL(coef(r, 0, PMM_EQ_X, "n"), 158.3e-5 + w * (128.9e-5 - 158.3e-5), 1e-12);
+		size_t ahead, astern;
+		CHECK(pmm_model_find(r, 2.0, 0.0655, PMM_REGIME_AHEAD, 1e-6, &ahead) == PMM_OK &&
+			      pmm_model_find(r, 2.0, 0.0319, PMM_REGIME_ASTERN, 1e-6, &astern) == PMM_OK,
+		      "both found by key");
+	}
+	pmm_model_free(r);
+	r = pmm_model_alloc();
+	st = pmm_model_interpolate_add(m, 2.0, 0.2, PMM_REGIME_ASTERN, r, &aout, &e);
+	CHECK(st == PMM_ENOTFOUND && pmm_model_condition_count(r) == 0, "no astern at Fn 0.2: %d", st);
+	pmm_model_free(r);
 
 	/* Table 4 (Y) as text: Y'v at h/T 11.9 prints -2090.0 */
 	char *buf = NULL;

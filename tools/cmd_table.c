@@ -96,9 +96,26 @@ int cmd_table(int argc, char **argv)
 		pmm_model *r;
 		int outside;
 		st = pmm_model_interpolate(m, h_t, fn, PMM_REGIME_AHEAD, &r, &outside, &err);
-		pmm_model_free(m);
-		if (st != PMM_OK)
+		if (st != PMM_OK) {
+			pmm_model_free(m);
 			return pmm_cli_report("table", st, &err);
+		}
+		/* the astern block too, when the model has one: the stopping
+		 * manoeuvres at the new depth need it */
+		for (size_t k = 0; k < pmm_model_condition_count(m); k++) {
+			const pmm_condition *ac = pmm_model_condition(m, k);
+			if (ac->regime != PMM_REGIME_ASTERN)
+				continue;
+			int aout = 0;
+			pmm_error aerr;
+			if (pmm_model_interpolate_add(m, h_t, ac->Fn, PMM_REGIME_ASTERN, r, &aout, &aerr) != PMM_OK)
+				fprintf(stderr, "pmm table: warning: no astern block at h/T %g: %s\n", h_t, aerr.text);
+			else if (aout && !outside)
+				fprintf(stderr, "pmm table: warning: the astern block is extrapolated to h/T %g\n",
+					h_t);
+			break;
+		}
+		pmm_model_free(m);
 		if (outside)
 			fprintf(stderr, "pmm table: warning: h/T %g is outside the tested depths: the model is "
 					"extrapolated linearly in T/h\n", h_t);
