@@ -125,8 +125,17 @@ static void people_table(const pmm_campaign *c, const pmm_run_result *res, size_
 					   "delta", "v'a", "r'a", "X'0", "Y'0", "Y'in", "Y'out",
 					   "N'0", "N'in", "N'out", "flags"};
 	const int ncol = (int)(sizeof cols / sizeof cols[0]);
+	int wid = 9;  /* the run column: the longest id and a space */
+	for (size_t i = 0; i < n; i++)
+		if ((int)strlen(res[i].id) + 1 > wid)
+			wid = (int)strlen(res[i].id) + 1;
 	for (int j = 0; j < ncol; j++)
-		printf(md ? "| %s " : (j < 2 ? "%-9s" : " %10s"), cols[j]);
+		if (md)
+			printf("| %s ", cols[j]);
+		else if (j < 2)
+			printf("%-*s", j == 0 ? wid : 5, cols[j]);
+		else
+			printf(" %10s", cols[j]);
 	printf(md ? "|\n" : "\n");
 	if (md) {
 		for (int j = 0; j < ncol; j++)
@@ -139,7 +148,10 @@ static void people_table(const pmm_campaign *c, const pmm_run_result *res, size_
 		double v[] = {r->h_t, r->fn, r->omega, r->periods, r->beta / DEG, r->delta / DEG,
 			      r->v_amp, r->r_amp, 1e5 * r->X.mean, 1e5 * r->Y.mean, 1e5 * r->Y.in,
 			      1e5 * r->Y.out, 1e5 * r->N.mean, 1e5 * r->N.in, 1e5 * r->N.out};
-		printf(md ? "| %s | %s " : "%-9s%-9s", r->id, mode);
+		if (md)
+			printf("| %s | %s ", r->id, mode);
+		else
+			printf("%-*s%-5s", wid, r->id, mode);
 		for (size_t j = 0; j < sizeof v / sizeof v[0]; j++) {
 			if (isnan(v[j]))
 				printf(md ? "| - " : " %10s", "-");
