@@ -6,6 +6,7 @@
  * large campaign, also on one thread. Each fit runs in a forked child so
  * that its peak RSS is its own (wait4's ru_maxrss).
  * Usage: bench_campaign [GB (default 1.0; 0 skips the large campaign)] [dir] */
+#include <pmm/campaign.h>
 #include <pmm/campaignfit.h>
 #include <pmm/parallel.h>
 #include <pmm/report.h>
@@ -57,6 +58,23 @@ static int whole_campaign(const char *path, int nthreads)
 	return 0;
 }
 
+/* The size of a campaign's logs, MB. */
+static double logs_mb(const char *path)
+{
+	pmm_error e;
+	pmm_campaign *c = NULL;
+	if (pmm_campaign_read(path, &c, &e) != PMM_OK)
+		return NAN;
+	double bytes = 0;
+	for (size_t i = 0; i < c->nrun; i++) {
+		struct stat st;
+		if (stat(c->run[i].file, &st) == 0)
+			bytes += (double)st.st_size;
+	}
+	pmm_campaign_free(c);
+	return bytes / 1e6;
+}
+
 static int measure(const char *label, const char *path, double mb, int nthreads)
 {
 	double t0 = now();
@@ -86,7 +104,8 @@ int main(int argc, char **argv)
 	const char *dir = argc > 2 ? argv[2] : "/tmp";
 	pmm_error e;
 	int cores = pmm_online_cores();
-	if (measure("shipped campaign", "testdata/esso-osaka/campaign/campaign.ini", 4.7, cores))
+	const char *shipped = "testdata/esso-osaka/campaign/campaign.ini";
+	if (measure("shipped campaign", shipped, logs_mb(shipped), cores))
 		return 1;
 	if (!(gb > 0))
 		return 0;
@@ -97,8 +116,9 @@ int main(int argc, char **argv)
 		fprintf(stderr, "%s (run from the source root)\n", e.text);
 		return 1;
 	}
-	/* the shipped plan writes 4.72 MB at 10 Hz; scale the rate to the size asked */
-	p->rate *= ceil(gb * 1000.0 / 4.72);
+	/* the shipped plan writes 4.97 MB at 10 Hz; scale the rate to the size
+	 * asked, with a margin (the logs do not grow exactly with the rate) */
+	p->rate *= ceil(1.05 * gb * 1000.0 / 4.97);
 	char out[512];
 	snprintf(out, sizeof out, "%s/pmm_bench_campaign", dir);
 	pmm_synth_summary sum;
