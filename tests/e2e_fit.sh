@@ -87,6 +87,15 @@ expect 0 "" "help" "$PMM" fit --help
 # the constant term among harmonic rows is a regressor, not an intercept
 expect 0 "" "constant term with harmonic rows" "$PMM" fit "$C" -e N -m C --h-t 1.5 --terms "0 v v. v|v|"
 
+# propeller astern (the straight runs at Fn 0.0319 with eta < 0): X is fitted on
+# its terms in eta alone, Y and N leave the condition out and say so
+"$PMM" fit "$C" -e X -m A --h-t 1.5 --format csv >"$T/xa.csv" 2>"$T/err" || fail "fit -e X -m A: $(cat "$T/err")"
+if grep -q "Fn 0.0319" "$T/xa.csv" && grep -q "^model,row,0,n,nn,k," "$T/xa.csv"; then ok
+else fail "fit -e X -m A: no astern report on 0 n nn"; fi
+"$PMM" fit "$C" -e N -m A --h-t 1.5 >"$T/na.txt" 2>"$T/err" || fail "fit -e N -m A: $(cat "$T/err")"
+grep -q "Fn 0.0319 left out: its runs have the propeller astern" "$T/err" && ok ||
+	fail "fit -e N -m A: no note on the astern condition: $(cat "$T/err")"
+
 # threads: the same bytes whatever the number of threads, and --threads checked
 "$PMM" fit "$C" --all -j 1 -o "$T/m1.csv" >"$T/all1.txt" 2>"$T/err1" || fail "fit --all -j 1"
 "$PMM" fit "$C" --all -j 3 -o "$T/m3.csv" >"$T/all3.txt" 2>"$T/err3" || fail "fit --all -j 3"
