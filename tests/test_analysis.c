@@ -11,6 +11,7 @@
  * same run logged in other units and with a sign flip must give the same
  * answer. */
 #include "check.h"
+#include "tmpdir.h"
 
 #include <pmm/analysis.h>
 #include <pmm/campaign.h>
@@ -290,20 +291,13 @@ static void static_drift(void)
 
 int main(void)
 {
-	snprintf(dir, sizeof dir, "%s/pmm_test_analysis_XXXXXX", P_tmpdir);
-	if (!mkdtemp(dir)) {
-		perror("mkdtemp");
+	if (test_tmpdir_make(dir, sizeof dir, "analysis"))
 		return 1;
-	}
 	exact_linear();
 	units_and_signs();
 	port_first();
 	noisy();
 	static_drift();
-	if (getenv("PMM_KEEP_TMP")) { printf("kept %s\n", dir); return CHECK_DONE(); }
-	char cmd[600];
-	snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
-	if (system(cmd) != 0)
-		fprintf(stderr, "could not remove %s\n", dir);
+	test_tmpdir_done(dir);
 	return CHECK_DONE();
 }

@@ -13,6 +13,7 @@
  * - without noise (and logs written exactly), every coefficient comes back
  *   to near machine precision (stated below). */
 #include "check.h"
+#include "tmpdir.h"
 
 #include <pmm/campaignfit.h>
 #include <pmm/structure.h>
@@ -169,9 +170,8 @@ static void table2_case(const pmm_campaign *c)
 static void noiseless(const pmm_model *truth)
 {
 	char dir[256];
-	snprintf(dir, sizeof dir, "%s/pmm_test_cfit_XXXXXX", P_tmpdir);
-	if (!mkdtemp(dir)) {
-		CHECK(0, "mkdtemp");
+	if (test_tmpdir_make(dir, sizeof dir, "campaignfit")) {
+		CHECK(0, "scratch folder");
 		return;
 	}
 	pmm_synth_plan *p = NULL;
@@ -225,10 +225,7 @@ static void noiseless(const pmm_model *truth)
 		pmm_campaign_fit_free(f);
 	}
 	pmm_campaign_free(c);
-	char cmd[300];
-	snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
-	if (system(cmd) != 0)
-		fprintf(stderr, "could not remove %s\n", dir);
+	test_tmpdir_done(dir);
 }
 
 int main(void)

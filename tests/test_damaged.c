@@ -11,6 +11,7 @@
  * for an accepted log, every value against the same log read from a plain
  * file. */
 #include "check.h"
+#include "tmpdir.h"
 
 #include <pmm/campaign.h>
 #include <pmm/series.h>
@@ -378,27 +379,10 @@ static void test_multiline_cell(void)
 	pmm_campaign_free(c);
 }
 
-static void cleanup(void)
-{
-	static const char *const files[] = {"whole.csv", "grow.fifo", "dies.fifo", "restart.fifo",
-					    "moving.csv", "cut.csv", "big.csv", "garbage.bin",
-					    "nul.csv", "ml.ini", "ml-runs.csv"};
-	char p[128];
-	for (size_t i = 0; i < sizeof files / sizeof files[0]; i++) {
-		path_of(p, sizeof p, files[i]);
-		unlink(p);
-	}
-	rmdir(dir);
-}
-
 int main(void)
 {
-	const char *tmp = getenv("TMPDIR");
-	snprintf(dir, sizeof dir, "%s/pmm-damaged-XXXXXX", tmp && strlen(tmp) < 40 ? tmp : "/tmp");
-	if (!mkdtemp(dir)) {
-		perror("mkdtemp");
+	if (test_tmpdir_make(dir, sizeof dir, "damaged"))
 		return 1;
-	}
 	test_growing();
 	test_writer_dies_mid_row();
 	test_logger_restarts();
@@ -407,6 +391,6 @@ int main(void)
 	test_block_boundaries();
 	test_not_a_log();
 	test_multiline_cell();
-	cleanup();
+	test_tmpdir_done(dir);
 	return CHECK_DONE();
 }

@@ -10,6 +10,7 @@
  * run (mode A) and a pure sway run (mode C, Esso Osaka's 0.3768 rad/s at
  * 0.5848 m/s) whose logs are made here, so that each case changes one thing. */
 #include "check.h"
+#include "tmpdir.h"
 
 #include <pmm/analysis.h>
 #include <pmm/campaign.h>
@@ -441,34 +442,16 @@ static void test_magnitudes(void)
 	pmm_series_free(s);
 }
 
-static void cleanup(void)
-{
-	static const char *const files[] = {"a.csv", "a0.csv", "a-tiny.csv", "a-neg.csv", "c-still.csv",
-					    "c-flat.csv", "c.csv", "zero-nominal.ini", "zero-measured.ini",
-					    "tiny-measured.ini", "astern.ini", "a.ini", "c-still.ini",
-					    "c-flat.ini", "c.ini", "range.csv"};
-	char p[128];
-	for (size_t i = 0; i < sizeof files / sizeof files[0]; i++) {
-		path_of(p, sizeof p, files[i]);
-		unlink(p);
-	}
-	rmdir(dir);
-}
-
 int main(void)
 {
-	const char *tmp = getenv("TMPDIR");
-	snprintf(dir, sizeof dir, "%s/pmm-edge-XXXXXX", tmp && strlen(tmp) < 40 ? tmp : "/tmp");
-	if (!mkdtemp(dir)) {
-		perror("mkdtemp");
+	if (test_tmpdir_make(dir, sizeof dir, "edge"))
 		return 1;
-	}
 	test_zero_speed();
 	test_zero_amplitude();
 	test_single_run();
 	test_constant_columns();
 	test_collinear();
 	test_magnitudes();
-	cleanup();
+	test_tmpdir_done(dir);
 	return CHECK_DONE();
 }

@@ -5,6 +5,7 @@
  * X block; write then read is bit-identical; every bad file gives its error
  * code, line and column; the check reports parity breaches as warnings. */
 #include "check.h"
+#include "tmpdir.h"
 
 #include <pmm/model.h>
 
@@ -699,11 +700,8 @@ static void test_api(void)
 
 int main(void)
 {
-	snprintf(tmpdir, sizeof tmpdir, "/tmp/pmm-test-model-XXXXXX");
-	if (!mkdtemp(tmpdir)) {
-		perror("mkdtemp");
+	if (test_tmpdir_make(tmpdir, sizeof tmpdir, "model"))
 		return 1;
-	}
 	test_reference_values();
 	test_reference_exchanged();
 	test_eval_equation_5();
@@ -714,9 +712,6 @@ int main(void)
 	test_tolerated_files();
 	test_check();
 	test_api();
-	char cmd[128];
-	snprintf(cmd, sizeof cmd, "rm -rf '%s'", tmpdir);
-	if (system(cmd) != 0)
-		fprintf(stderr, "could not remove %s\n", tmpdir);
+	test_tmpdir_done(tmpdir);
 	return CHECK_DONE();
 }

@@ -7,6 +7,7 @@
  * Y'in = -Y'r. r.'a; in static drift Y' = -Y'v sin(beta). A run whose forces
  * are exactly those must have zero residual. */
 #include "check.h"
+#include "tmpdir.h"
 #include "plot_private.h"
 
 #include <pmm/plot.h>
@@ -263,20 +264,12 @@ static void test_bad_tables(void)
 
 int main(void)
 {
-	snprintf(tmpdir, sizeof tmpdir, "%s/test_plot.XXXXXX", getenv("TMPDIR") ? getenv("TMPDIR") : "/tmp");
-	if (!mkdtemp(tmpdir)) {
-		perror("mkdtemp");
+	if (test_tmpdir_make(tmpdir, sizeof tmpdir, "plot"))
 		return 1;
-	}
 	test_api_failures();
 	test_awkward_ranges();
 	test_fit_formulas();
 	test_bad_tables();
-	char cmd[600];
-	if (getenv("PMM_KEEP_TMP"))
-		return CHECK_DONE();
-	snprintf(cmd, sizeof cmd, "rm -rf '%s'", tmpdir);
-	if (system(cmd) != 0)
-		fprintf(stderr, "could not remove %s\n", tmpdir);
+	test_tmpdir_done(tmpdir);
 	return CHECK_DONE();
 }

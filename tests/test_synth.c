@@ -19,13 +19,13 @@
  *  - the same seed gives the same bytes, another seed other bytes; bad
  *    plans fail with their line. */
 #include "check.h"
+#include "tmpdir.h"
 
 #include <pmm/analysis.h>
 #include <pmm/campaign.h>
 #include <pmm/model.h>
 #include <pmm/synth.h>
 
-#include <dirent.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -46,25 +46,6 @@ static const double YR = 816.4e-5, YRD = -87.9e-5, NR = -338.5e-5, NRD = -90.6e-
 static char tmp[256];
 
 /* ---- helpers ---- */
-
-static void rm_tree(const char *path)
-{
-	DIR *d = opendir(path);
-	if (d) {
-		struct dirent *e;
-		while ((e = readdir(d))) {
-			if (!strcmp(e->d_name, ".") || !strcmp(e->d_name, ".."))
-				continue;
-			char sub[1024];
-			snprintf(sub, sizeof sub, "%s/%s", path, e->d_name);
-			rm_tree(sub);
-		}
-		closedir(d);
-		rmdir(path);
-	} else {
-		unlink(path);
-	}
-}
 
 static const char *tpath(const char *name)
 {
@@ -664,11 +645,8 @@ static void test_missing_condition(void)
 
 int main(void)
 {
-	snprintf(tmp, sizeof tmp, "/tmp/pmm-test-synth-XXXXXX");
-	if (!mkdtemp(tmp)) {
-		perror("mkdtemp");
+	if (test_tmpdir_make(tmp, sizeof tmp, "synth"))
 		return 1;
-	}
 	test_kinematics();
 	test_linear_exact();
 	test_static_exact();
@@ -677,6 +655,6 @@ int main(void)
 	test_reproducible();
 	test_plan_file();
 	test_missing_condition();
-	rm_tree(tmp);
+	test_tmpdir_done(tmp);
 	return CHECK_DONE();
 }

@@ -1,0 +1,62 @@
+/* A scratch folder for a test: made under $TMPDIR (or /tmp) with a name that
+ * says which test made it, and removed with everything in it when the test
+ * ends, unless PMM_KEEP_TMP is set (then the test says where it is). Static
+ * inline functions, like check.h, so each test includes what it uses. */
+#ifndef PMM_TEST_TMPDIR_H
+#define PMM_TEST_TMPDIR_H
+
+#include <dirent.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+/* Makes $TMPDIR/pmm-NAME-XXXXXX (/tmp when TMPDIR is unset or too long for
+ * size) into dir. Returns 0, or -1 after saying why. */
+static inline int test_tmpdir_make(char *dir, size_t size, const char *name)
+{
+	const char *tmp = getenv("TMPDIR");
+	if (!tmp || !*tmp || strlen(tmp) + strlen(name) + 13 > size)
+		tmp = "/tmp";
+	if ((size_t)snprintf(dir, size, "%s/pmm-%s-XXXXXX", tmp, name) >= size) {
+		fprintf(stderr, "scratch folder name too long for %s\n", name);
+		return -1;
+	}
+	if (!mkdtemp(dir)) {
+		perror("mkdtemp");
+		return -1;
+	}
+	return 0;
+}
+
+/* Removes path and everything under it (files, fifos, folders). */
+static inline void test_tmpdir_remove(const char *path)
+{
+	DIR *d = opendir(path);
+	if (!d) {
+		unlink(path);
+		return;
+	}
+	struct dirent *e;
+	while ((e = readdir(d))) {
+		if (!strcmp(e->d_name, ".") || !strcmp(e->d_name, ".."))
+			continue;
+		char sub[1024];
+		if ((size_t)snprintf(sub, sizeof sub, "%s/%s", path, e->d_name) < sizeof sub)
+			test_tmpdir_remove(sub);
+	}
+	closedir(d);
+	rmdir(path);
+}
+
+/* The end of a test: removes dir, or keeps it when PMM_KEEP_TMP is set. */
+static inline void test_tmpdir_done(const char *dir)
+{
+	if (getenv("PMM_KEEP_TMP")) {
+		printf("kept %s\n", dir);
+		return;
+	}
+	test_tmpdir_remove(dir);
+}
+
+#endif
