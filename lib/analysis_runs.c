@@ -84,7 +84,7 @@ int pmm_analyse_runs(const pmm_campaign *c, pmm_run_batch *b, pmm_error *err)
 			*err = first->first;
 		st = first->first_code;
 	} else if (st != PMM_OK) {
-		st = pmm_error_set(err, st, NULL, 0, 0, "the analysis of the runs could not start its threads");
+		st = pmm_error_set(err, st, NULL, 0, 0, "the analysis of the runs failed: %s", pmm_strerror(st));
 	}
 	free(x.slot);
 	return st;

@@ -337,14 +337,20 @@ static int fit_equation(const struct ctx *x, pmm_fit_condition *fc, int eq)
 		for (size_t j = 0; j < nc; j++)
 			if (pmm_structure_astern_term(&cand[j]))
 				cand[k++] = cand[j];
-		if (k == 0)
-			return pmm_error_set(x->err, PMM_EDATA, NULL, 0, 0,
-					     "condition h/T %g Fn %g (propeller astern): no X term in eta alone "
-					     "among the candidates", fc->h_t, fc->fn);
-		if (count_runs(x, fc, 0) == 0)
-			return pmm_error_set(x->err, PMM_EDATA, NULL, 0, 0,
-					     "condition h/T %g Fn %g (propeller astern): no steady run to fit "
-					     "the astern block on", fc->h_t, fc->fn);
+		/* nothing to fit the block with: the condition is left out, and
+		 * the note says why (as pmm fit for one equation does) */
+		if (k == 0) {
+			snprintf(fc->note, sizeof fc->note,
+				 "condition h/T %g Fn %.4f (propeller astern) left out: no X candidate in eta "
+				 "alone (add 0 n nn to the X terms to fit its astern block)", fc->h_t, fc->fn);
+			return PMM_OK;
+		}
+		if (count_runs(x, fc, 0) == 0) {
+			snprintf(fc->note, sizeof fc->note,
+				 "condition h/T %g Fn %.4f (propeller astern) left out: no steady run to fit its "
+				 "astern block on", fc->h_t, fc->fn);
+			return PMM_OK;
+		}
 		pmm_fit_stage *s = new_stage(fc, eq, "astern", cand, k);
 		if (!s)
 			return PMM_ENOMEM;
@@ -424,6 +430,10 @@ static int build_model(const pmm_campaign *c, pmm_campaign_fit *f)
 	pmm_model_set_ship(f->model, PMM_SHIP_RHO, sh->rho, PMM_SOURCE_MEASURED, NULL, 0);
 	for (size_t k = 0; k < f->ncond; k++) {
 		pmm_fit_condition *fc = &f->cond[k];
+		if (fc->note[0]) {
+			fc->model_index = (size_t)-1;
+			continue;
+		}
 		int st = pmm_model_add_condition(f->model, fc->h_t, fc->fn, fc->regime, &fc->model_index);
 		if (st != PMM_OK)
 			return st;
@@ -450,8 +460,23 @@ static int build_model(const pmm_campaign *c, pmm_campaign_fit *f)
 static int analyse_all(const pmm_campaign *c, int nthreads, pmm_run_result *res, pmm_campaign_fit *f,
 		       pmm_error *err)
 {
-	pmm_run_batch b = {.nthreads = nthreads, .res = res};
+	int *status = malloc((c->nrun ? c->nrun : 1) * sizeof *status);
+	if (!status)
+		return pmm_error_set(err, PMM_ENOMEM, NULL, 0, 0, "out of memory");
+	pmm_run_batch b = {.nthreads = nthreads, .res = res, .status = status};
 	int st = pmm_analyse_runs(c, &b, err);
+	/* the runs before the first failing one were all analysed: as a serial
+	 * loop, an earlier run's inertia error comes before a later failure */
+	size_t nok = 0;
+	while (nok < c->nrun && status[nok] == PMM_OK)
+		nok++;
+	free(status);
+	for (size_t i = 0; i < nok; i++)
+		if (res[i].inertia_included)
+			return pmm_error_set(err, PMM_EDATA, c->path, 0, 0,
+					     "run '%s': the forces include the model's inertia; a model file needs "
+					     "hydrodynamic coefficients: set remove_inertia = yes in [campaign]",
+					     res[i].id);
 	if (st != PMM_OK)
 		return st;
 	for (size_t i = 0; i < c->nrun; i++) {

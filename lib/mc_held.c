@@ -19,6 +19,13 @@ const pmm_run_result *mc_fit_runs(const pmm_campaign *c, const pmm_campaign_fit 
 			      fit->nrun, c->nrun);
 		return NULL;
 	}
+	for (size_t i = 0; i < c->nrun; i++)
+		if (strcmp(fit->run[i].id, c->run[i].id)) {
+			pmm_error_set(err, PMM_EINVAL, c->path, 0, 0,
+				      "run %zu is '%s' in the fit and '%s' in the campaign: it is not a fit of "
+				      "this campaign", i + 1, fit->run[i].id, c->run[i].id);
+			return NULL;
+		}
 	return fit->run;
 }
 

@@ -256,9 +256,9 @@ static int attach_gains(const pmm_campaign_fit *fit, const pmm_fit_condition *fc
 			st = mc_held_gain(B, &s->block[B->held]);
 			if (st == PMM_ESINGULAR)
 				st = pmm_error_set(err, PMM_ESINGULAR, NULL, 0, 0,
-						   "equation %c: the dynamic stage's chosen terms are collinear "
-						   "on its rows: no gain for the static stage's uncertainty",
-						   "XYN"[B->eq]);
+						   "condition h/T %g Fn %.4f, equation %c: the dynamic stage's "
+						   "chosen terms are collinear on its rows: no gain for the static "
+						   "stage's uncertainty", fc->h_t, fc->fn, "XYN"[B->eq]);
 		}
 		free(B->X);
 		free(B->y);

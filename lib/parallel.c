@@ -95,14 +95,13 @@ int pmm_parallel_run(const pmm_parallel_job *job, size_t *failed_at)
 	atomic_init(&lp->next, 0);
 	atomic_init(&lp->done, 0);
 	atomic_init(&lp->stop, 0);
+	/* a thread that cannot be made (a process limit) leaves its share to
+	 * the others: worker 0, the calling thread, always runs */
 	int started = 1, st = PMM_OK;
 	for (int t = 1; t < nthreads; t++) {
 		w[t] = (worker_arg){lp, t};
-		if (pthread_create(&tid[t], NULL, worker, &w[t]) != 0) {
-			st = PMM_EFAILED;
-			atomic_store(&lp->stop, 1);
+		if (pthread_create(&tid[t], NULL, worker, &w[t]) != 0)
 			break;
-		}
 		started++;
 	}
 	w[0] = (worker_arg){lp, 0};

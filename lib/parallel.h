@@ -30,7 +30,9 @@ typedef struct pmm_parallel_job {
 
 /* Runs the job. Returns PMM_OK, or the code of the lowest failing item
  * index (*failed_at gets that index when failed_at is not NULL; n when the
- * failure was not an item's), or PMM_ERANGE / PMM_ENOMEM / PMM_EFAILED. */
+ * failure was not an item's), or PMM_ERANGE / PMM_ENOMEM / PMM_EFAILED.
+ * Threads that cannot be created are done without: the calling thread runs
+ * whatever the others do not. */
 int pmm_parallel_run(const pmm_parallel_job *job, size_t *failed_at);
 
 #endif

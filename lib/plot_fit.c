@@ -166,13 +166,22 @@ static size_t find_group(struct fit *f, const struct run *r)
 	return f->ngroup++;
 }
 
+/* Whether row i is a run of an astern block: eta < 0, and no run of its
+ * condition (h/T, Fn; any mode) has eta >= 0, as the campaign fit decides. */
+static int astern_block(const struct columns *c, size_t nrow, size_t i)
+{
+	if (!(c->eta[i] < 0))
+		return 0;
+	for (size_t j = 0; j < nrow; j++)
+		if (!(c->eta[j] < 0) && fabs(c->h_T[j] - c->h_T[i]) < 1e-6 * fmax(1, c->h_T[i]) &&
+		    fabs(c->Fn[j] - c->Fn[i]) < 1e-3)
+			return 0;
+	return 1;
+}
+
 static int keep_run(const struct fit *f, const struct run *r, pmm_plot_fit_info *info)
 {
 	const pmm_plot_fit_opts *o = f->o;
-	if (r->eta < 0) {
-		info->runs_astern++;
-		return 0;
-	}
 	if (!f->k->dynamic && !isnan(o->eta) && !(fabs(r->eta - o->eta) <= 0.01)) {
 		info->runs_filtered++;
 		return 0;
@@ -240,6 +249,10 @@ static int collect_runs(pmm_plot_table *t, struct fit *f, pmm_plot_fit_info *inf
 			info->runs_flagged++;
 			continue;
 		}
+		if (astern_block(&c, t->nrow, i)) {
+			info->runs_astern++;
+			continue;
+		}
 		struct run *r = &f->run[f->nrun];
 		take_run(&c, t, i, f, r);
 		if (!keep_run(f, r, info))
@@ -254,8 +267,12 @@ static int collect_runs(pmm_plot_table *t, struct fit *f, pmm_plot_fit_info *inf
 	if (!f->nrun)
 		return pmm_error_set(err, PMM_EDATA, t->path, 0, 0,
 				     "no usable runs of mode %c (%s)%s", f->k->mode, f->k->title,
-				     info->runs_flagged || info->runs_filtered
-					     ? ": all were flagged or filtered out (see --eta, --beta, --include-flagged)"
+				     info->runs_astern && !info->runs_flagged && !info->runs_filtered
+					     ? ": all have the propeller astern (the astern block, fitted by pmm fit "
+					       "--all, is not on these curves)"
+				     : info->runs_flagged || info->runs_filtered || info->runs_astern
+					     ? ": all were flagged, filtered out (see --eta, --beta, --include-flagged) "
+					       "or of the astern block"
 					     : "");
 	return PMM_OK;
 }

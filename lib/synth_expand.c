@@ -122,8 +122,8 @@ static size_t sample_count(const pmm_synth_plan *p, const pmm_synth_motion *m)
 
 /* The astern condition at depth h: the overlay of runs with the propeller
  * reversed (eta < 0). */
-static int find_astern(const pmm_model *m, const pmm_synth_plan *p, double h, const char *run,
-		       size_t *index, pmm_error *err)
+static int find_astern(const pmm_model *m, const pmm_synth_plan *p, const pmm_synth_grid *g, double h,
+		       const char *run, size_t *index, pmm_error *err)
 {
 	double best = INFINITY;
 	for (size_t i = 0; i < pmm_model_condition_count(m); i++) {
@@ -136,7 +136,7 @@ static int find_astern(const pmm_model *m, const pmm_synth_plan *p, double h, co
 	}
 	if (isfinite(best))
 		return PMM_OK;
-	return pmm_error_set(err, PMM_ENOTFOUND, p->path[0] ? p->path : NULL, 0, 0,
+	return pmm_error_set(err, PMM_ENOTFOUND, p->path[0] ? p->path : NULL, g->line, 0,
 			     "run %s has eta < 0 (propeller astern), but the model has no astern condition "
 			     "at h/T %g to sail it", run, h);
 }
@@ -176,7 +176,7 @@ static int expand_grid(const pmm_model *model, const pmm_synth_plan *p, const pm
 		int k = ++e->count[g->mode - 'A'];
 		snprintf(r.id, sizeof r.id, "h%g-%c%02d", h, g->mode, k);
 		if (m->eta < 0) {
-			int st = find_astern(model, p, h, r.id, &r.overlay, err);
+			int st = find_astern(model, p, g, h, r.id, &r.overlay, err);
 			if (st != PMM_OK)
 				return st;
 			const pmm_condition *a = pmm_model_condition(model, r.overlay);

@@ -96,6 +96,12 @@ else fail "fit -e X -m A: no astern report on 0 n nn"; fi
 grep -q "Fn 0.0319 left out: its runs have the propeller astern" "$T/err" && ok ||
 	fail "fit -e N -m A: no note on the astern condition: $(cat "$T/err")"
 
+# forced terms that are not in eta alone do not apply to the astern condition
+expect 0 "does not apply" "--force-in vv with an astern condition" "$PMM" fit "$C" -e X -m A --h-t 1.5 --force-in vv
+# --x-terms without a term in eta: the astern conditions are left out, the rest is fitted
+expect 0 "add 0 n nn to the X terms" "--x-terms without eta terms" "$PMM" fit "$C" --all --x-terms "u. rr vr dd" -o "$T/mx.csv"
+grep -q "model written to $T/mx.csv (3 conditions)" "$T/err" && ok || fail "--x-terms: $(cat "$T/err")"
+
 # threads: the same bytes whatever the number of threads, and --threads checked
 "$PMM" fit "$C" --all -j 1 -o "$T/m1.csv" >"$T/all1.txt" 2>"$T/err1" || fail "fit --all -j 1"
 "$PMM" fit "$C" --all -j 3 -o "$T/m3.csv" >"$T/all3.txt" 2>"$T/err3" || fail "fit --all -j 3"

@@ -315,7 +315,8 @@ static int term_index(const pmm_term *terms, size_t p, const char *s, const char
 
 struct condition {
 	double h_t, fn;
-	size_t nahead;  /* runs with eta >= 0; none: a propeller-astern condition */
+	size_t nused;   /* runs not flagged */
+	size_t nahead;  /* of those, with eta >= 0; none: a propeller-astern condition */
 };
 
 static int same_condition(const pmm_run_result *r, const struct condition *c)
@@ -416,6 +417,52 @@ static int fit_condition(const pmm_campaign *c, const pmm_run_result *res, size_
 	return code;
 }
 
+/* A condition whose runs all have the propeller astern (eta < 0): X on its
+ * candidates in eta alone, as pmm fit --all fits the astern block; other
+ * equations, and forced terms that are not in eta alone, do not apply. */
+static int fit_astern(const pmm_campaign *c, const pmm_run_result *res, size_t nres,
+		      const struct condition *cond, const pmm_term *terms, size_t p, const struct opts *o)
+{
+	pmm_term aterms[MAXTERMS];
+	size_t na = 0;
+	for (size_t j = 0; o->eq == PMM_EQ_X && j < p; j++)
+		if (pmm_structure_astern_term(&terms[j]))
+			aterms[na++] = terms[j];
+	if (na == 0) {
+		if (o->eq == PMM_EQ_X)
+			fprintf(stderr, "pmm fit: condition h/T %g Fn %.4f left out: its runs have the propeller "
+					"astern (eta < 0), which identify X in eta alone, and no candidate term is "
+					"(add 0 n nn to --terms to fit its astern block)\n", cond->h_t, cond->fn);
+		else
+			fprintf(stderr, "pmm fit: condition h/T %g Fn %.4f left out: its runs have the propeller "
+					"astern (eta < 0), which identify X in eta alone (X'0, X'eta, X'eta eta) "
+					"and nothing of %c\n", cond->h_t, cond->fn, "XYN"[o->eq]);
+		return PMM_EXIT_OK;
+	}
+	struct opts ao = *o;
+	ao.nin = ao.nout = 0;
+	for (int pass = 0; pass < 2; pass++) {
+		char *const *list = pass ? o->force_out : o->force_in;
+		int n = pass ? o->nout : o->nin;
+		for (int i = 0; i < n; i++) {
+			pmm_term t;
+			int found = 0;
+			if (pmm_term_parse(list[i], &t, NULL) == PMM_OK)
+				for (size_t j = 0; j < na; j++)
+					found |= pmm_term_equal(&aterms[j], &t);
+			if (found && pass)
+				ao.force_out[ao.nout++] = list[i];
+			else if (found)
+				ao.force_in[ao.nin++] = list[i];
+			else
+				fprintf(stderr, "pmm fit: condition h/T %g Fn %.4f (propeller astern): --force-%s "
+						"'%s' does not apply (not a candidate in eta alone)\n",
+					cond->h_t, cond->fn, pass ? "out" : "in", list[i]);
+		}
+	}
+	return fit_condition(c, res, nres, cond, aterms, na, &ao);
+}
+
 /* --all: the whole campaign, Tables 3-5 and the model file. */
 static int fit_all(const pmm_campaign *c, const struct opts *o)
 {
@@ -459,6 +506,9 @@ static int fit_all(const pmm_campaign *c, const struct opts *o)
 			code = PMM_EXIT_FAIL;
 		printf("\n");
 	}
+	for (size_t k = 0; k < f->ncond; k++)
+		if (f->cond[k].note[0])
+			fprintf(stderr, "pmm fit: %s\n", f->cond[k].note);
 	if (f->nleft) {
 		printf("%sleft out (flagged by the harmonic analysis):", o->rep.format == PMM_REPORT_CSV ? "# " : "");
 		for (size_t i = 0; i < f->nleft; i++)
@@ -492,7 +542,7 @@ static int fit_all(const pmm_campaign *c, const struct opts *o)
 			if (st == PMM_EIO)  /* the campaign was good: a failed write */
 				code = PMM_EXIT_FAIL;
 		} else {
-			fprintf(stderr, "pmm fit: model written to %s (%zu conditions)\n", o->output, f->ncond);
+			fprintf(stderr, "pmm fit: model written to %s (%zu conditions)\n", o->output, pmm_model_condition_count(f->model));
 		}
 	}
 	pmm_campaign_fit_free(f);
@@ -555,8 +605,10 @@ int cmd_fit(int argc, char **argv)
 			k++;
 		if (k == ncond && ncond < MAXCOND)
 			cond[ncond++] = here;
-		if (k < ncond)
+		if (k < ncond && !res[nres].flags) {
+			cond[k].nused++;
 			cond[k].nahead += !(res[nres].eta < 0);
+		}
 		nres++;
 	}
 	if (code == PMM_EXIT_OK && ncond == 0) {
@@ -565,24 +617,11 @@ int cmd_fit(int argc, char **argv)
 		code = PMM_EXIT_USAGE;
 	}
 	for (size_t k = 0; k < ncond && code == PMM_EXIT_OK; k++) {
-		if (cond[k].nahead > 0) {
+		if (cond[k].nahead > 0 || cond[k].nused == 0) {
 			code = fit_condition(c, res, nres, &cond[k], terms, p, &o);
 			continue;
 		}
-		/* propeller astern: X on its terms in eta alone, as pmm fit --all */
-		pmm_term aterms[MAXTERMS];
-		size_t na = 0;
-		for (size_t j = 0; o.eq == PMM_EQ_X && j < p; j++)
-			if (pmm_structure_astern_term(&terms[j]))
-				aterms[na++] = terms[j];
-		if (na == 0) {
-			fprintf(stderr, "pmm fit: condition h/T %g Fn %.4f left out: its runs have the propeller "
-					"astern (eta < 0), which identifies X in eta alone (X'0, X'eta, X'eta eta) "
-					"and nothing of %c\n", cond[k].h_t, cond[k].fn,
-				"XYN"[o.eq]);
-			continue;
-		}
-		code = fit_condition(c, res, nres, &cond[k], aterms, na, &o);
+		code = fit_astern(c, res, nres, &cond[k], terms, p, &o);
 	}
 	int wr = pmm_cli_flush_stdout();
 	free(res);

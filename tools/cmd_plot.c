@@ -187,8 +187,8 @@ static void fit_warnings(const pmm_plot_fit_info *info, const char *model)
 		fprintf(stderr, "pmm plot: %zu flagged run%s left out (--include-flagged shows them)\n",
 			info->runs_flagged, info->runs_flagged == 1 ? "" : "s");
 	if (info->runs_astern)
-		fprintf(stderr, "pmm plot: %zu run%s with the propeller astern (eta < 0) left out: they are "
-				"the astern block (pmm fit --all), not on these curves\n",
+		fprintf(stderr, "pmm plot: %zu run%s of an astern block (eta < 0) left out: pmm fit --all "
+				"fits them on their own, not on these curves\n",
 			info->runs_astern, info->runs_astern == 1 ? "" : "s");
 	if (info->no_model && model)
 		fprintf(stderr, "pmm plot: %zu condition%s without a condition in %s (first h/T %g): test "

@@ -26,7 +26,7 @@ static const char usage_text[] =
 	"degrees of freedom, and the manoeuvres each model predicts beside the\n"
 	"selected model's (docs/uncertainty.md).\n"
 	"\n"
-	"  -d, --depth H_T       only this condition (default: every condition)\n"
+	"  -d, --depth H_T       only this condition (default: every ahead condition)\n"
 	"      --procedure P     sequential (default) or joint (as pmm fit --all)\n"
 	"  -f, --format FMT      text (default), markdown or csv\n"
 	"      --no-manoeuvres   only the reports\n"

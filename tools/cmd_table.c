@@ -25,7 +25,8 @@ static const char usage_text[] =
 	"      --h-t H         interpolate the model to h/T = H (linear in T/h between\n"
 	"                      the tested depths; a warning outside their range)\n"
 	"      --fn FN         the Froude number of the conditions to interpolate\n"
-	"                      (default: that of the first condition)\n"
+	"                      (default: that of the first ahead condition; the\n"
+	"                      astern block, if the model has one, comes along)\n"
 	"  -o, --output FILE   with --h-t: also write the interpolated model file\n"
 	"  -h, --help          this help\n"
 	"\n"
@@ -91,8 +92,12 @@ int cmd_table(int argc, char **argv)
 	char note[300];
 	snprintf(note, sizeof note, "pmm %s table of %s; prime system (SNAME)", pmm_version(), argv[optind]);
 	if (!isnan(h_t)) {
+		/* the first ahead condition's Fn (an astern block may come first) */
+		for (size_t k = 0; isnan(fn) && k < pmm_model_condition_count(m); k++)
+			if (pmm_model_condition(m, k)->regime == PMM_REGIME_AHEAD)
+				fn = pmm_model_condition(m, k)->Fn;
 		if (isnan(fn))
-			fn = pmm_model_condition_count(m) ? pmm_model_condition(m, 0)->Fn : 0;
+			fn = 0;
 		pmm_model *r;
 		int outside;
 		st = pmm_model_interpolate(m, h_t, fn, PMM_REGIME_AHEAD, &r, &outside, &err);
@@ -108,8 +113,16 @@ int cmd_table(int argc, char **argv)
 				continue;
 			int aout = 0;
 			pmm_error aerr;
-			if (pmm_model_interpolate_add(m, h_t, ac->Fn, PMM_REGIME_ASTERN, r, &aout, &aerr) != PMM_OK)
+			if (pmm_model_interpolate_add(m, h_t, ac->Fn, PMM_REGIME_ASTERN, r, &aout, &aerr) != PMM_OK) {
 				fprintf(stderr, "pmm table: warning: no astern block at h/T %g: %s\n", h_t, aerr.text);
+				/* r may hold part of the block: the ahead condition again */
+				pmm_model_free(r);
+				st = pmm_model_interpolate(m, h_t, fn, PMM_REGIME_AHEAD, &r, &outside, &err);
+				if (st != PMM_OK) {
+					pmm_model_free(m);
+					return pmm_cli_report("table", st, &err);
+				}
+			}
 			else if (aout && !outside)
 				fprintf(stderr, "pmm table: warning: the astern block is extrapolated to h/T %g\n",
 					h_t);

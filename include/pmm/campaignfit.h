@@ -55,9 +55,12 @@ typedef struct pmm_fit_condition {
 				     * of eq. (5)), and the model gets an astern overlay */
 	size_t nruns;
 	size_t nahead;              /* runs with eta >= 0 (0 for an astern condition) */
+	char note[240];             /* "" when fitted; else why the condition was left out (an
+				     * astern condition without candidates in eta or steady runs):
+				     * then it has no stage and no model condition */
 	pmm_fit_stage stage[3][2];  /* per equation, up to two stages */
 	int nstage[3];
-	size_t model_index;         /* condition index in the model */
+	size_t model_index;         /* condition index in the model; (size_t)-1 when left out */
 } pmm_fit_condition;
 
 typedef struct pmm_left_out {

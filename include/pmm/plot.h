@@ -174,8 +174,9 @@ typedef struct pmm_plot_fit_info {
 	size_t runs_used;      /* runs of the kind's mode plotted */
 	size_t runs_flagged;   /* left out for their quality flags */
 	size_t runs_filtered;  /* of the mode, left out by eta / beta */
-	size_t runs_astern;    /* of the mode, left out: propeller astern (eta < 0), the
-				* astern block's runs, which the ahead curves do not describe */
+	size_t runs_astern;    /* of the mode, left out: runs of an astern block (eta < 0
+				* and no run of their h/T and Fn with eta >= 0), which the
+				* ahead curves do not describe */
 	size_t series_groups;  /* conditions (depth, eta or drift) plotted */
 	size_t no_model;       /* of those, without a model condition: no curve */
 	double no_model_h_T;   /* the first of those, for a message */
