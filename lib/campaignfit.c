@@ -465,8 +465,9 @@ static int analyse_all(const pmm_campaign *c, int nthreads, pmm_run_result *res,
 		return pmm_error_set(err, PMM_ENOMEM, NULL, 0, 0, "out of memory");
 	pmm_run_batch b = {.nthreads = nthreads, .res = res, .status = status};
 	int st = pmm_analyse_runs(c, &b, err);
-	/* the runs before the first failing one were all analysed: as a serial
-	 * loop, an earlier run's inertia error comes before a later failure */
+	/* the runs before the first failing one (all of them when none failed)
+	 * were analysed: as in a serial loop, an earlier run's inertia error
+	 * comes before a later run's failure */
 	size_t nok = 0;
 	while (nok < c->nrun && status[nok] == PMM_OK)
 		nok++;
@@ -480,11 +481,6 @@ static int analyse_all(const pmm_campaign *c, int nthreads, pmm_run_result *res,
 	if (st != PMM_OK)
 		return st;
 	for (size_t i = 0; i < c->nrun; i++) {
-		if (res[i].inertia_included)
-			return pmm_error_set(err, PMM_EDATA, c->path, 0, 0,
-					     "run '%s': the forces include the model's inertia; a model file needs "
-					     "hydrodynamic coefficients: set remove_inertia = yes in [campaign]",
-					     res[i].id);
 		if (res[i].flags) {
 			pmm_left_out *l = &f->left[f->nleft++];
 			snprintf(l->id, sizeof l->id, "%s", res[i].id);
