@@ -102,6 +102,16 @@ expect 0 "does not apply" "--force-in vv with an astern condition" "$PMM" fit "$
 expect 0 "add 0 n nn to the X terms" "--x-terms without eta terms" "$PMM" fit "$C" --all --x-terms "u. rr vr dd" -o "$T/mx.csv"
 grep -q "model written to $T/mx.csv (3 conditions)" "$T/err" && ok || fail "--x-terms: $(cat "$T/err")"
 
+# forces that still include the model's inertia cannot make a model file: the
+# first such run in run order is named, whatever the threads
+cp -r "$SRC/testdata/esso-osaka/campaign" "$T/inertia"
+sed 's/^\[campaign\]$/[campaign]\nremove_inertia = no/' "$SRC/testdata/esso-osaka/campaign/campaign.ini" >"$T/inertia/campaign.ini"
+for j in 1 2; do
+	expect 2 "run 'h11.9-C01': the forces include the model's inertia" "inertia included, -j $j" \
+		"$PMM" fit "$T/inertia/campaign.ini" --all -j $j -o "$T/inertia.csv"
+done
+[ -e "$T/inertia.csv" ] && fail "inertia included: a model file was written"
+
 # threads: the same bytes whatever the number of threads, and --threads checked
 "$PMM" fit "$C" --all -j 1 -o "$T/m1.csv" >"$T/all1.txt" 2>"$T/err1" || fail "fit --all -j 1"
 "$PMM" fit "$C" --all -j 3 -o "$T/m3.csv" >"$T/all3.txt" 2>"$T/err3" || fail "fit --all -j 3"
