@@ -32,6 +32,11 @@ cmp -s $TMP.a $TMP.c && { echo "FAIL: seeds 5 and 6 give the same output"; fail=
 "$PMM" mc -M bootstrap -n 30 -d 1.2 -m turn:35 -q -f text "$CA" > $TMP.out; check "bootstrap" 0 $?
 grep -q "mode F has a single run" $TMP.out || { echo "FAIL: bootstrap note"; fail=1; }
 grep -qi "nan" $TMP.j1 && { echo "FAIL: NaN in the summary"; fail=1; }
+# the crash stop: the ahead coefficients drawn, the fitted astern block laid over them
+"$PMM" mc -n 20 -d 11.9 -V 3.5 -m stop:35 -q "$CA" > $TMP.out; check "mc stop" 0 $?
+grep -q "^11.9,stop 35,track reach,m," $TMP.out || { echo "FAIL: stop track reach row"; fail=1; }
+grep -q "^11.9,stop 35,astern overlay,-,1,1,0,1,1,20" $TMP.out || { echo "FAIL: stop without the astern block"; fail=1; }
+"$PMM" mc -m stop:95 "$CA" 2> /dev/null; check "stop rudder beyond 90" 2 $?
 if "$PMM" --help | grep -q "^  sensitivity"; then
 	"$PMM" sensitivity -d 11.9 --iz-k 0.22,0.28 --xg 0 --rate 2.33 --eta default -q "$EX" > $TMP.out
 	check "sensitivity" 0 $?

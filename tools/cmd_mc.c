@@ -32,8 +32,10 @@ static const char usage_text[] =
 	"  -j, --threads N       threads (default: the online cores)\n"
 	"  -d, --depth H_T       only this condition (default: every ahead condition; an\n"
 	"                        astern block sails with its depth's ahead condition)\n"
-	"  -m, --manoeuvre SPEC  turn:DEG (turning circle to 360 deg) or zigzag:D/PSI;\n"
-	"                        repeatable; default turn:35 and zigzag:20/20\n"
+	"  -m, --manoeuvre SPEC  turn:DEG (turning circle to 360 deg), zigzag:D/PSI or\n"
+	"                        stop:DEG (crash stop with that rudder; the astern block\n"
+	"                        at its fitted values); repeatable; default turn:35 and\n"
+	"                        zigzag:20/20\n"
 	"  -V, --speed KN        approach speed, kn at full scale (default: U0)\n"
 	"      --procedure P     sequential (default) or joint (as pmm fit --all)\n"
 	"      --rudder-rate R   rudder servo rate, deg/s full scale (2.33)\n"
@@ -70,8 +72,11 @@ static int parse_manoeuvre(const char *arg, pmm_mc_opts *o)
 		pmm_sim_manoeuvre_default(m, PMM_SIM_ZIGZAG);
 		m->rudder = a;
 		m->psi = b;
+	} else if (sscanf(arg, "stop:%lf%c", &a, &tail) == 1 && a >= 0 && a <= 90) {
+		pmm_sim_manoeuvre_default(m, PMM_SIM_STOP);
+		m->rudder = a;
 	} else {
-		return pmm_cli_usage_error("mc", "manoeuvre '%s': turn:DEG or zigzag:DELTA/PSI", arg);
+		return pmm_cli_usage_error("mc", "manoeuvre '%s': turn:DEG, zigzag:DELTA/PSI or stop:DEG", arg);
 	}
 	o->nman++;
 	return 0;
@@ -219,6 +224,8 @@ static const char *kind_label(const pmm_sim_manoeuvre *m, char *buf, size_t size
 {
 	if (m->kind == PMM_SIM_ZIGZAG)
 		snprintf(buf, size, "zigzag %g/%g", m->rudder, m->psi);
+	else if (m->kind == PMM_SIM_STOP)
+		snprintf(buf, size, "stop %g", m->rudder);
 	else
 		snprintf(buf, size, "turn %g", m->rudder);
 	return buf;
