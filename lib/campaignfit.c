@@ -496,11 +496,10 @@ static int analyse_all(const pmm_campaign *c, int nthreads, pmm_run_result *res,
 		}
 		f->cond[k].U += res[i].U;
 		f->cond[k].nruns++;
-		f->cond[k].nahead += !(res[i].eta < 0);
 	}
 	for (size_t k = 0; k < f->ncond; k++) {
 		f->cond[k].U /= (double)f->cond[k].nruns;
-		f->cond[k].regime = f->cond[k].nahead == 0 ? PMM_REGIME_ASTERN : PMM_REGIME_AHEAD;
+		f->cond[k].regime = pmm_run_condition_regime(res, c->nrun, f->cond[k].h_t, f->cond[k].fn);
 	}
 	return PMM_OK;
 }

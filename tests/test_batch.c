@@ -119,6 +119,29 @@ static void test_failures(pmm_campaign *c)
 	free(errs);
 }
 
+/* The astern rule: unflagged runs of the condition, all with eta < 0. */
+static void test_regime(void)
+{
+	pmm_run_result r[4];
+	memset(r, 0, sizeof r);
+	for (int i = 0; i < 4; i++) {
+		r[i].h_t = 1.5;
+		r[i].fn = 0.0319;
+		r[i].eta = -1;
+	}
+	r[3].fn = 0.0655;  /* another condition, ahead */
+	r[3].eta = 1;
+	CHECK(pmm_run_condition_regime(r, 4, 1.5, 0.0319) == PMM_REGIME_ASTERN, "all eta < 0: astern");
+	CHECK(pmm_run_condition_regime(r, 4, 1.5, 0.0655) == PMM_REGIME_AHEAD, "eta 1: ahead");
+	r[1].eta = 0;
+	CHECK(pmm_run_condition_regime(r, 4, 1.5, 0.0319) == PMM_REGIME_AHEAD, "one run at eta 0: ahead");
+	r[1].flags = PMM_FLAG_SNR;
+	CHECK(pmm_run_condition_regime(r, 4, 1.5, 0.0319) == PMM_REGIME_ASTERN, "the flagged run does not count");
+	r[0].flags = r[2].flags = PMM_FLAG_SNR;
+	CHECK(pmm_run_condition_regime(r, 4, 1.5, 0.0319) == PMM_REGIME_AHEAD, "every run flagged: not astern");
+	CHECK(pmm_run_condition_regime(r, 4, 11.9, 0.0319) == PMM_REGIME_AHEAD, "no run at all: not astern");
+}
+
 static void test_arguments(const pmm_campaign *c)
 {
 	pmm_error e;
@@ -145,6 +168,7 @@ int main(void)
 	test_equal_to_serial(c);
 	test_failures(c);
 	test_arguments(c);
+	test_regime();
 	free(serial);
 	pmm_campaign_free(c);
 	return CHECK_DONE();

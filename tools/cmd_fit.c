@@ -315,8 +315,6 @@ static int term_index(const pmm_term *terms, size_t p, const char *s, const char
 
 struct condition {
 	double h_t, fn;
-	size_t nused;   /* runs not flagged */
-	size_t nahead;  /* of those, with eta >= 0; none: a propeller-astern condition */
 };
 
 static int same_condition(const pmm_run_result *r, const struct condition *c)
@@ -605,10 +603,6 @@ int cmd_fit(int argc, char **argv)
 			k++;
 		if (k == ncond && ncond < MAXCOND)
 			cond[ncond++] = here;
-		if (k < ncond && !res[nres].flags) {
-			cond[k].nused++;
-			cond[k].nahead += !(res[nres].eta < 0);
-		}
 		nres++;
 	}
 	if (code == PMM_EXIT_OK && ncond == 0) {
@@ -617,11 +611,10 @@ int cmd_fit(int argc, char **argv)
 		code = PMM_EXIT_USAGE;
 	}
 	for (size_t k = 0; k < ncond && code == PMM_EXIT_OK; k++) {
-		if (cond[k].nahead > 0 || cond[k].nused == 0) {
+		if (pmm_run_condition_regime(res, nres, cond[k].h_t, cond[k].fn) == PMM_REGIME_AHEAD)
 			code = fit_condition(c, res, nres, &cond[k], terms, p, &o);
-			continue;
-		}
-		code = fit_astern(c, res, nres, &cond[k], terms, p, &o);
+		else
+			code = fit_astern(c, res, nres, &cond[k], terms, p, &o);
 	}
 	int wr = pmm_cli_flush_stdout();
 	free(res);

@@ -21,6 +21,7 @@
 #include <pmm/campaign.h>
 #include <pmm/harmonics.h>
 #include <pmm/kinematics.h>
+#include <pmm/model.h>
 #include <pmm/parallel.h>
 #include <pmm/term.h>
 
@@ -136,6 +137,12 @@ int pmm_analyse_run_samples(const pmm_campaign *c, const pmm_run *r, pmm_run_res
  * so keyed. One rule for the quick look, pmm fit and the campaign fit. */
 void pmm_run_condition(const pmm_run_result *r, double *h_t, double *fn);
 int pmm_run_in_condition(const pmm_run_result *r, double h_t, double fn);
+
+/* The regime of condition (h_t, fn) among res[0..n): PMM_REGIME_ASTERN
+ * when it has unflagged runs and all of them have eta < 0 (propeller
+ * reversed: the astern block), else PMM_REGIME_AHEAD. One rule for pmm fit
+ * and the campaign fit. */
+int pmm_run_condition_regime(const pmm_run_result *res, size_t n, double h_t, double fn);
 
 /* Linear derivatives from pure sway and pure yaw (the quick look): per
  * condition (h/T rounded to 0.01, Fn to 0.0001) the least-squares slope

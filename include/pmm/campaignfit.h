@@ -50,11 +50,11 @@ typedef struct pmm_fit_stage {
 typedef struct pmm_fit_condition {
 	double h_t, fn, U;
 	int regime;                 /* PMM_REGIME_AHEAD, or PMM_REGIME_ASTERN when every run of
-				     * the condition has eta < 0 (propeller reversed): then only X
-				     * is fitted, on its terms in eta alone (X'0, X'eta, X'eta eta
-				     * of eq. (5)), and the model gets an astern overlay */
+				     * the condition has eta < 0 (propeller reversed;
+				     * pmm_run_condition_regime): then only X is fitted, on its
+				     * terms in eta alone (X'0, X'eta, X'eta eta of eq. (5)), and
+				     * the model gets an astern overlay */
 	size_t nruns;
-	size_t nahead;              /* runs with eta >= 0 (0 for an astern condition) */
 	char note[240];             /* "" when fitted; else why the condition was left out (an
 				     * astern condition without candidates in eta or steady runs):
 				     * then it has no stage and no model condition */
