@@ -164,11 +164,6 @@ static int expand_grid(const pmm_model *model, const pmm_synth_plan *p, const pm
 		m->rudder = l[3]->v[idx[3]];
 		m->drift = l[4]->v[idx[4]];
 		m->phase = g->mode == 'E' ? l[8]->v[idx[8]] : 0;
-		double a3[3] = {l[5]->v[idx[5]], l[6]->v[idx[6]], l[7]->v[idx[7]]};
-		if (pmm_mode_is_dynamic(g->mode)) {
-			amplitudes(g, a3, p->ship.lpp, m);
-			m->ramp = p->transient_periods * 2 * M_PI / m->omega;
-		}
 		r.h_T = h;
 		r.Fn = Fn;
 		r.condition = cond;
@@ -176,6 +171,8 @@ static int expand_grid(const pmm_model *model, const pmm_synth_plan *p, const pm
 		int k = ++e->count[g->mode - 'A'];
 		snprintf(r.id, sizeof r.id, "h%g-%c%02d", h, g->mode, k);
 		if (m->eta < 0) {
+			/* propeller astern: the astern condition over the ahead one,
+			 * at its speed unless the grid gives one */
 			int st = find_astern(model, p, g, h, r.id, &r.overlay, err);
 			if (st != PMM_OK)
 				return st;
@@ -183,10 +180,11 @@ static int expand_grid(const pmm_model *model, const pmm_synth_plan *p, const pm
 			r.Fn = a->Fn;
 			if (g->speed.n == 0 && isfinite(a->speed.value))
 				m->speed = a->speed.value;
-			if (pmm_mode_is_dynamic(g->mode)) {
-				amplitudes(g, a3, p->ship.lpp, m);
-				m->ramp = p->transient_periods * 2 * M_PI / m->omega;
-			}
+		}
+		if (pmm_mode_is_dynamic(g->mode)) {
+			double a[3] = {l[5]->v[idx[5]], l[6]->v[idx[6]], l[7]->v[idx[7]]};
+			amplitudes(g, a, p->ship.lpp, m);
+			m->ramp = p->transient_periods * 2 * M_PI / m->omega;
 		}
 		r.nsamples = sample_count(p, m);
 		if (push(e, &r) != PMM_OK)
