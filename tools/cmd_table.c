@@ -113,17 +113,15 @@ int cmd_table(int argc, char **argv)
 				continue;
 			int aout = 0;
 			pmm_error aerr;
-			if (pmm_model_interpolate_add(m, h_t, ac->Fn, PMM_REGIME_ASTERN, r, &aout, &aerr) != PMM_OK) {
+			int ast = pmm_model_interpolate_add(m, h_t, ac->Fn, PMM_REGIME_ASTERN, r, &aout, &aerr);
+			if (ast == PMM_ENOTFOUND || ast == PMM_EDATA) {
+				/* nothing to interpolate from (r is unchanged): the model stops without */
 				fprintf(stderr, "pmm table: warning: no astern block at h/T %g: %s\n", h_t, aerr.text);
-				/* r may hold part of the block: the ahead condition again */
+			} else if (ast != PMM_OK) {
 				pmm_model_free(r);
-				st = pmm_model_interpolate(m, h_t, fn, PMM_REGIME_AHEAD, &r, &outside, &err);
-				if (st != PMM_OK) {
-					pmm_model_free(m);
-					return pmm_cli_report("table", st, &err);
-				}
-			}
-			else if (aout && !outside)
+				pmm_model_free(m);
+				return pmm_cli_report("table", ast, &aerr);
+			} else if (aout && !outside)
 				fprintf(stderr, "pmm table: warning: the astern block is extrapolated to h/T %g\n",
 					h_t);
 			break;

@@ -21,8 +21,9 @@ int pmm_model_interpolate(const pmm_model *m, double h_t, double fn, int regime,
 /* As pmm_model_interpolate, but the interpolated condition is added to r
  * (whose ship data the caller set): e.g. the astern block of the same depth
  * after the ahead condition, so that the new model stops as the tested ones
- * do. *outside and the codes as above. On failure r may hold part of the
- * new condition: discard it. */
+ * do. *outside and the codes as above. PMM_ENOTFOUND and PMM_EDATA (nothing
+ * to interpolate from) leave r unchanged; after any other failure r may hold
+ * part of the new condition: discard it. */
 int pmm_model_interpolate_add(const pmm_model *m, double h_t, double fn, int regime, pmm_model *r,
 			      int *outside, pmm_error *err);
 
