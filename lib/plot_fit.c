@@ -10,6 +10,7 @@
  * convention as the data. */
 #include "plot_private.h"
 
+#include <pmm/analysis.h>
 #include <pmm/kinematics.h>
 
 #include <math.h>
@@ -166,17 +167,28 @@ static size_t find_group(struct fit *f, const struct run *r)
 	return f->ngroup++;
 }
 
-/* Whether row i is a run of an astern block: eta < 0, and no run of its
- * condition (h/T, Fn; any mode) has eta >= 0, as the campaign fit decides. */
-static int astern_block(const struct columns *c, size_t nrow, size_t i)
+/* astern[i]: row i belongs to an astern block, by the campaign fit's own
+ * rule (pmm_run_condition_regime) applied to the table's rows of every
+ * mode: their h/T, Fn, eta and whether they are flagged. */
+static int astern_rows(const pmm_plot_table *t, const struct columns *c, unsigned char *astern,
+		       pmm_error *err)
 {
-	if (!(c->eta[i] < 0))
-		return 0;
-	for (size_t j = 0; j < nrow; j++)
-		if (!(c->eta[j] < 0) && fabs(c->h_T[j] - c->h_T[i]) < 1e-6 * fmax(1, c->h_T[i]) &&
-		    fabs(c->Fn[j] - c->Fn[i]) < 1e-3)
-			return 0;
-	return 1;
+	pmm_run_result *r = calloc(t->nrow ? t->nrow : 1, sizeof *r);
+	if (!r)
+		return pmm_error_set(err, PMM_ENOMEM, t->path, 0, 0, "out of memory");
+	for (size_t i = 0; i < t->nrow; i++) {
+		r[i].h_t = c->h_T[i];
+		r[i].fn = c->Fn[i];
+		r[i].eta = c->eta[i];
+		r[i].flags = strcmp(pmm_plot_table_text(t, i, c->flags), "ok") != 0;
+	}
+	for (size_t i = 0; i < t->nrow; i++) {
+		double h, fn;
+		pmm_run_condition(&r[i], &h, &fn);
+		astern[i] = pmm_run_condition_regime(r, t->nrow, h, fn) == PMM_REGIME_ASTERN;
+	}
+	free(r);
+	return PMM_OK;
 }
 
 static int keep_run(const struct fit *f, const struct run *r, pmm_plot_fit_info *info)
@@ -239,8 +251,15 @@ static int collect_runs(pmm_plot_table *t, struct fit *f, pmm_plot_fit_info *inf
 		return st;
 	f->run = calloc(t->nrow ? t->nrow : 1, sizeof *f->run);
 	f->group = calloc(t->nrow ? t->nrow : 1, sizeof *f->group);
-	if (!f->run || !f->group)
+	unsigned char *astern = calloc(t->nrow ? t->nrow : 1, 1);
+	if (!f->run || !f->group || !astern) {
+		free(astern);
 		return pmm_error_set(err, PMM_ENOMEM, t->path, 0, 0, "out of memory");
+	}
+	if ((st = astern_rows(t, &c, astern, err)) != PMM_OK) {
+		free(astern);
+		return st;
+	}
 	for (size_t i = 0; i < t->nrow; i++) {
 		const char *mode = pmm_plot_table_text(t, i, c.mode);
 		if (mode[0] != f->k->mode || mode[1])
@@ -249,7 +268,7 @@ static int collect_runs(pmm_plot_table *t, struct fit *f, pmm_plot_fit_info *inf
 			info->runs_flagged++;
 			continue;
 		}
-		if (astern_block(&c, t->nrow, i)) {
+		if (astern[i]) {
 			info->runs_astern++;
 			continue;
 		}
@@ -261,6 +280,7 @@ static int collect_runs(pmm_plot_table *t, struct fit *f, pmm_plot_fit_info *inf
 		f->group[r->group].n++;
 		f->nrun++;
 	}
+	free(astern);
 	group_means(f);
 	info->runs_used = f->nrun;
 	info->series_groups = f->ngroup;
