@@ -530,10 +530,16 @@ double pmm_fourier_amplitude(const pmm_fourier *f, int k)
 void pmm_fourier_eval(const pmm_fourier *f, double t, double *x, double *dxdt,
 		      double *d2xdt2)
 {
+	double th = f ? f->omega * (t - f->t0) : NAN;
+	pmm_fourier_eval_phase(f, cos(th), sin(th), x, dxdt, d2xdt2);
+}
+
+void pmm_fourier_eval_phase(const pmm_fourier *f, double c1, double s1, double *x, double *dxdt,
+			    double *d2xdt2)
+{
 	double v = NAN, d1 = NAN, d2 = NAN;
 	if (f && f->K >= 1 && f->K <= PMM_HARMONICS_MAX) {
-		double th = f->omega * (t - f->t0);
-		double c1 = cos(th), s1 = sin(th), c = c1, s = s1;
+		double c = c1, s = s1;
 		v = f->c0;
 		d1 = d2 = 0.0;
 		for (int k = 1; k <= f->K; k++) {

@@ -19,30 +19,16 @@ static void signal_at(int has, const pmm_fourier *f, double c, double t, double 
 	}
 }
 
-/* A Fourier series and its two derivatives at the phase (c1, s1), harmonics
- * by angle addition (as pmm_fourier_eval does from cos and sin of its own). */
+/* A Fourier series and its two derivatives at the phase (c1, s1). */
 static void series_at_phase(int has, const pmm_fourier *f, double cst, double c1, double s1, double *x,
 			    double *d, double *dd)
 {
-	if (!has) {
+	if (has) {
+		pmm_fourier_eval_phase(f, c1, s1, x, d, dd);
+	} else {
 		*x = cst;
 		*d = *dd = 0.0;
-		return;
 	}
-	double c = c1, s = s1, v = f->c0, d1 = 0, d2 = 0;
-	for (int k = 1; k <= f->K; k++) {
-		double wk = k * f->omega;
-		double in = f->a[k] * c + f->b[k] * s, qu = -f->a[k] * s + f->b[k] * c;
-		v += in;
-		d1 += wk * qu;
-		d2 -= wk * wk * in;
-		double cn = c * c1 - s * s1;
-		s = s * c1 + c * s1;
-		c = cn;
-	}
-	*x = v;
-	*d = d1;
-	*dd = d2;
 }
 
 static void ship_axes(double y, double yd, double ydd, double psi, double psid, double psidd, double U,

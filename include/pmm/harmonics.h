@@ -47,6 +47,12 @@ double pmm_fourier_amplitude(const pmm_fourier *f, int k);
 void pmm_fourier_eval(const pmm_fourier *f, double t, double *x, double *dxdt,
 		      double *d2xdt2);
 
+/* The same at the phase given by its cosine and sine, c1 = cos(omega (t -
+ * t0)), s1 = sin(omega (t - t0)): for callers that step the phase by
+ * rotation along evenly spaced samples instead of calling cos and sin. */
+void pmm_fourier_eval_phase(const pmm_fourier *f, double c1, double s1, double *x, double *dxdt,
+			    double *d2xdt2);
+
 /* Moves the time origin to t0_new: harmonic k is rotated by the angle
  * k omega (t0_new - t0) so that the series describes the same function.
  * se_a, se_b are rotated as if a_k and b_k were uncorrelated, which is exact
