@@ -67,22 +67,13 @@ fuzz: deps
 # fuzz/valgrind.supp holds the leaks of third-party start-up code (Qt under
 # PLplot's qt driver). e2e_demo is skipped: it runs the whole demo, whose commands
 # the other end-to-end tests already run, and valgrind's slowdown (10-50x) would make
-# it the longest step of CI.
+# it the longest step of CI. The tests run JOBS at a time (scripts/valgrind-e2e.sh).
 VALGRIND ?= valgrind -q --error-exitcode=99 --leak-check=full --show-leak-kinds=definite,indirect \
 	--errors-for-leak-kinds=definite,indirect --suppressions=$(CURDIR)/fuzz/valgrind.supp
 VALGRIND_SKIP ?= e2e_demo
 valgrind: build
 	RUNNER="$(VALGRIND)" sh tests/regress_inputs.sh $(BUILD)
-	printf '#!/bin/sh\nexec $(VALGRIND) "%s" "$$@"\n' "$(abspath $(BUILD))/pmm" > $(BUILD)/pmm-valgrind
-	chmod +x $(BUILD)/pmm-valgrind
-	cd $(BUILD) && fail=0; for t in $(CURDIR)/tests/e2e_*.sh; do \
-		case " $(VALGRIND_SKIP) " in *" $$(basename $$t .sh) "*) echo "valgrind: skipped $$t"; continue;; esac; \
-		echo "valgrind: $$t"; sh $$t $(abspath $(BUILD))/pmm-valgrind $(CURDIR) >$$(basename $$t).valgrind.log 2>&1 \
-		|| { fail=1; echo "FAIL: $$t (see $(BUILD)/$$(basename $$t).valgrind.log)"; tail -n 20 $$(basename $$t).valgrind.log; }; \
-	done; for d in $(CURDIR)/testdata/bad/*/; do \
-		sh $(CURDIR)/tests/bad_input.sh $(abspath $(BUILD))/pmm-valgrind $$d >bad.valgrind.log 2>&1 \
-		|| { fail=1; echo "FAIL: $$d"; cat bad.valgrind.log; }; \
-	done; exit $$fail
+	VALGRIND="$(VALGRIND)" SKIP="$(VALGRIND_SKIP)" JOBS=$(JOBS) sh scripts/valgrind-e2e.sh $(BUILD)
 
 clean:
 	rm -rf $(BUILD) $(ASANBUILD) $(TSANBUILD)
