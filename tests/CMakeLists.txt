@@ -47,3 +47,12 @@ add_test(NAME symbols COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/symbols.sh $<TARGET
   ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/include)
 add_test(NAME install COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/install.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR}
   ${CMAKE_COMMAND})
+
+# The simman-like campaign (testdata/simman-like/README.md) is written by a
+# program over libpmm's public API; simman_data regenerates it and compares
+# every file byte for byte with the shipped one.
+add_executable(gen_simman gen_simman.c)
+target_include_directories(gen_simman PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(gen_simman PRIVATE pmm)
+add_test(NAME simman_data COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/simman_data.sh
+  $<TARGET_FILE:gen_simman> ${CMAKE_SOURCE_DIR})
