@@ -337,7 +337,7 @@ static unsigned long run_seed(unsigned long base, size_t i)
 	return (unsigned long)z;
 }
 
-static void write_campaign(const char *dir, const gen *g, const plan *p)
+static void write_campaign(const char *dir, const gen *g)
 {
 	FILE *f = open_out(dir, "campaign.ini");
 	fprintf(f,
@@ -374,7 +374,6 @@ static void write_campaign(const char *dir, const gen *g, const plan *p)
 		   "propeller_rate = %g\n"
 		   "pool = yes\n",
 		H_T, g->U0, N0);
-	(void)p;
 	close_out(f, "campaign.ini");
 }
 
@@ -615,7 +614,7 @@ int main(int argc, char **argv)
 
 	static plan p;
 	plan_build(&p, L);
-	write_campaign(argv[2], &g, &p);
+	write_campaign(argv[2], &g);
 	write_runs(argv[2], &g, &p);
 	fitdef fds[2];
 	fitdef_build(&fds[0], model, 0);
