@@ -196,24 +196,40 @@ static double uniform_pm(unsigned long *state)
 
 static double qdyn(const gen *g, double U) { return 0.5 * g->ship.rho * U * U * g->ship.lpp * g->ship.lpp; }
 
+/* The prime state of a steady run: v' = -sin beta, r' = r L/U, delta,
+ * eta; u = 0 and no accelerations. */
+static void steady_state(const gen *g, double U, double beta, double delta, double eta, double r,
+			 pmm_state *s)
+{
+	memset(s, 0, sizeof *s);
+	s->v = -sin(beta);
+	s->r = r * g->ship.lpp / U;
+	s->d = delta;
+	s->n = eta;
+}
+
+/* The rigid-body force of a steady state (SI): u = U cos beta,
+ * v = -U sin beta, yaw rate r, no accelerations. */
+static void rigid_steady(const gen *g, double U, double beta, double r, double rb[3])
+{
+	pmm_kin k = {0};
+	k.u = U * cos(beta);
+	k.v = -U * sin(beta);
+	k.r = r;
+	pmm_rigid_body(&g->ship, &k, &rb[0], &rb[1], &rb[2]);
+}
+
 /* The hydrodynamic force less the rigid-body force at a steady state (SI). */
 static void steady_force(const gen *g, double U, double beta, double delta, double n, double r,
 			 double F[3])
 {
 	const double L = g->ship.lpp;
-	pmm_state s = {0};
-	s.v = -sin(beta);
-	s.r = r * L / U;
-	s.d = delta;
-	s.n = (n / N0) * (g->U0 / U);
+	pmm_state s;
+	steady_state(g, U, beta, delta, (n / N0) * (g->U0 / U), r, &s);
 	double f[PMM_EQ_COUNT];
 	pmm_model_eval(g->model, &s, f);
-	pmm_kin k = {0};
-	k.u = U * cos(beta);
-	k.v = -U * sin(beta);
-	k.r = r;
 	double rb[3];
-	pmm_rigid_body(&g->ship, &k, &rb[0], &rb[1], &rb[2]);
+	rigid_steady(g, U, beta, r, rb);
 	const double q = qdyn(g, U);
 	F[0] = f[PMM_EQ_X] * q - rb[0];
 	F[1] = f[PMM_EQ_Y] * q - rb[1];
@@ -475,19 +491,13 @@ static int in_fit(const fitdef *fd, const plan_run *r)
 static double row(const gen *g, const fitdef *fd, int e, const meas *m, double *x)
 {
 	const double L = g->ship.lpp;
-	pmm_state s = {0};
-	s.v = -sin(m->beta);
-	s.r = m->r * L / m->U;
-	s.d = m->delta;
-	s.n = fd->static_u0 ? 1.0 : (m->n / N0) * (g->U0 / m->U);
+	pmm_state s;
+	steady_state(g, m->U, m->beta, m->delta, fd->static_u0 ? 1.0 : (m->n / N0) * (g->U0 / m->U), m->r,
+		     &s);
 	for (size_t j = 0; j < fd->nterm[e]; j++)
 		x[j] = pmm_term_value(&fd->term[e][j], &s);
-	pmm_kin k = {0};
-	k.u = m->U * cos(m->beta);
-	k.v = -m->U * sin(m->beta);
-	k.r = m->r;
 	double rb[3];
-	pmm_rigid_body(&g->ship, &k, &rb[0], &rb[1], &rb[2]);
+	rigid_steady(g, m->U, m->beta, m->r, rb);
 	return (m->F[e] + rb[e]) / (qdyn(g, m->U) * (e == 2 ? L : 1.0));
 }
 
