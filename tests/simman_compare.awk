@@ -54,7 +54,7 @@ END {
 		if (k in truth)
 			continue
 		split(k, p, SUBSEP)
-		printf "FAIL %s'%s: %s kept, but the true model has no such term\n", p[1], p[2], est[k]
+		printf "FAIL %s'%s: %s kept, a term that the true model lacks or that no run determines (no tolerance for it)\n", p[1], p[2], est[k]
 		bad++
 	}
 	printf "%d failure(s)\n", bad
