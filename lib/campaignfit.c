@@ -433,8 +433,11 @@ static int store_stage(pmm_model *m, size_t ci, const pmm_fit_stage *s)
 		const pmm_regress_coef *c = &fit->coef[idx++];
 		if (c->aliased)
 			continue;
+		/* a parent that includes eta-children of constant eta says so */
+		char note[1024];
+		pmm_select_eta_note(s->sel, j, note, sizeof note);
 		pmm_coef pc = {.term = s->design->term[j], .value = c->value, .se = c->se, .t = c->t,
-			       .source = PMM_SOURCE_FITTED};
+			       .source = PMM_SOURCE_FITTED, .note = note[0] ? note : NULL};
 		int st = pmm_model_set_coef(m, ci, s->eq, &pc);
 		if (st != PMM_OK)
 			return st;

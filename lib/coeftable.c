@@ -98,6 +98,33 @@ static int coefficients_csv(FILE *f, const pmm_model *m, int eq, const pmm_term 
 	return ferror(f) ? PMM_EIO : PMM_OK;
 }
 
+/* Under the table, one line per eta-child that a coefficient includes
+ * (its note, pmm_select_eta_note): "h/T 1.5 Fn 0.0655: Y'v eta not
+ * determined: eta = 1 in the 11 runs that determine Y'v; Y'v includes it".
+ * Nothing (not even a blank line) when no coefficient has such a note. */
+static void footnotes(FILE *f, const pmm_model *m, int eq, const pmm_term *rows, size_t nr, const size_t *col,
+		      size_t nc, const pmm_report_opts *o)
+{
+	const int md = o->format == PMM_REPORT_MARKDOWN;
+	const char *lead = md ? "- " : o->format == PMM_REPORT_LATEX ? "% " : "note, ";
+	int any = 0;
+	for (size_t k = 0; k < nc; k++) {
+		const pmm_condition *c = pmm_model_condition(m, col[k]);
+		for (size_t i = 0; i < nr; i++) {
+			const pmm_coef *cf = pmm_model_find_coef(m, col[k], eq, &rows[i]);
+			pmm_select_eta_alias a;
+			for (size_t w = 0; cf && pmm_select_eta_note_parse(cf->note, w, &a) == PMM_OK; w++) {
+				char text[4 * PMM_TERM_TEXT_MAX + 160];
+				a.parent_term = rows[i];
+				pmm_select_eta_alias_text(&a, eq, md ? PMM_TERM_MARKDOWN : PMM_TERM_TEXT, text, sizeof text);
+				fprintf(f, "%s%sh/T %g Fn %.4g%s: %s\n", any ? "" : "\n", lead, c->h_T, c->Fn,
+					c->regime == PMM_REGIME_ASTERN ? " astern" : "", text);
+				any = 1;
+			}
+		}
+	}
+}
+
 int pmm_report_coefficients(FILE *f, const pmm_model *m, int eq, int show, const pmm_report_opts *o)
 {
 	if (!f || !m || !o || eq < PMM_EQ_X || eq > PMM_EQ_N)
@@ -178,5 +205,6 @@ int pmm_report_coefficients(FILE *f, const pmm_model *m, int eq, int show, const
 	}
 	if (o->format == PMM_REPORT_LATEX)
 		fputs("\\hline\n\\end{tabular}\n", f);
+	footnotes(f, m, eq, rows, nr, col, nc, o);
 	return ferror(f) ? PMM_EIO : PMM_OK;
 }

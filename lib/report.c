@@ -297,6 +297,14 @@ int pmm_report_table2(FILE *f, const pmm_design *d, const pmm_select_result *sel
 			fprintf(f, "%smodel %zu: %s\n", item, i + 1, diag);
 			break;
 		}
+	/* the eta-children folded into their parents: the model shows the
+	 * parent, which includes the child */
+	for (size_t a = 0; !d->named && a < sel->n_eta_alias; a++) {
+		char line[4 * PMM_TERM_TEXT_MAX + 160];
+		pmm_select_eta_alias_text(&sel->eta_alias[a], d->eq, md ? PMM_TERM_MARKDOWN : PMM_TERM_TEXT, line,
+					  sizeof line);
+		fprintf(f, "%snote: %s\n", item, line);
+	}
 	fprintf(f, "%schosen: model %zu: %s\n", item, sel->chosen + 1, sel->why);
 	return ferror(f) ? PMM_EIO : PMM_OK;
 }

@@ -1,6 +1,7 @@
 /* Term selection, the common part: checks the options and the design, applies
  * the parity rule, resolves forced terms and the hierarchy parents of each
- * candidate, drops aliased candidates (saying so), and fits and records the
+ * candidate, folds the eta-children of constant eta into their parents and
+ * drops aliased candidates (saying so), and fits and records the
  * models a search visits, so that the searches themselves (select_step.c,
  * select_subsets.c) only decide which model comes next. Every model on a
  * path is refitted by the dense engine, so a report can print the full
@@ -31,6 +32,7 @@ void pmm_select_defaults(pmm_select_opts *o)
 	o->best_per_size = PMM_SELECT_BEST_PER_SIZE_DEFAULT;
 	o->max_steps = PMM_SELECT_MAX_STEPS_DEFAULT;
 	o->max_size = 0;
+	o->eta_tol = PMM_SELECT_ETA_TOL_DEFAULT;
 }
 
 void pmm_select_result_free(pmm_select_result *r)
@@ -42,6 +44,7 @@ void pmm_select_result_free(pmm_select_result *r)
 		pmm_regress_result_free(r->step[i].fit);
 	}
 	free(r->step);
+	free(r->eta_alias);
 	free(r);
 }
 
@@ -246,6 +249,7 @@ static int resolve_opts(const pmm_design *d, const pmm_select_opts *given,
 	o->alpha = or_default(o->alpha, PMM_SELECT_ALPHA_DEFAULT);
 	o->p_enter = or_default(o->p_enter, PMM_SELECT_P_ENTER_DEFAULT);
 	o->p_remove = or_default(o->p_remove, PMM_SELECT_P_REMOVE_DEFAULT);
+	o->eta_tol = or_default(o->eta_tol, PMM_SELECT_ETA_TOL_DEFAULT);
 	if (o->best_per_size == 0)
 		o->best_per_size = PMM_SELECT_BEST_PER_SIZE_DEFAULT;
 	if (o->max_steps == 0)
@@ -269,6 +273,9 @@ static int resolve_opts(const pmm_design *d, const pmm_select_opts *given,
 				     "select: p_remove %g < p_enter %g: a term could enter and "
 				     "leave again forever (the stepwise search needs "
 				     "p_enter <= p_remove)", o->p_remove, o->p_enter);
+	if (isnan(o->eta_tol))
+		return pmm_error_set(err, PMM_EINVAL, NULL, 0, 0,
+				     "select: eta tolerance is NaN (negative switches the rule off)");
 	if (o->intercept_col < -1 || (o->intercept_col >= 0 && (size_t)o->intercept_col >= d->p))
 		return pmm_error_set(err, PMM_EINVAL, NULL, 0, 0,
 				     "select: intercept column %d out of range (p = %zu)",
@@ -356,6 +363,210 @@ static void append_note(pmm_select_ctx_ *c, const char *fmt, const char *name)
 		pmm_select_text_(c->start_note + len, sizeof c->start_note - len, fmt, name);
 }
 
+/* ---- eta-children of constant eta ---- */
+
+/* Whether child column j is factor x parent column l over the rows, to
+ * within the tolerance (pmm_select_eta_alias); fills a when it is. */
+static int eta_constant(const pmm_design *d, size_t j, size_t l, double tol, pmm_select_eta_alias *a)
+{
+	const size_t p = d->p;
+	double pp = 0.0, pc = 0.0, cc = 0.0, big = 0.0;
+	for (size_t i = 0; i < d->n; i++) {
+		const double x = d->X[i * p + l], y = d->X[i * p + j];
+		pp += x * x;
+		pc += x * y;
+		cc += y * y;
+		if (fabs(x) > big)
+			big = fabs(x);
+	}
+	if (!(pp > 0.0) || !isfinite(pp) || !isfinite(cc))
+		return 0;  /* a zero parent: nothing to fold into */
+	const double factor = pc / pp;
+	double rr = 0.0;
+	for (size_t i = 0; i < d->n; i++) {
+		const double e = d->X[i * p + j] - factor * d->X[i * p + l];
+		rr += e * e;
+	}
+	double spread = 0.0;
+	if (cc > 0.0) {
+		if (factor == 0.0)
+			return 0;
+		spread = sqrt(rr / pp) / fabs(factor);
+	}
+	if (!(spread <= tol))
+		return 0;
+	/* the runs that determine the parent: those with a row where it is at
+	 * least 1 % of its largest (a drift angle of 0.01 deg in a rudder run is
+	 * noise, not a drift run); rows of a run are consecutive */
+	size_t nruns = 0;
+	int last = -1, any = 0;
+	for (size_t i = 0; i < d->n; i++)
+		if (fabs(d->X[i * p + l]) >= 1e-2 * big) {
+			const int run = d->row ? d->row[i].run : (int)i;  /* no row record: a row each */
+			nruns += !any || run != last;
+			last = run;
+			any = 1;
+		}
+	*a = (pmm_select_eta_alias){.child = j, .parent = l, .child_term = d->term[j],
+				    .parent_term = d->term[l], .k = 0, .factor = factor,
+				    .spread = spread, .nruns = nruns};
+	a->k = d->term[j].e[PMM_F_N] - d->term[l].e[PMM_F_N];
+	return 1;
+}
+
+/* The eligible column of term t other than j, or -1. */
+static long eligible_column(const pmm_select_ctx_ *c, const pmm_term *t, size_t j)
+{
+	for (size_t l = 0; l < c->p; l++)
+		if (l != j && c->elig[l] && pmm_term_equal(&c->d->term[l], t))
+			return (long)l;
+	return -1;
+}
+
+/* Folds every eta-child whose eta does not vary over its parent's rows into
+ * the parent: the child leaves the candidates, the result records why. The
+ * children are taken by their power of eta, lowest first, so that in a
+ * chain v, vn, vnn both children go into v. The parent of child t eta^m is
+ * the first eligible one of t eta^(m-1), ..., t. A forced-in child that
+ * would fold is refused (PMM_EDATA), as a forced-in aliased term is. */
+static int fold_eta_children(pmm_select_ctx_ *c)
+{
+	const pmm_design *d = c->d;
+	if (d->named || !(c->o.eta_tol >= 0.0))
+		return PMM_OK;
+	int first = 1;
+	for (int m = 1; m <= PMM_TERM_MAX_DEGREE; m++)
+		for (size_t j = 0; j < c->p; j++) {
+			if (d->term[j].e[PMM_F_N] != m || !c->elig[j])
+				continue;
+			for (int q = 1; q <= m; q++) {
+				pmm_term t = d->term[j];
+				t.e[PMM_F_N] = (unsigned char)(m - q);
+				long l = eligible_column(c, &t, j);
+				if (l < 0)
+					continue;
+				pmm_select_eta_alias a;
+				const int folds = eta_constant(d, j, (size_t)l, c->o.eta_tol, &a);
+				if (folds && c->forced[j]) {
+					char text[4 * PMM_TERM_TEXT_MAX + 160];
+					pmm_select_eta_alias_text(&a, d->eq, PMM_TERM_CANON, text, sizeof text);
+					return pmm_error_set(c->err, PMM_EDATA, NULL, 0, 0,
+							     "select: forced-in term %s: %s (force %s in "
+							     "instead)", d->name[j], text, d->name[l]);
+				}
+				if (folds) {
+					pmm_select_result *r = c->res;
+					if (!r->eta_alias && !(r->eta_alias = calloc(c->p, sizeof *r->eta_alias)))
+						return PMM_ENOMEM;
+					r->eta_alias[r->n_eta_alias++] = a;
+					c->elig[j] = 0;
+					char what[2 * PMM_TERM_TEXT_MAX + 16];
+					pmm_select_text_(what, sizeof what, "%s includes %s", d->name[l],
+							 d->name[j]);
+					append_note(c, first ? "; eta constant: %s" : ", %s", what);
+					first = 0;
+				}
+				break;
+			}
+		}
+	return PMM_OK;
+}
+
+static const char *eta_symbol(int style)
+{
+	return style == PMM_TERM_UTF8 ? "\u03b7" : style == PMM_TERM_MARKDOWN || style == PMM_TERM_LATEX
+		       ? "\\eta" : "eta";
+}
+
+size_t pmm_select_eta_alias_text(const pmm_select_eta_alias *a, int eq, int style, char *buf,
+				 size_t size)
+{
+	char ct[PMM_TERM_TEXT_MAX], pt[PMM_TERM_TEXT_MAX], eta[32], var[48] = "";
+	const int e = style == PMM_TERM_CANON ? PMM_EQ_NONE : eq;
+	const char *math = style == PMM_TERM_LATEX ? "$" : "";
+	pmm_term_format(&a->child_term, e, style, ct, sizeof ct);
+	pmm_term_format(&a->parent_term, e, style, pt, sizeof pt);
+	const int tex = style == PMM_TERM_MARKDOWN || style == PMM_TERM_LATEX;
+	if (a->k > 1)
+		snprintf(eta, sizeof eta, tex ? "$%s^{%d}$" : "%s^%d", eta_symbol(style), a->k);
+	else
+		snprintf(eta, sizeof eta, tex ? "$%s$" : "%s", eta_symbol(style));
+	if (a->spread >= 5e-5)
+		snprintf(var, sizeof var, " (RMS variation %.2g %%)", 100.0 * a->spread);
+	int n = snprintf(buf, size, "%s%s%s not determined: %s = %.4g%s in the %zu run%s that determine%s "
+			 "%s%s%s; %s%s%s includes it", math, ct, math, eta, a->factor, var, a->nruns,
+			 a->nruns == 1 ? "" : "s", a->nruns == 1 ? "s" : "", math, pt, math, math, pt, math);
+	return n < 0 ? 0 : (size_t)n;
+}
+
+#define NOTE_HEAD "includes "
+
+size_t pmm_select_eta_note(const pmm_select_result *r, size_t parent, char *buf, size_t size)
+{
+	size_t len = 0;
+	if (size)
+		buf[0] = '\0';
+	for (size_t i = 0; r && i < r->n_eta_alias; i++) {
+		const pmm_select_eta_alias *a = &r->eta_alias[i];
+		if (a->parent != parent)
+			continue;
+		char ct[PMM_TERM_TEXT_MAX], pt[PMM_TERM_TEXT_MAX], pow[16] = "", var[48] = "";
+		pmm_term_string(&a->child_term, ct, sizeof ct);
+		pmm_term_string(&a->parent_term, pt, sizeof pt);
+		if (a->k > 1)
+			snprintf(pow, sizeof pow, "^%d", a->k);
+		if (a->spread >= 5e-5)
+			snprintf(var, sizeof var, " (RMS variation %.2g %%)", 100.0 * a->spread);
+		int n = snprintf(len < size ? buf + len : NULL, len < size ? size - len : 0,
+				 "%s" NOTE_HEAD "%s: eta%s = %.4g in the %zu runs that determine %s%s",
+				 len ? "; " : "", ct, pow, a->factor, a->nruns, pt, var);
+		if (n > 0)
+			len += (size_t)n;
+	}
+	return len;
+}
+
+int pmm_select_eta_note_parse(const char *note, size_t which, pmm_select_eta_alias *a)
+{
+	if (!note || !a)
+		return PMM_ENOTFOUND;
+	const char *s = note;
+	for (size_t w = 0;; w++) {
+		if (strncmp(s, NOTE_HEAD, strlen(NOTE_HEAD)) != 0)
+			return PMM_ENOTFOUND;
+		const char *end = strstr(s, "; " NOTE_HEAD);
+		if (w < which) {
+			if (!end)
+				return PMM_ENOTFOUND;
+			s = end + 2;
+			continue;
+		}
+		char term[PMM_TERM_TEXT_MAX];
+		int k = 1, at = 0, at2 = 0;
+		double factor, var = 0.0;
+		size_t nruns;
+		if (sscanf(s, NOTE_HEAD "%159[^:]: eta%n", term, &at) != 1 || at == 0)
+			return PMM_ENOTFOUND;
+		if (s[at] == '^' && sscanf(s + at, "^%d%n", &k, &at2) == 1)
+			at += at2;
+		if (sscanf(s + at, " = %lg in the %zu runs", &factor, &nruns) != 2 || k < 1)
+			return PMM_ENOTFOUND;
+		const char *v = strstr(s, " (RMS variation ");
+		if (v && (!end || v < end))
+			sscanf(v, " (RMS variation %lg", &var);
+		pmm_term t;
+		if (pmm_term_parse(term, &t, NULL) != PMM_OK)
+			return PMM_ENOTFOUND;
+		a->child = a->parent = (size_t)-1;
+		a->child_term = t;
+		a->k = k;
+		a->factor = factor;
+		a->spread = var / 100.0;
+		a->nruns = nruns;
+		return PMM_OK;
+	}
+}
+
 /* Fits all eligible candidates; aliased ones leave the candidate set. */
 static int drop_aliased(pmm_select_ctx_ *c)
 {
@@ -402,17 +613,21 @@ static int build_candidates(pmm_select_ctx_ *c)
 	if (ne == 0)
 		return pmm_error_set(c->err, PMM_EDATA, NULL, 0, 0,
 				     "select: every candidate is forced out");
-	if (c->n <= ne)
-		return pmm_error_set(c->err, PMM_EDATA, NULL, 0, 0,
-				     "select: too few rows: %zu rows for %zu candidate terms "
-				     "(the full model needs n > p)", c->n, ne);
 	if (o->hierarchy) {
 		for (size_t j = 0; j < c->p; j++)
 			find_parents(c, j);
 		if (close_forced(c) > 0)
 			append_note(c, "%s", "; parents of forced-in terms forced in");
 	}
-	int status = drop_aliased(c);
+	int status = fold_eta_children(c);
+	if (status != PMM_OK)
+		return status;
+	ne = pmm_select_count_(c->elig, c->p);
+	if (c->n <= ne)
+		return pmm_error_set(c->err, PMM_EDATA, NULL, 0, 0,
+				     "select: too few rows: %zu rows for %zu candidate terms "
+				     "(the full model needs n > p)", c->n, ne);
+	status = drop_aliased(c);
 	if (status != PMM_OK || !o->hierarchy)
 		return status;
 	for (size_t j = 0; j < c->p; j++) /* parents among what is left */
@@ -461,14 +676,19 @@ static int alloc_ctx(pmm_select_ctx_ *c, const pmm_design *d)
 static int fit_as_given(pmm_select_ctx_ *c)
 {
 	const pmm_select_opts *o = &c->o;
-	for (size_t j = 0; j < c->p; j++)
+	for (size_t j = 0; j < c->p; j++) {
 		c->elig[j] = !(o->force_out && o->force_out[j]);
+		c->forced[j] = o->force_in && o->force_in[j];
+	}
+	int status = fold_eta_children(c);
+	if (status != PMM_OK)
+		return status;
 	if (c->n <= pmm_select_count_(c->elig, c->p))
 		return pmm_error_set(c->err, PMM_EDATA, NULL, 0, 0,
 				     "select: too few rows: %zu rows for %zu terms", c->n,
 				     pmm_select_count_(c->elig, c->p));
-	int status = pmm_select_push_(c, c->elig, -1, 0, NAN, NAN, "the %zu candidates as given",
-				      pmm_select_count_(c->elig, c->p));
+	status = pmm_select_push_(c, c->elig, -1, 0, NAN, NAN, "the %zu candidates as given%s",
+				  pmm_select_count_(c->elig, c->p), c->start_note);
 	if (status != PMM_OK)
 		return status;
 	c->res->chosen = 0;

@@ -83,7 +83,12 @@ expect 2 "column 6" "bad term (the missing bar after v|v)" "$PMM" fit "$C" -e N 
 expect 2 "unknown mode 'G'" "bad mode" "$PMM" fit "$C" -e N -m G
 expect 2 "--equation X, Y or N is required" "no equation" "$PMM" fit "$C" -m A
 expect 2 "too few runs for the model" "too few runs" "$PMM" fit "$C" -e X -m F --h-t 1.5 --terms "u. 0 n nn u uu uuu" --select none
-expect 2 "collinear terms" "collinear terms" "$PMM" fit "$C" -e N -m C --h-t 1.5 --terms "v vn v|v|" --select none
+expect 2 "collinear terms: d = 0" "collinear terms" "$PMM" fit "$C" -e N -m A --h-t 1.5 --terms "v d v|v|" --select none
+# pure sway runs are all at eta = 1: vn is v, and the fit keeps v and says so
+# (docs/selection.md, eta-children of constant eta), with or without selection
+expect 0 "" "eta-child of constant eta" "$PMM" fit "$C" -e N -m C --h-t 1.5 --terms "v vn v|v|" --select none
+grep -q "^note: N'v eta not determined: eta = 1 in the 5 runs that determine N'v; N'v includes it" "$T/out" && ok ||
+	fail "fit --select none: no note of vn in v: $(cat "$T/out")"
 expect 2 "breaks the parity rule" "parity" "$PMM" fit "$C" -e N -m A --terms "v vv"
 expect 2 "cannot open" "missing campaign" "$PMM" fit "$T/nothing.ini" -e N -m A
 expect 0 "" "help" "$PMM" fit --help

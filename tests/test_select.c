@@ -385,6 +385,7 @@ static void test_refusals(void)
 	CHECK(pmm_select(d, &o, &r, &err) == PMM_EDATA, "everything forced out");
 	d->n = 6; /* too few rows for six candidates */
 	pmm_select_defaults(&o);
+	o.eta_tol = -1; /* (these rows are at one eta: the eta rule would fold three first) */
 	CHECK(pmm_select(d, &o, &r, &err) == PMM_EDATA && strstr(err.text, "rows"), "%s",
 	      err.text);
 	pmm_select_result_free(NULL);
@@ -419,8 +420,10 @@ static void test_parity(void)
 
 static void test_aliased(void)
 {
-	/* at eta = 1 only, vn is v: aliased, dropped and said so */
-	static const char *const names[3] = {"v", "vn", "v|v|"};
+	/* a column that repeats another (d, where the rudder angle is read as
+	 * the drift's v): aliased, dropped and said so (vn = v is the eta rule's,
+	 * below) */
+	static const char *const names[3] = {"v", "d", "v|v|"};
 	pmm_design *d = make_design(PMM_EQ_N, names, 3, NBETA);
 	rng g = {3};
 	for (size_t i = 0; i < NBETA; i++) {
@@ -441,6 +444,213 @@ static void test_aliased(void)
 	o.method = PMM_SELECT_NONE;
 	r = run(d, &o, PMM_ESINGULAR);
 	CHECK(r && r->nstep == 1 && r->step[0].fit->n_aliased == 1, "NONE: singular fit returned");
+	pmm_select_result_free(r);
+	pmm_design_free(d);
+}
+
+/* ---- eta-children of constant eta ---- */
+
+/* Y on 0 n v d vn dn vnn: 11 drift rows (beta -20..20 deg in 4 deg steps, no
+ * rudder) at eta_drift[i] and 21 rudder rows (delta -35..35 deg, 7 angles,
+ * no drift) at eta 0.5, 1, 1.5; the truth includes a Y'v eta, which drift
+ * rows at one eta cannot tell from Y'v. One run per row. */
+#define NDRIFT 11
+#define NRUDDER 21
+static const char *const ETA_NAMES[7] = {"0", "n", "v", "d", "vn", "dn", "vnn"};
+
+static pmm_design *drift_and_rudder(const double *eta_drift, const char *const *names, size_t p, uint64_t seed)
+{
+	pmm_design *d = make_design(PMM_EQ_Y, names, p, NDRIFT + NRUDDER);
+	if (!d)
+		return NULL;
+	d->row = calloc(d->n, sizeof *d->row);
+	rng g = {seed};
+	for (size_t i = 0; i < d->n; i++) {
+		pmm_state s = {0};
+		if (i < NDRIFT) {
+			s.v = -sin((-20.0 + 4.0 * (double)i) * M_PI / 180.0);
+			s.n = eta_drift[i];
+		} else {
+			s.d = (-35.0 + 35.0 / 3.0 * (double)((i - NDRIFT) % 7)) * M_PI / 180.0;
+			s.n = ETA[(i - NDRIFT) / 7];
+		}
+		for (size_t j = 0; j < p; j++)
+			d->X[i * p + j] = pmm_term_value(&d->term[j], &s);
+		d->y[i] = 4e-5 + 4e-5 * s.n - 3274e-5 * s.v - 294e-5 * s.v * s.n + 328e-5 * s.d +
+			  210e-5 * s.d * s.n + SIGMA * rng_gauss(&g);
+		d->row[i].run = (int)i;
+	}
+	return d;
+}
+
+static const pmm_regress_coef *chosen_coef(const pmm_select_result *r, const pmm_design *d, const char *name)
+{
+	int j = column(d, name);
+	const pmm_select_step *s = chosen(r);
+	if (j < 0 || !s->in[j])
+		return NULL;
+	return &s->fit->coef[pmm_select_coef_index_(s->in, (size_t)j)];
+}
+
+static void test_eta_children(void)
+{
+	double one[NDRIFT], three[NDRIFT], scatter[NDRIFT];
+	rng g = {29};
+	for (int i = 0; i < NDRIFT; i++) {
+		one[i] = 1.0;
+		three[i] = ETA[i % 3];
+		scatter[i] = 1.0 + 0.003 * rng_gauss(&g);
+	}
+	pmm_select_opts o;
+	pmm_select_defaults(&o);
+	o.intercept_col = 0;
+
+	/* every drift row at eta = 1: vn and vnn go into v, dn and n stay */
+	pmm_design *d = drift_and_rudder(one, ETA_NAMES, 7, 5);
+	pmm_select_result *r = run(d, &o, PMM_OK);
+	if (r) {
+		CHECK(r->n_eta_alias == 2, "%zu folded", r->n_eta_alias);
+		for (size_t a = 0; a < r->n_eta_alias && a < 2; a++) {
+			const pmm_select_eta_alias *e = &r->eta_alias[a];
+			CHECK(e->parent == 2 && e->child == (a ? 6u : 4u) && e->k == (int)a + 1 && e->factor == 1.0 &&
+				      e->spread == 0.0 && e->nruns == 10,
+			      "fold %zu: %zu into %zu, k %d, factor %g, spread %g, %zu runs", a, e->child, e->parent,
+			      e->k, e->factor, e->spread, e->nruns);
+		}
+		CHECK(strstr(r->step[0].why, "; eta constant: v includes vn, v includes vnn"), "%s", r->step[0].why);
+		char text[400];
+		pmm_select_eta_alias_text(&r->eta_alias[0], PMM_EQ_Y, PMM_TERM_TEXT, text, sizeof text);
+		CHECK(!strcmp(text, "Y'v eta not determined: eta = 1 in the 10 runs that determine Y'v; Y'v includes it"),
+		      "%s", text);
+		pmm_select_eta_alias_text(&r->eta_alias[1], PMM_EQ_Y, PMM_TERM_CANON, text, sizeof text);
+		CHECK(!strcmp(text, "vnn not determined: eta^2 = 1 in the 10 runs that determine v; v includes it"),
+		      "%s", text);
+		/* the model file's note on v, and back */
+		pmm_select_eta_note(r, 2, text, sizeof text);
+		CHECK(!strcmp(text, "includes vn: eta = 1 in the 10 runs that determine v; "
+				    "includes vnn: eta^2 = 1 in the 10 runs that determine v"), "%s", text);
+		pmm_select_eta_alias e;
+		pmm_term vnn;
+		pmm_term_parse("vnn", &vnn, NULL);
+		CHECK(pmm_select_eta_note_parse(text, 1, &e) == PMM_OK && pmm_term_equal(&e.child_term, &vnn) &&
+			      e.k == 2 && e.factor == 1.0 && e.nruns == 10 && e.spread == 0.0,
+		      "note entry 1 read back");
+		CHECK(pmm_select_eta_note_parse(text, 2, &e) == PMM_ENOTFOUND, "no entry 2");
+		CHECK(pmm_select_eta_note_parse("hydrodynamic part only", 0, &e) == PMM_ENOTFOUND, "another note");
+		pmm_select_eta_note(r, 3, text, sizeof text);
+		CHECK(text[0] == '\0', "d includes nothing: %s", text);
+		/* Y'v is the fit without vn and vnn: the same numbers */
+		static const char *const by_hand[5] = {"0", "n", "v", "d", "dn"};
+		pmm_design *h = drift_and_rudder(one, by_hand, 5, 5);
+		pmm_select_result *rh = run(h, &o, PMM_OK);
+		const pmm_regress_coef *cv = chosen_coef(r, d, "v"), *hv = rh ? chosen_coef(rh, h, "v") : NULL;
+		CHECK(cv && hv && cv->value == hv->value && cv->se == hv->se, "Y'v %.17g vs by hand %.17g",
+		      cv ? cv->value : NAN, hv ? hv->value : NAN);
+		/* and it is Y'v + Y'v eta of the truth (eta = 1), within 4 SE */
+		CHECK(cv && fabs(cv->value - (-3274e-5 - 294e-5)) < 4 * cv->se, "Y'v %g +- %g", cv ? cv->value : NAN,
+		      cv ? cv->se : NAN);
+		CHECK(r->step[0].in[1] && r->step[0].in[5] && r->step[0].k == 5, "dn and n stay candidates");
+		pmm_select_result_free(rh);
+		pmm_design_free(h);
+	}
+	pmm_select_result_free(r);
+	/* with no selection too */
+	o.method = PMM_SELECT_NONE;
+	r = run(d, &o, PMM_OK);
+	if (r)
+		CHECK(r->n_eta_alias == 2 && r->step[0].k == 5 && strstr(r->step[0].why, "eta constant"), "%s",
+		      r->step[0].why);
+	pmm_select_result_free(r);
+	o.method = PMM_SELECT_BACKWARD;
+	/* the rule off: the pivoted QR drops one of each aliased set, as before */
+	o.eta_tol = -1;
+	r = run(d, &o, PMM_OK);
+	if (r)
+		CHECK(r->n_eta_alias == 0 && strstr(r->step[0].why, "aliased, dropped"), "%s", r->step[0].why);
+	pmm_select_result_free(r);
+	o.eta_tol = 0;
+	/* a parent forced out: vnn goes into vn, which stays */
+	unsigned char fout[7] = {0, 0, 1, 0, 0, 0, 0};
+	o.force_out = fout;
+	r = run(d, &o, PMM_OK);
+	if (r)
+		CHECK(r->n_eta_alias == 1 && r->eta_alias[0].child == 6 && r->eta_alias[0].parent == 4 &&
+			      r->eta_alias[0].k == 1,
+		      "%s", r->step[0].why);
+	pmm_select_result_free(r);
+	o.force_out = NULL;
+	/* a forced-in child that would fold is refused, and the message says why */
+	unsigned char fin[7] = {0, 0, 0, 0, 1, 0, 0};
+	o.force_in = fin;
+	pmm_error err;
+	r = NULL;
+	CHECK(pmm_select(d, &o, &r, &err) == PMM_EDATA && !r, "forced-in vn refused");
+	CHECK(strstr(err.text, "forced-in term vn: vn not determined: eta = 1 in the 10 runs that determine v; "
+			       "v includes it (force v in instead)"), "%s", err.text);
+	o.force_in = NULL;
+	/* a table design is columns, not terms: no rule */
+	d->named = 1;
+	r = run(d, &o, PMM_OK);
+	CHECK(r && r->n_eta_alias == 0, "a table design folds nothing");
+	pmm_select_result_free(r);
+	pmm_design_free(d);
+
+	/* eta at three settings in the drift rows: everything stays */
+	d = drift_and_rudder(three, ETA_NAMES, 7, 5);
+	r = run(d, &o, PMM_OK);
+	CHECK(r && r->n_eta_alias == 0 && !strstr(r->step[0].why, "eta constant") && r->step[0].k == 7,
+	      "eta varies: %s", r ? r->step[0].why : "");
+	if (r)
+		CHECK(chosen_coef(r, d, "vn") != NULL, "Y'v eta selected where eta varies");
+	pmm_select_result_free(r);
+	pmm_design_free(d);
+
+	/* eta = 1 with 0.3 % scatter: within the default 1 %, not within 0.1 % */
+	d = drift_and_rudder(scatter, ETA_NAMES, 7, 5);
+	r = run(d, &o, PMM_OK);
+	if (r) {
+		CHECK(r->n_eta_alias == 2 && r->eta_alias[0].spread > 1e-3 && r->eta_alias[0].spread < 6e-3 &&
+			      fabs(r->eta_alias[0].factor - 1.0) < 3e-3,
+		      "scatter: %zu folded, spread %g, factor %g", r->n_eta_alias,
+		      r->n_eta_alias ? r->eta_alias[0].spread : NAN, r->n_eta_alias ? r->eta_alias[0].factor : NAN);
+		char text[400];
+		pmm_select_eta_note(r, 2, text, sizeof text);
+		pmm_select_eta_alias e;
+		CHECK(strstr(text, " (RMS variation ") && pmm_select_eta_note_parse(text, 0, &e) == PMM_OK &&
+			      fabs(e.spread - r->eta_alias[0].spread) < 0.05 * r->eta_alias[0].spread,
+		      "%s", text);
+	}
+	pmm_select_result_free(r);
+	o.eta_tol = 1e-3;
+	r = run(d, &o, PMM_OK);
+	CHECK(r && r->n_eta_alias == 0, "scatter beyond 0.1 %%");
+	pmm_select_result_free(r);
+	o.eta_tol = 0;
+	pmm_design_free(d);
+
+	/* the constant and its children: X on 0 n nn vv at eta = 0.8 in every row */
+	static const char *const xnames[4] = {"0", "n", "nn", "vv"};
+	d = make_design(PMM_EQ_X, xnames, 4, NDRIFT);
+	for (size_t i = 0; d && i < NDRIFT; i++) {
+		pmm_state s = {0};
+		s.v = -sin((-20.0 + 4.0 * (double)i) * M_PI / 180.0);
+		s.n = 0.8;
+		for (size_t j = 0; j < 4; j++)
+			d->X[i * 4 + j] = pmm_term_value(&d->term[j], &s);
+		d->y[i] = -136e-5 + 158e-5 * 0.64 - 22e-5 * 0.8 + 300e-5 * s.v * s.v + SIGMA * rng_gauss(&g);
+	}
+	r = run(d, &o, PMM_OK);
+	if (r) {
+		CHECK(r->n_eta_alias == 2 && r->eta_alias[0].child == 1 && r->eta_alias[0].parent == 0 &&
+			      r->eta_alias[1].child == 2 && r->eta_alias[1].parent == 0 && r->eta_alias[1].k == 2,
+		      "%s", r->step[0].why);
+		CHECK(r->n_eta_alias == 2 && fabs(r->eta_alias[0].factor - 0.8) < 1e-15 &&
+			      fabs(r->eta_alias[1].factor - 0.64) < 1e-15 && r->eta_alias[0].nruns == NDRIFT,
+		      "factors %g %g", r->eta_alias[0].factor, r->eta_alias[1].factor);
+		const pmm_regress_coef *c0 = chosen_coef(r, d, "0");
+		CHECK(c0 && fabs(c0->value - (-136e-5 + 158e-5 * 0.64 - 22e-5 * 0.8)) < 4 * c0->se, "X'0 %g",
+		      c0 ? c0->value : NAN);
+	}
 	pmm_select_result_free(r);
 	pmm_design_free(d);
 }
@@ -915,6 +1125,7 @@ int main(void)
 	test_refusals();
 	test_parity();
 	test_aliased();
+	test_eta_children();
 	test_cycle_guard();
 	test_determinism();
 	test_bounds_and_cp();

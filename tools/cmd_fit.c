@@ -749,6 +749,17 @@ static int fit_all(const pmm_campaign *c, const struct opts *o)
 	for (size_t k = 0; k < f->ncond; k++)
 		if (f->cond[k].note[0])
 			fprintf(stderr, "pmm fit: %s\n", f->cond[k].note);
+	for (size_t k = 0; k < f->ncond; k++) /* eta-children folded into their parents */
+		for (int eq = 0; eq < 3; eq++)
+			for (int s = 0; s < f->cond[k].nstage[eq]; s++) {
+				const pmm_select_result *sr = f->cond[k].stage[eq][s].sel;
+				for (size_t a = 0; sr && a < sr->n_eta_alias; a++) {
+					char text[4 * PMM_TERM_TEXT_MAX + 160];
+					pmm_select_eta_alias_text(&sr->eta_alias[a], eq, PMM_TERM_TEXT, text, sizeof text);
+					fprintf(stderr, "pmm fit: h/T %g Fn %.4f, equation %c, %s stage: %s\n", f->cond[k].h_t,
+						f->cond[k].fn, "XYN"[eq], f->cond[k].stage[eq][s].name, text);
+				}
+			}
 	if (f->nleft && !csv) {
 		printf("left out (flagged by the harmonic analysis):");
 		for (size_t i = 0; i < f->nleft; i++)

@@ -46,6 +46,10 @@ typedef struct pmm_select_opts {
 	size_t max_steps;        /* safety bound on steps (default 1000) */
 	/* Added after the first version of this header: */
 	size_t max_size;         /* subsets: largest model size searched (0: all) */
+	double eta_tol;          /* eta-children (below): the largest RMS relative variation of
+				    eta^k over the parent's rows at which eta counts as constant
+				    (0: PMM_SELECT_ETA_TOL_DEFAULT; negative: off, the pivoted QR
+				    alone decides) */
 } pmm_select_opts;
 
 /* Defaults. A zero alpha, p_enter, p_remove, best_per_size or max_steps in
@@ -55,6 +59,7 @@ typedef struct pmm_select_opts {
 #define PMM_SELECT_P_REMOVE_DEFAULT 0.10
 #define PMM_SELECT_BEST_PER_SIZE_DEFAULT 3
 #define PMM_SELECT_MAX_STEPS_DEFAULT 1000
+#define PMM_SELECT_ETA_TOL_DEFAULT 0.01
 /* All subsets: at most this many free (neither forced nor aliased)
  * candidates, i.e. about 10^12 subsets; more is PMM_ERANGE. */
 #define PMM_SELECT_SUBSETS_MAX_FREE 40
@@ -95,7 +100,48 @@ typedef struct pmm_select_result {
 	size_t n_evaluated;      /* models whose RSS the search computed (subsets:
 				    every subset visited; searches: every
 				    candidate move scored) */
+	size_t n_eta_alias;      /* eta-children folded into their parents (below) */
+	struct pmm_select_eta_alias *eta_alias; /* n_eta_alias records, owned */
 } pmm_select_result;
+
+/* An eta-child folded into its parent before any search (docs/selection.md,
+ * section 1): the child term is the parent times eta^k (vn = v eta, vnn =
+ * v eta^2, n = 0 eta), and eta does not vary over the rows that determine
+ * the parent (those where its column is not zero), so the child's column is
+ * factor times the parent's and the two cannot be told apart. The parent
+ * stays a candidate and its coefficient includes factor times the child's;
+ * the child leaves the candidate set. spread is the RMS relative variation
+ * of eta^k over those rows, weighted by the parent's squared column:
+ * |child - factor parent| / (|factor| |parent|), at most o->eta_tol. */
+typedef struct pmm_select_eta_alias {
+	size_t child, parent;    /* design columns ((size_t)-1 when read from a note) */
+	pmm_term child_term, parent_term;
+	int k;                   /* child = parent eta^k */
+	double factor;           /* eta^k, least squares over the rows */
+	double spread;
+	size_t nruns;            /* runs with a row where the parent is not zero */
+} pmm_select_eta_alias;
+
+/* The sentence for people, in style (pmm_term_style; CANON gives bare
+ * terms, the others the equation's prefix), e.g. "Y'v eta not determined:
+ * eta = 1 in the 11 runs that determine Y'v; Y'v includes it". Returns the
+ * length snprintf would give. */
+size_t pmm_select_eta_alias_text(const pmm_select_eta_alias *a, int eq, int style, char *buf,
+				 size_t size);
+
+/* The note a model file keeps on the parent's coefficient
+ * (docs/model-file.md): the records of r whose parent is column parent, in
+ * canonical terms, joined by "; ", each "includes vn: eta = 1 in the 11 runs
+ * that determine v" (eta^k for k > 1, and " (RMS variation 0.31 %)" when
+ * spread is not negligible). "" when there is none. Returns the length
+ * snprintf would give. */
+size_t pmm_select_eta_note(const pmm_select_result *r, size_t parent, char *buf, size_t size);
+
+/* Entry which (0, 1, ...) of such a note into *a (child, parent columns
+ * (size_t)-1; parent_term is left as it is: the note belongs to it). Returns
+ * PMM_OK, or PMM_ENOTFOUND when the note has no such entry (any other text,
+ * NULL). */
+int pmm_select_eta_note_parse(const char *note, size_t which, pmm_select_eta_alias *a);
 
 /* Runs the selection on design d. On success *out is owned by the caller
  * (pmm_select_result_free). o may be NULL for the defaults. Errors:
@@ -109,9 +155,13 @@ typedef struct pmm_select_result {
  * fewer terms (v|v|n: v|v|, vn, |v|n) that are admissible in d->eq and
  * among the candidates left (not forced out, not aliased); the constant is
  * nobody's parent; under hierarchy the parents of a forced-in term are
- * forced in too. A rank-deficient candidate set is not an error
- * for the searches (aliased terms are dropped first, and said so); for
- * PMM_SELECT_NONE it is PMM_ESINGULAR with the fit still returned. */
+ * forced in too. Every method, PMM_SELECT_NONE included, first folds the
+ * eta-children of constant eta into their parents (pmm_select_eta_alias:
+ * not forced-in children of eligible parents, in named table designs
+ * never), and says so in the first step's why. A rank-deficient candidate
+ * set is not an error for the searches (aliased terms are dropped first,
+ * and said so); for PMM_SELECT_NONE it is PMM_ESINGULAR with the fit still
+ * returned. */
 int pmm_select(const pmm_design *d, const pmm_select_opts *o, pmm_select_result **out,
 	       pmm_error *err);
 void pmm_select_result_free(pmm_select_result *r);
