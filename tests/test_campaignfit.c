@@ -228,6 +228,78 @@ static void noiseless(const pmm_model *truth)
 	test_tmpdir_done(dir);
 }
 
+static int same_bytes(const char *a, const char *b)
+{
+	FILE *fa = fopen(a, "rb"), *fb = fopen(b, "rb");
+	int same = fa && fb, ca, cb;
+	while (same && ((ca = getc(fa)) != EOF) | ((cb = getc(fb)) != EOF))
+		same = ca == cb;
+	if (fa)
+		fclose(fa);
+	if (fb)
+		fclose(fb);
+	return same;
+}
+
+/* The eta rule on a campaign (testdata/eta-alias/plan.ini: static drift at
+ * eta = 1 only, static rudder at three etas): Y'v and N'v are kept, Y'v eta
+ * and N'v eta leave with a note on the parent that the model file keeps
+ * through a write and a read, byte for byte. */
+static void eta_alias(const pmm_model *truth)
+{
+	char dir[256];
+	if (test_tmpdir_make(dir, sizeof dir, "campaignfit-eta")) {
+		CHECK(0, "scratch folder");
+		return;
+	}
+	pmm_synth_plan *p = NULL;
+	pmm_error e;
+	int st = pmm_synth_plan_read("testdata/eta-alias/plan.ini", &p, &e);
+	CHECK(st == PMM_OK, "plan: %s", e.text);
+	pmm_synth_summary sum;
+	if (st == PMM_OK)
+		st = pmm_synth_write(truth, TRUTH, p, dir, &sum, &e);
+	CHECK(st == PMM_OK, "synth: %s", e.text);
+	pmm_synth_plan_free(p);
+	char path[300], back[300];
+	snprintf(path, sizeof path, "%s/campaign.ini", dir);
+	pmm_campaign *c = NULL;
+	pmm_campaign_fit *f = NULL;
+	if (st == PMM_OK && (st = pmm_campaign_read(path, &c, &e)) == PMM_OK) {
+		pmm_campaign_fit_opts o;
+		pmm_campaign_fit_defaults(&o);
+		st = pmm_campaign_fit_run(c, &o, &f, &e);
+	}
+	CHECK(st == PMM_OK, "eta-alias fit: %s", e.text);
+	pmm_term v, vn;
+	pmm_term_parse("v", &v, NULL);
+	pmm_term_parse("vn", &vn, NULL);
+	for (int eq = PMM_EQ_Y; f && eq <= PMM_EQ_N; eq++) {
+		const pmm_coef *cv = pmm_model_find_coef(f->model, 0, eq, &v);
+		CHECK(cv && !pmm_model_find_coef(f->model, 0, eq, &vn), "%c'v kept, %c'v eta not", "XYN"[eq], "XYN"[eq]);
+		CHECK(cv && cv->note && !strcmp(cv->note, "includes vn: eta = 1 in the 10 runs that determine v"),
+		      "%c'v note: %s", "XYN"[eq], cv && cv->note ? cv->note : "(none)");
+	}
+	snprintf(path, sizeof path, "%s/model.csv", dir);
+	snprintf(back, sizeof back, "%s/back.csv", dir);
+	pmm_model *m = NULL;
+	if (f && pmm_model_write(f->model, path, &e) == PMM_OK && pmm_model_read(path, &m, &e) == PMM_OK &&
+	    pmm_model_write(m, back, &e) == PMM_OK) {
+		CHECK(same_bytes(path, back), "the model file with its notes round-trips");
+		const pmm_coef *cv = pmm_model_find_coef(m, 0, PMM_EQ_Y, &v);
+		pmm_select_eta_alias a;
+		CHECK(cv && pmm_select_eta_note_parse(cv->note, 0, &a) == PMM_OK && pmm_term_equal(&a.child_term, &vn) &&
+			      a.factor == 1.0 && a.nruns == 10,
+		      "the note read back");
+	} else {
+		CHECK(0, "model write/read: %s", e.text);
+	}
+	pmm_model_free(m);
+	pmm_campaign_fit_free(f);
+	pmm_campaign_free(c);
+	test_tmpdir_done(dir);
+}
+
 int main(void)
 {
 	pmm_model *truth = NULL;
@@ -266,6 +338,14 @@ int main(void)
 	if (seq && joint)
 		joint_vs_sequential(seq, joint);
 	table2_case(c);
+	/* the shipped campaign's drift runs are at three etas: nothing folds */
+	for (size_t k = 0; seq && k < seq->ncond; k++)
+		for (int eq = 0; eq < 3; eq++)
+			for (int s = 0; s < seq->cond[k].nstage[eq]; s++)
+				CHECK(seq->cond[k].stage[eq][s].sel->n_eta_alias == 0, "h/T %g %c %s: %zu folded",
+				      seq->cond[k].h_t, "XYN"[eq], seq->cond[k].stage[eq][s].name,
+				      seq->cond[k].stage[eq][s].sel->n_eta_alias);
+	eta_alias(truth);
 	noiseless(truth);
 	pmm_campaign_fit_free(seq);
 	pmm_campaign_fit_free(joint);
