@@ -63,6 +63,10 @@ void pmm_report_defaults(pmm_report_opts *o);
 
 /* Writes the report of selection sel on design d to f. Returns PMM_OK or
  * PMM_EIO when the stream fails.
+ * The eta-children the selection folded into their parents (sel->eta_alias)
+ * get a line each after the path: "note: N'v eta not determined: ..."
+ * (pmm_select_eta_alias_text); in CSV the first model's step_reason names
+ * them.
  * CSV: one row per model of the path and term in it, columns (after the
  * keys) model, chosen, term, estimate, std_error, t_value, p_value,
  * significant, vif, aliased, then the model's statistics repeated on each
@@ -85,6 +89,11 @@ enum { PMM_TABLE_VALUES = 0, PMM_TABLE_SE = 1, PMM_TABLE_T = 2 };
  * values times o->scale, and (show) the standard errors or t ratios in
  * brackets where the model has them; the mass property m' (Y, N) or nothing
  * (X) closes the table as in the paper. Terms a condition lacks print "-".
+ * A coefficient whose note says it includes an eta-child (docs/model-file.md,
+ * pmm_select_eta_note) gets a footnote under the table, one line each:
+ * "h/T 1.5 Fn 0.0655: Y'v eta not determined: eta = 1 in the 10 runs that
+ * determine Y'v; Y'v includes it" (text: after "note, ", Markdown: a list
+ * item, LaTeX: a comment line); nothing when none has.
  * CSV: one row per condition and term the condition has, columns (after the
  * keys) equation, h_T, Fn, regime, term, estimate, std_error, t_value
  * (plain values; show is not used: every column is there; the mass
