@@ -167,19 +167,42 @@ static void table2_case(const pmm_campaign *c)
  * harmonic fits are exact DFTs, so what remains is rounding, amplified by the
  * condition of the dynamic design (cubic cross terms beside the linear ones):
  * 1e-7 absolute, about 1e-6 of the coefficients, is what it reaches. */
-static void noiseless(const pmm_model *truth)
+/* Sails plan (tweak, when not NULL, changes it first) on the truth into a new
+ * scratch folder dir and reads the campaign; NULL (said) on failure, dir[0]
+ * '\0' when there is no folder to remove. */
+static pmm_campaign *sail(const pmm_model *truth, const char *plan, const char *name, char *dir, size_t size,
+			  void (*tweak)(pmm_synth_plan *))
 {
-	char dir[256];
-	if (test_tmpdir_make(dir, sizeof dir, "campaignfit")) {
-		CHECK(0, "scratch folder");
-		return;
-	}
+	dir[0] = '\0';
 	pmm_synth_plan *p = NULL;
 	pmm_error e;
-	int st = pmm_synth_plan_read("testdata/esso-osaka/plan.ini", &p, &e);
-	CHECK(st == PMM_OK, "plan: %s", e.text);
+	int st = pmm_synth_plan_read(plan, &p, &e);
+	CHECK(st == PMM_OK, "plan %s: %s", plan, e.text);
 	if (st != PMM_OK)
-		return;
+		return NULL;
+	if (test_tmpdir_make(dir, size, name)) {
+		CHECK(0, "scratch folder");
+		pmm_synth_plan_free(p);
+		dir[0] = '\0';
+		return NULL;
+	}
+	if (tweak)
+		tweak(p);
+	pmm_synth_summary sum;
+	st = pmm_synth_write(truth, TRUTH, p, dir, &sum, &e);
+	CHECK(st == PMM_OK, "synth: %s", e.text);
+	pmm_synth_plan_free(p);
+	char path[300];
+	snprintf(path, sizeof path, "%s/campaign.ini", dir);
+	pmm_campaign *c = NULL;
+	if (st == PMM_OK && pmm_campaign_read(path, &c, &e) != PMM_OK)
+		CHECK(0, "campaign %s: %s", path, e.text);
+	return c;
+}
+
+/* No noise, exact logs, one depth. */
+static void noiseless_plan(pmm_synth_plan *p)
+{
 	pmm_synth_plan_scale_noise(p, 0.0);
 	p->digits = 0;
 	/* 200 samples a period: whole-period windows are then exact DFTs, and
@@ -189,14 +212,15 @@ static void noiseless(const pmm_model *truth)
 	p->depths.n = 1;
 	p->depths.v[0] = 1.5;
 	snprintf(p->analysis, sizeof p->analysis, "harmonics = 8\n");
-	pmm_synth_summary sum;
-	st = pmm_synth_write(truth, TRUTH, p, dir, &sum, &e);
-	CHECK(st == PMM_OK, "synth: %s", e.text);
-	pmm_synth_plan_free(p);
-	char path[300];
-	snprintf(path, sizeof path, "%s/campaign.ini", dir);
-	pmm_campaign *c = NULL;
-	if (st == PMM_OK && pmm_campaign_read(path, &c, &e) == PMM_OK) {
+}
+
+static void noiseless(const pmm_model *truth)
+{
+	char dir[256];
+	pmm_error e;
+	int st;
+	pmm_campaign *c = sail(truth, "testdata/esso-osaka/plan.ini", "campaignfit", dir, sizeof dir, noiseless_plan);
+	if (c) {
 		pmm_campaign_fit_opts o;
 		pmm_campaign_fit_defaults(&o);
 		o.sel.method = PMM_SELECT_NONE;
@@ -225,7 +249,8 @@ static void noiseless(const pmm_model *truth)
 		pmm_campaign_fit_free(f);
 	}
 	pmm_campaign_free(c);
-	test_tmpdir_done(dir);
+	if (dir[0])
+		test_tmpdir_done(dir);
 }
 
 static int same_bytes(const char *a, const char *b)
@@ -247,25 +272,12 @@ static int same_bytes(const char *a, const char *b)
  * through a write and a read, byte for byte. */
 static void eta_alias(const pmm_model *truth)
 {
-	char dir[256];
-	if (test_tmpdir_make(dir, sizeof dir, "campaignfit-eta")) {
-		CHECK(0, "scratch folder");
-		return;
-	}
-	pmm_synth_plan *p = NULL;
-	pmm_error e;
-	int st = pmm_synth_plan_read("testdata/eta-alias/plan.ini", &p, &e);
-	CHECK(st == PMM_OK, "plan: %s", e.text);
-	pmm_synth_summary sum;
-	if (st == PMM_OK)
-		st = pmm_synth_write(truth, TRUTH, p, dir, &sum, &e);
-	CHECK(st == PMM_OK, "synth: %s", e.text);
-	pmm_synth_plan_free(p);
-	char path[300], back[300];
-	snprintf(path, sizeof path, "%s/campaign.ini", dir);
-	pmm_campaign *c = NULL;
+	char dir[256], path[300], back[300];
+	pmm_error e = {0};
+	int st = PMM_EDATA;
+	pmm_campaign *c = sail(truth, "testdata/eta-alias/plan.ini", "campaignfit-eta", dir, sizeof dir, NULL);
 	pmm_campaign_fit *f = NULL;
-	if (st == PMM_OK && (st = pmm_campaign_read(path, &c, &e)) == PMM_OK) {
+	if (c) {
 		pmm_campaign_fit_opts o;
 		pmm_campaign_fit_defaults(&o);
 		st = pmm_campaign_fit_run(c, &o, &f, &e);
@@ -297,7 +309,8 @@ static void eta_alias(const pmm_model *truth)
 	pmm_model_free(m);
 	pmm_campaign_fit_free(f);
 	pmm_campaign_free(c);
-	test_tmpdir_done(dir);
+	if (dir[0])
+		test_tmpdir_done(dir);
 }
 
 int main(void)
