@@ -408,9 +408,9 @@ static int eta_constant(const pmm_design *d, size_t j, size_t l, double tol, pmm
 			any = 1;
 		}
 	*a = (pmm_select_eta_alias){.child = j, .parent = l, .child_term = d->term[j],
-				    .parent_term = d->term[l], .k = 0, .factor = factor,
-				    .spread = spread, .nruns = nruns};
-	a->k = d->term[j].e[PMM_F_N] - d->term[l].e[PMM_F_N];
+				    .parent_term = d->term[l],
+				    .k = d->term[j].e[PMM_F_N] - d->term[l].e[PMM_F_N],
+				    .factor = factor, .spread = spread, .nruns = nruns};
 	return 1;
 }
 
