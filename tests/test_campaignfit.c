@@ -167,19 +167,42 @@ static void table2_case(const pmm_campaign *c)
  * harmonic fits are exact DFTs, so what remains is rounding, amplified by the
  * condition of the dynamic design (cubic cross terms beside the linear ones):
  * 1e-7 absolute, about 1e-6 of the coefficients, is what it reaches. */
-static void noiseless(const pmm_model *truth)
+/* Sails plan (tweak, when not NULL, changes it first) on the truth into a new
+ * scratch folder dir and reads the campaign; NULL (said) on failure, dir[0]
+ * '\0' when there is no folder to remove. */
+static pmm_campaign *sail(const pmm_model *truth, const char *plan, const char *name, char *dir, size_t size,
+			  void (*tweak)(pmm_synth_plan *))
 {
-	char dir[256];
-	if (test_tmpdir_make(dir, sizeof dir, "campaignfit")) {
-		CHECK(0, "scratch folder");
-		return;
-	}
+	dir[0] = '\0';
 	pmm_synth_plan *p = NULL;
 	pmm_error e;
-	int st = pmm_synth_plan_read("testdata/esso-osaka/plan.ini", &p, &e);
-	CHECK(st == PMM_OK, "plan: %s", e.text);
+	int st = pmm_synth_plan_read(plan, &p, &e);
+	CHECK(st == PMM_OK, "plan %s: %s", plan, e.text);
 	if (st != PMM_OK)
-		return;
+		return NULL;
+	if (test_tmpdir_make(dir, size, name)) {
+		CHECK(0, "scratch folder");
+		pmm_synth_plan_free(p);
+		dir[0] = '\0';
+		return NULL;
+	}
+	if (tweak)
+		tweak(p);
+	pmm_synth_summary sum;
+	st = pmm_synth_write(truth, TRUTH, p, dir, &sum, &e);
+	CHECK(st == PMM_OK, "synth: %s", e.text);
+	pmm_synth_plan_free(p);
+	char path[300];
+	snprintf(path, sizeof path, "%s/campaign.ini", dir);
+	pmm_campaign *c = NULL;
+	if (st == PMM_OK && pmm_campaign_read(path, &c, &e) != PMM_OK)
+		CHECK(0, "campaign %s: %s", path, e.text);
+	return c;
+}
+
+/* No noise, exact logs, one depth. */
+static void noiseless_plan(pmm_synth_plan *p)
+{
 	pmm_synth_plan_scale_noise(p, 0.0);
 	p->digits = 0;
 	/* 200 samples a period: whole-period windows are then exact DFTs, and
@@ -189,14 +212,15 @@ static void noiseless(const pmm_model *truth)
 	p->depths.n = 1;
 	p->depths.v[0] = 1.5;
 	snprintf(p->analysis, sizeof p->analysis, "harmonics = 8\n");
-	pmm_synth_summary sum;
-	st = pmm_synth_write(truth, TRUTH, p, dir, &sum, &e);
-	CHECK(st == PMM_OK, "synth: %s", e.text);
-	pmm_synth_plan_free(p);
-	char path[300];
-	snprintf(path, sizeof path, "%s/campaign.ini", dir);
-	pmm_campaign *c = NULL;
-	if (st == PMM_OK && pmm_campaign_read(path, &c, &e) == PMM_OK) {
+}
+
+static void noiseless(const pmm_model *truth)
+{
+	char dir[256];
+	pmm_error e;
+	int st;
+	pmm_campaign *c = sail(truth, "testdata/esso-osaka/plan.ini", "campaignfit", dir, sizeof dir, noiseless_plan);
+	if (c) {
 		pmm_campaign_fit_opts o;
 		pmm_campaign_fit_defaults(&o);
 		o.sel.method = PMM_SELECT_NONE;
@@ -225,7 +249,68 @@ static void noiseless(const pmm_model *truth)
 		pmm_campaign_fit_free(f);
 	}
 	pmm_campaign_free(c);
-	test_tmpdir_done(dir);
+	if (dir[0])
+		test_tmpdir_done(dir);
+}
+
+static int same_bytes(const char *a, const char *b)
+{
+	FILE *fa = fopen(a, "rb"), *fb = fopen(b, "rb");
+	int same = fa && fb, ca, cb;
+	while (same && ((ca = getc(fa)) != EOF) | ((cb = getc(fb)) != EOF))
+		same = ca == cb;
+	if (fa)
+		fclose(fa);
+	if (fb)
+		fclose(fb);
+	return same;
+}
+
+/* The eta rule on a campaign (testdata/eta-alias/plan.ini: static drift at
+ * eta = 1 only, static rudder at three etas): Y'v and N'v are kept, Y'v eta
+ * and N'v eta leave with a note on the parent that the model file keeps
+ * through a write and a read, byte for byte. */
+static void eta_alias(const pmm_model *truth)
+{
+	char dir[256], path[300], back[300];
+	pmm_error e = {0};
+	int st = PMM_EDATA;
+	pmm_campaign *c = sail(truth, "testdata/eta-alias/plan.ini", "campaignfit-eta", dir, sizeof dir, NULL);
+	pmm_campaign_fit *f = NULL;
+	if (c) {
+		pmm_campaign_fit_opts o;
+		pmm_campaign_fit_defaults(&o);
+		st = pmm_campaign_fit_run(c, &o, &f, &e);
+	}
+	CHECK(st == PMM_OK, "eta-alias fit: %s", e.text);
+	pmm_term v, vn;
+	pmm_term_parse("v", &v, NULL);
+	pmm_term_parse("vn", &vn, NULL);
+	for (int eq = PMM_EQ_Y; f && eq <= PMM_EQ_N; eq++) {
+		const pmm_coef *cv = pmm_model_find_coef(f->model, 0, eq, &v);
+		CHECK(cv && !pmm_model_find_coef(f->model, 0, eq, &vn), "%c'v kept, %c'v eta not", "XYN"[eq], "XYN"[eq]);
+		CHECK(cv && cv->note && !strcmp(cv->note, "includes vn: eta = 1 in the 10 runs that determine v"),
+		      "%c'v note: %s", "XYN"[eq], cv && cv->note ? cv->note : "(none)");
+	}
+	snprintf(path, sizeof path, "%s/model.csv", dir);
+	snprintf(back, sizeof back, "%s/back.csv", dir);
+	pmm_model *m = NULL;
+	if (f && pmm_model_write(f->model, path, &e) == PMM_OK && pmm_model_read(path, &m, &e) == PMM_OK &&
+	    pmm_model_write(m, back, &e) == PMM_OK) {
+		CHECK(same_bytes(path, back), "the model file with its notes round-trips");
+		const pmm_coef *cv = pmm_model_find_coef(m, 0, PMM_EQ_Y, &v);
+		pmm_select_eta_alias a;
+		CHECK(cv && pmm_select_eta_note_parse(cv->note, 0, &a) == PMM_OK && pmm_term_equal(&a.child_term, &vn) &&
+			      a.factor == 1.0 && a.nruns == 10,
+		      "the note read back");
+	} else {
+		CHECK(0, "model write/read: %s", e.text);
+	}
+	pmm_model_free(m);
+	pmm_campaign_fit_free(f);
+	pmm_campaign_free(c);
+	if (dir[0])
+		test_tmpdir_done(dir);
 }
 
 int main(void)
@@ -266,6 +351,14 @@ int main(void)
 	if (seq && joint)
 		joint_vs_sequential(seq, joint);
 	table2_case(c);
+	/* the shipped campaign's drift runs are at three etas: nothing folds */
+	for (size_t k = 0; seq && k < seq->ncond; k++)
+		for (int eq = 0; eq < 3; eq++)
+			for (int s = 0; s < seq->cond[k].nstage[eq]; s++)
+				CHECK(seq->cond[k].stage[eq][s].sel->n_eta_alias == 0, "h/T %g %c %s: %zu folded",
+				      seq->cond[k].h_t, "XYN"[eq], seq->cond[k].stage[eq][s].name,
+				      seq->cond[k].stage[eq][s].sel->n_eta_alias);
+	eta_alias(truth);
 	noiseless(truth);
 	pmm_campaign_fit_free(seq);
 	pmm_campaign_fit_free(joint);

@@ -86,7 +86,10 @@ static const char usage_text[] =
 	"                        the results are the same for any N\n"
 	"  -h, --help            this help\n"
 	"\n"
-	"Flagged runs (pmm harmonics) are left out and listed. Coefficients are shown\n"
+	"Flagged runs (pmm harmonics) are left out and listed. A term and its eta-\n"
+	"child (v and vn, 0 and n ...) whose eta does not vary over the runs that\n"
+	"determine them are one column: the child is left out, the parent includes it,\n"
+	"and every output says so (docs/selection.md). Coefficients are shown\n"
 	"x 1e5 (text, Markdown, LaTeX; CSV holds plain values); statistics: STD (residual standard error), F and its critical FT, R,\n"
 	"tT the critical two-sided t; R^2 and F are centred only with the constant\n"
 	"term `0` among the terms (docs/statistics.md).\n"
@@ -749,6 +752,17 @@ static int fit_all(const pmm_campaign *c, const struct opts *o)
 	for (size_t k = 0; k < f->ncond; k++)
 		if (f->cond[k].note[0])
 			fprintf(stderr, "pmm fit: %s\n", f->cond[k].note);
+	for (size_t k = 0; k < f->ncond; k++) /* eta-children folded into their parents */
+		for (int eq = 0; eq < 3; eq++)
+			for (int s = 0; s < f->cond[k].nstage[eq]; s++) {
+				const pmm_select_result *sr = f->cond[k].stage[eq][s].sel;
+				for (size_t a = 0; sr && a < sr->n_eta_alias; a++) {
+					char text[4 * PMM_TERM_TEXT_MAX + 160];
+					pmm_select_eta_alias_text(&sr->eta_alias[a], eq, PMM_TERM_TEXT, text, sizeof text);
+					fprintf(stderr, "pmm fit: h/T %g Fn %.4f, equation %c, %s stage: %s\n", f->cond[k].h_t,
+						f->cond[k].fn, "XYN"[eq], f->cond[k].stage[eq][s].name, text);
+				}
+			}
 	if (f->nleft && !csv) {
 		printf("left out (flagged by the harmonic analysis):");
 		for (size_t i = 0; i < f->nleft; i++)
