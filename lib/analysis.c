@@ -232,9 +232,30 @@ static int analyse_steady(const pmm_campaign *c, const pmm_run *r, const pmm_ser
 	res->motion.yaw_const = res->beta;
 	res->t0 = t[i0];
 	res->t1 = t[n - 1];
+	const pmm_mode_desc *md = pmm_mode_find(r->mode);
+	if (md && md->varied == PMM_VARIED_YAW_RATE) {
+		/* a steady turn: the measured mean yaw rate, else the nominal; the
+		 * model's inertia in it is the centripetal part of the rigid-body
+		 * forces, pmm_rigid_body at the steady state, as in yaw runs */
+		res->motion.yaw_rate_const = safe_mean(t, channel(s, cols, PMM_CH_YAW_RATE), i0, n, r->yaw_rate);
+		if (c->remove_inertia) {
+			pmm_kin k;
+			double fr[3];
+			pmm_kinematics_at(&res->motion, 0.0, &k);
+			pmm_rigid_body(&c->ship, &k, &fr[0], &fr[1], &fr[2]);
+			const int ids[3] = {PMM_CH_X, PMM_CH_Y, PMM_CH_N};
+			for (int j = 0; j < 3; j++) {
+				double *x = channel(s, cols, ids[j]);
+				for (size_t i = i0; i < n; i++)
+					x[i] += fr[j];
+			}
+		}
+	}
 	const pmm_ship *sh = &c->ship;
 	double q = 0.5 * sh->rho * res->U * res->U;
 	double fscale = 1.0 / (q * sh->lpp * sh->lpp), mscale = fscale / sh->lpp;
+	/* a steady turn reports its r' = r L/U where dynamic runs give r'a */
+	res->r_amp = res->motion.yaw_rate_const * sh->lpp / res->U;
 	fill_steady_component(&res->X, window_stats(t, channel(s, cols, PMM_CH_X), i0, n), fscale, res->nused);
 	fill_steady_component(&res->Y, window_stats(t, channel(s, cols, PMM_CH_Y), i0, n), fscale, res->nused);
 	fill_steady_component(&res->N, window_stats(t, channel(s, cols, PMM_CH_N), i0, n), mscale, res->nused);
@@ -729,9 +750,13 @@ static int analyse_series(const pmm_campaign *c, const pmm_run *r, pmm_series *s
 	if (st == PMM_OK) {
 		res->fn = res->U / sqrt(G_ACCEL * c->ship.lpp);
 		res->lpp = c->ship.lpp;
-		if (!pmm_mode_is_dynamic(r->mode)) {
+		if (!pmm_mode_is_dynamic(r->mode) && res->motion.yaw_rate_const == 0) {
 			res->inertia_removed = 0;
 			res->inertia_included = 0; /* no accelerations in a steady run */
+		} else if (!pmm_mode_is_dynamic(r->mode)) {
+			/* a steady turn: the centripetal forces */
+			res->inertia_removed = c->remove_inertia;
+			res->inertia_included = c->forces_include_inertia && !c->remove_inertia;
 		}
 	}
 	return st;

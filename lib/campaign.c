@@ -723,6 +723,8 @@ static int run_set(pmm_run *r, const char *dir, const char *key, const char *val
 		{"yaw_amplitude", PMM_Q_ANGLE, "deg", &r->yaw_amplitude},
 		{"surge_amplitude", PMM_Q_LENGTH, "m", &r->surge_amplitude},
 		{"frequency", PMM_Q_FREQUENCY, "rad/s", &r->omega},
+		{"yaw_rate", PMM_Q_RATE, "deg/s", &r->yaw_rate},
+		{"radius", PMM_Q_LENGTH, "m", &r->radius},
 	};
 	if (!strcmp(key, "file")) {
 		if (!*value) {
@@ -744,7 +746,8 @@ static int run_set(pmm_run *r, const char *dir, const char *key, const char *val
 		if (strlen(value) != 1 || !pmm_mode_name(value[0] & ~0x20)) {
 			snprintf(msg, msgsize,
 				 "unknown mode '%s' (expected A static drift, B static rudder, C pure sway, "
-				 "D yaw, E combined sway and yaw, F surge)", value);
+				 "D yaw, E combined sway and yaw, F surge, G static drift and rudder, "
+				 "H rotating arm)", value);
 			return -1;
 		}
 		r->mode = value[0] & ~0x20;
@@ -806,7 +809,7 @@ static int run_set(pmm_run *r, const char *dir, const char *key, const char *val
 
 static const char run_keys[] =
 	"file, mode, h_T, speed, drift, rudder, eta, sway_amplitude, yaw_amplitude, "
-	"surge_amplitude, frequency, repeat, note, header_line, skip_lines, header, units_row, separator, "
+	"surge_amplitude, frequency, yaw_rate, radius, repeat, note, header_line, skip_lines, header, units_row, separator, "
 	"decimal, encoding, zero_window, zero, input";
 
 static pmm_run *new_run(struct parse *p, const char *id)
@@ -929,7 +932,7 @@ struct runs_csv {
 /* The names a runs-list header may use, for the closest match. */
 static const char *const run_columns[] = {
 	"id", "file", "mode", "h_T", "speed", "drift", "rudder", "eta", "sway_amplitude",
-	"yaw_amplitude", "surge_amplitude", "frequency", "note", "header_line", "skip_lines",
+	"yaw_amplitude", "surge_amplitude", "frequency", "yaw_rate", "radius", "note", "header_line", "skip_lines",
 	"header", "units_row", "separator", "decimal", "encoding", "zero_window", "zero", "input"};
 
 static int unknown_runs_column(struct parse *p, long line, char **field, size_t n, size_t j,
@@ -1078,11 +1081,35 @@ static int finish_ship(struct parse *p)
 	return PMM_OK;
 }
 
+/* The nominal yaw rate of a rotating-arm run: the key yaw_rate, or the
+ * carriage speed over the arm's radius (r = U / radius, + centre to
+ * starboard). Only mode H turns. */
+static int run_yaw_rate(struct parse *p, pmm_run *r)
+{
+	const char *why = NULL;
+	if (r->radius != 0 && r->yaw_rate != 0)
+		why = "gives both yaw_rate and radius: give one (r = speed / radius)";
+	else if (!isfinite(r->radius))
+		why = "has a radius that is not a finite length";
+	else if (r->radius != 0 && r->speed > 0)
+		r->yaw_rate = r->speed / r->radius;
+	const pmm_mode_desc *d = pmm_mode_find(r->mode);
+	const int arm = d && d->varied == PMM_VARIED_YAW_RATE;
+	if (!why && arm && !(r->yaw_rate != 0 && isfinite(r->yaw_rate)))
+		why = "is a rotating-arm run (mode H) and needs a nonzero yaw_rate (deg/s) or radius (m)";
+	else if (!why && d && !arm && r->yaw_rate != 0)
+		why = "gives a yaw rate, but only a rotating-arm run (mode H) turns at a constant yaw rate";
+	if (why)
+		return pmm_error_set(p->err, PMM_EDATA, r->source, r->line, 0, "run '%s' (mode %c, %s) %s",
+				     r->id, r->mode, d ? d->name : "?", why);
+	return PMM_OK;
+}
+
 static int check_run(struct parse *p, const pmm_run *r)
 {
 	const char *why = NULL;
 	if (!r->mode)
-		why = "has no mode (A-F)";
+		why = "has no mode (A-H)";
 	else if (!r->file[0])
 		why = "has no file";
 	else if (!(r->h_t > 1.0))
@@ -1164,6 +1191,8 @@ int pmm_campaign_read(const char *path, pmm_campaign **out, pmm_error *err)
 		r->pre.lowpass = c->pre.lowpass;
 		r->pre.decimate = c->pre.decimate;
 		st = check_run(&p, r);
+		if (st == PMM_OK)
+			st = run_yaw_rate(&p, r);
 	}
 	if (st == PMM_OK)
 		st = pmm_unc_spec_check(&c->uncertainty, err);

@@ -41,6 +41,8 @@ void pmm_kinematics_at_phase(const pmm_motion *m, double c1, double s1, pmm_kin 
 	series_at_phase(m->has_yaw, &m->yaw, m->yaw_const, c1, s1, &psi, &psid, &psidd);
 	series_at_phase(m->has_speed, &m->speed, m->speed_const, c1, s1, &U, &Ud, &Udd);
 	ship_axes(y, yd, ydd, psi, psid, psidd, U, Ud, k);
+	if (m->yaw_rate_const != 0)
+		k->r += m->yaw_rate_const;
 }
 
 void pmm_kinematics_at(const pmm_motion *m, double t, pmm_kin *k)
@@ -50,6 +52,10 @@ void pmm_kinematics_at(const pmm_motion *m, double t, pmm_kin *k)
 	signal_at(m->has_yaw, &m->yaw, m->yaw_const, t, &psi, &psid, &psidd);
 	signal_at(m->has_speed, &m->speed, m->speed_const, t, &U, &Ud, &Udd);
 	ship_axes(y, yd, ydd, psi, psid, psidd, U, Ud, k);
+	/* a steady turn: the path turns with the model, so u and v (above, in
+	 * the turning frame) stay as they are and only r grows */
+	if (m->yaw_rate_const != 0)
+		k->r += m->yaw_rate_const;
 }
 
 /* Earth-fixed motion to ship axes (pmm/kinematics.h). */

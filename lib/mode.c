@@ -16,6 +16,10 @@ static const pmm_mode_desc modes[PMM_MODE_COUNT] = {
 	 PMM_MODE_ROWS_CYCLE, "vv rr vr", "v r v. r. v|v| r|r| vrr vvr", NULL},
 	{'F', "surge", 1, PMM_MOTION_SURGE, PMM_VARIED_NONE, PMM_MODE_ROWS_CYCLE,
 	 "u.", "", "surge"},
+	{'G', "static drift and rudder", 0, 0, PMM_VARIED_DRIFT_RUDDER, PMM_MODE_ROWS_STEADY,
+	 "0 n nn vv vvn dd ddn vd", "0 n v vn v|v| d dn d|d| ddd vvd vdd", "drift"},
+	{'H', "rotating arm", 0, 0, PMM_VARIED_YAW_RATE, PMM_MODE_ROWS_STEADY,
+	 "rr vr rd", "r r|r| vrr vvr rrd rdd vrd", "arm"},
 };
 
 int pmm_mode_index(int mode)

@@ -31,6 +31,7 @@ struct kind_def {
 	int nq;
 	const char *xcol[NQ], *xlabel[NQ], *part[NQ], *qtitle[NQ];
 	unsigned eqs;
+	const char *also;  /* steady: modes drawn beside mode, as families of curves ("" none) */
 };
 
 #define EQ_BIT(e) (1u << (e))
@@ -39,15 +40,17 @@ struct kind_def {
 
 static const struct kind_def kinds[PMM_PLOT_FIT_KIND_COUNT] = {
 	{PMM_MODE_A, "drift", "static drift (mode A)", 0, 0, 1, {"beta [deg]"}, {"β [deg]"}, {"0"},
-	 {"against drift angle"}, XYN},
+	 {"against drift angle"}, XYN, "G"},
 	{PMM_MODE_B, "rudder", "static rudder (mode B)", 0, 0, 1, {"delta [deg]"}, {"δ [deg]"}, {"0"},
-	 {"against rudder angle"}, XYN},
+	 {"against rudder angle"}, XYN, "G"},
 	{PMM_MODE_C, "sway", "pure sway (mode C)", 1, 0, 2, {"v'a", "v.'a"}, {"v'a [-]", "v̇'a [-]"},
-	 {"out", "in"}, {"out-of-phase", "in-phase"}, YN},
+	 {"out", "in"}, {"out-of-phase", "in-phase"}, YN, ""},
 	{PMM_MODE_D, "yaw", "yaw (mode D)", 1, 1, 2, {"r'a", "r.'a"}, {"r'a [-]", "ṙ'a [-]"}, {"out", "in"},
-	 {"out-of-phase", "in-phase"}, YN},
+	 {"out-of-phase", "in-phase"}, YN, ""},
 	{PMM_MODE_F, "surge", "surge (mode F)", 1, 0, 2, {"u'a", "u.'a"}, {"u'a [-]", "u̇'a [-]"},
-	 {"out", "in"}, {"out-of-phase", "in-phase"}, EQ_BIT(PMM_EQ_X)},
+	 {"out", "in"}, {"out-of-phase", "in-phase"}, EQ_BIT(PMM_EQ_X), ""},
+	{PMM_MODE_H, "arm", "rotating arm (mode H)", 0, 0, 1, {"r'a"}, {"r' [-]"}, {"0"},
+	 {"against yaw rate"}, XYN, ""},
 };
 
 static const char eq_letter[PMM_EQ_COUNT] = {'X', 'Y', 'N'};
@@ -78,6 +81,7 @@ void pmm_plot_fit_opts_default(pmm_plot_fit_opts *o, int kind)
 /* ---- the runs of the table ---- */
 
 struct run {
+	int mode;
 	double h_T, Fn, beta, delta, eta, omega;
 	double x[NQ];
 	double y[PMM_EQ_COUNT][NQ];
@@ -86,6 +90,7 @@ struct run {
 };
 
 struct group {
+	int mode;
 	double h_T, Fn, eta, beta, delta, omega;
 	size_t n;
 	int included;
@@ -96,6 +101,7 @@ struct group {
 struct fit {
 	const struct kind_def *k;
 	const pmm_plot_fit_opts *o;
+	int families;  /* steady: the runs include another mode's or vary the off-axis angles */
 	struct run *run;
 	size_t nrun;
 	struct group *group;
@@ -153,6 +159,20 @@ static double second_key(const struct fit *f, const struct run *r)
 	return f->k->dynamic ? r->beta : r->eta;
 }
 
+/* Steady kinds: one family of curves per value of each angle off the x axis
+ * (delta against beta, beta against delta, both against r'), and per mode,
+ * so that a drift-and-rudder run never joins a curve of static drift or
+ * static rudder runs, nor the beta = 0 or delta = 0 curve. */
+static int same_family(const struct fit *f, const struct group *G, const struct run *r)
+{
+	if (f->k->dynamic)
+		return 1;
+	const pmm_mode_varied x = pmm_mode_find(f->k->mode)->varied;
+	const double tol = 0.5;  /* deg */
+	return G->mode == r->mode && (x == PMM_VARIED_DRIFT || fabs(G->beta - r->beta) < tol) &&
+	       (x == PMM_VARIED_RUDDER || fabs(G->delta - r->delta) < tol);
+}
+
 static size_t find_group(struct fit *f, const struct run *r)
 {
 	for (size_t g = 0; g < f->ngroup; g++) {
@@ -160,10 +180,10 @@ static size_t find_group(struct fit *f, const struct run *r)
 		double k2 = f->k->dynamic ? G->beta : G->eta;
 		double tol = f->k->dynamic ? 0.5 : 0.01;
 		if (fabs(G->h_T - r->h_T) < 1e-6 * fmax(1, r->h_T) && fabs(G->Fn - r->Fn) < 1e-3 &&
-		    fabs(k2 - second_key(f, r)) < tol)
+		    fabs(k2 - second_key(f, r)) < tol && same_family(f, G, r))
 			return g;
 	}
-	struct group G = {r->h_T, r->Fn, r->eta, r->beta, r->delta, r->omega, 0, r->included, NULL, {0}};
+	struct group G = {r->mode, r->h_T, r->Fn, r->eta, r->beta, r->delta, r->omega, 0, r->included, NULL, {0}};
 	f->group[f->ngroup] = G;
 	return f->ngroup++;
 }
@@ -209,6 +229,7 @@ static int keep_run(const struct fit *f, const struct run *r, pmm_plot_fit_info 
 static void take_run(const struct columns *c, const pmm_plot_table *t, size_t i, const struct fit *f,
 		     struct run *r)
 {
+	r->mode = pmm_plot_table_text(t, i, c->mode)[0];
 	r->h_T = c->h_T[i];
 	r->Fn = c->Fn[i];
 	r->beta = c->beta[i];
@@ -263,7 +284,7 @@ static int collect_runs(pmm_plot_table *t, struct fit *f, pmm_plot_fit_info *inf
 	}
 	for (size_t i = 0; i < t->nrow; i++) {
 		const char *mode = pmm_plot_table_text(t, i, c.mode);
-		if (mode[0] != f->k->mode || mode[1])
+		if (!mode[0] || (mode[0] != f->k->mode && !strchr(f->k->also, mode[0])) || mode[1])
 			continue;
 		if (!f->o->include_flagged && strcmp(pmm_plot_table_text(t, i, c.flags), "ok")) {
 			info->runs_flagged++;
@@ -283,6 +304,12 @@ static int collect_runs(pmm_plot_table *t, struct fit *f, pmm_plot_fit_info *inf
 	}
 	free(astern);
 	group_means(f);
+	/* family labels when a steady figure draws another mode's runs beside
+	 * its own, or when its x axis is the yaw rate (beta and delta vary
+	 * with it) */
+	for (size_t g = 0; !f->k->dynamic && g < f->ngroup; g++)
+		f->families |= f->group[g].mode != f->k->mode;
+	f->families |= !f->k->dynamic && pmm_mode_find(f->k->mode)->varied == PMM_VARIED_YAW_RATE;
 	info->runs_used = f->nrun;
 	info->series_groups = f->ngroup;
 	if (!f->nrun)
@@ -465,8 +492,10 @@ static void model_value(const struct fit *f, const struct group *G, int q, doubl
 		const pmm_mode_varied var = pmm_mode_find(k->mode)->varied;
 		double b = var == PMM_VARIED_DRIFT ? x * DEG : beta * DEG;
 		double d = var == PMM_VARIED_RUDDER ? x * DEG : delta * DEG;
-		pmm_kin kin = {cos(b), -sin(b), 0, 0, 0, 0, b};
-		forces_at(G, &kin, d, eta, 0, out);
+		/* a steady turn (H): r' on the x axis, and its centripetal inertia */
+		const int turn = var == PMM_VARIED_YAW_RATE;
+		pmm_kin kin = {cos(b), -sin(b), turn ? x : 0, 0, 0, 0, b};
+		forces_at(G, &kin, d, eta, turn && included, out);
 		return;
 	}
 	struct cycle c;
@@ -542,6 +571,14 @@ static void group_label(const struct fit *f, const struct group *G, char *buf, s
 		n += snprintf(buf + n, size - (size_t)n, ", η %.3g", G->eta);
 	if (f->k->dynamic && isnan(f->o->beta) && n > 0 && (size_t)n < size)
 		n += snprintf(buf + n, size - (size_t)n, ", β %.3g°", G->beta);
+	if (f->families && n > 0 && (size_t)n < size) {
+		const pmm_mode_varied x = pmm_mode_find(f->k->mode)->varied;
+		n += snprintf(buf + n, size - (size_t)n, ", %c", G->mode);
+		if (x != PMM_VARIED_DRIFT && n > 0 && (size_t)n < size)
+			n += snprintf(buf + n, size - (size_t)n, " β %.3g°", fabs(G->beta) < 5e-4 ? 0.0 : G->beta);
+		if (x != PMM_VARIED_RUDDER && n > 0 && (size_t)n < size)
+			n += snprintf(buf + n, size - (size_t)n, " δ %.3g°", fabs(G->delta) < 5e-4 ? 0.0 : G->delta);
+	}
 	if (!G->model && n > 0 && (size_t)n < size)
 		snprintf(buf + n, size - (size_t)n, " (no model)");
 }
@@ -685,7 +722,7 @@ int pmm_plot_fit(const char *path, const pmm_model *model, const pmm_plot_fit_op
 	if (!info)
 		info = &dummy;
 	memset(info, 0, sizeof *info);
-	struct fit f = {&kinds[o->kind], o, NULL, 0, NULL, 0, o->equations ? o->equations : kinds[o->kind].eqs, 0};
+	struct fit f = {&kinds[o->kind], o, 0, NULL, 0, NULL, 0, o->equations ? o->equations : kinds[o->kind].eqs, 0};
 	f.neq = count_bits(f.eqs);
 	pmm_plot_table *t;
 	int st = pmm_plot_table_read(path, &t, err);

@@ -67,6 +67,8 @@ static int motion_ok(const pmm_synth_motion *m)
 		return 0;
 	if (pmm_mode_is_dynamic(m->mode) && !(m->omega > 0 && isfinite(m->omega)))
 		return 0;
+	if (!isfinite(m->yaw_rate))
+		return 0;
 	return m->ramp >= 0 && isfinite(m->ramp);
 }
 
@@ -106,6 +108,10 @@ int pmm_synth_mechanism_at(const pmm_synth_motion *m, double t, pmm_synth_mech *
 	} else if (mo & PMM_MOTION_SURGE) {
 		oscillation(R, m->surge_amplitude, w, t, 0.0, 0, x);
 	}
+	/* a rotating arm: the path turns with the model (pmm/kinematics.h:
+	 * yaw_rate_const), u and v stay, r is the arm's */
+	const pmm_mode_desc *md = pmm_mode_find(m->mode);
+	const double turn = md && md->varied == PMM_VARIED_YAW_RATE ? m->yaw_rate : 0.0;
 	const double U = m->speed + x[1], Ud = x[2];
 	const double c = cos(psi[0]), s = sin(psi[0]), r = psi[1];
 	out->U = U;
@@ -116,7 +122,7 @@ int pmm_synth_mechanism_at(const pmm_synth_motion *m, double t, pmm_synth_mech *
 	out->kin.psi = psi[0];
 	out->kin.u = U * c + y[1] * s;
 	out->kin.v = -U * s + y[1] * c;
-	out->kin.r = r;
+	out->kin.r = turn != 0 ? r + turn : r;
 	out->kin.ud = Ud * c - U * s * r + y[2] * s + y[1] * c * r;
 	out->kin.vd = -Ud * s - U * c * r + y[2] * c - y[1] * s * r;
 	out->kin.rd = psi[2];

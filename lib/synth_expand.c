@@ -147,15 +147,15 @@ static int find_astern(const pmm_model *m, const pmm_synth_plan *p, const pmm_sy
 static int expand_grid(const pmm_model *model, const pmm_synth_plan *p, const pmm_synth_grid *g,
 		       double h, double Fn, size_t cond, double U0, struct expansion *e, pmm_error *err)
 {
-	pmm_synth_list d[9];
-	const pmm_synth_list *l[9] = {
+	pmm_synth_list d[10];
+	const pmm_synth_list *l[10] = {
 		or_default(&g->speed, &d[0], isnan(p->speed) ? U0 : p->speed),
 		or_default(&g->frequency, &d[1], pmm_mode_is_dynamic(g->mode) ? p->frequency : 0),
 		or_default(&g->eta, &d[2], 1.0), or_default(&g->rudder, &d[3], 0.0),
 		or_default(&g->drift, &d[4], 0.0), or_default(&g->sway, &d[5], 0.0),
 		or_default(&g->yaw, &d[6], 0.0), or_default(&g->surge, &d[7], 0.0),
-		or_default(&g->phase, &d[8], 90 * DEG)};
-	size_t idx[9] = {0};
+		or_default(&g->phase, &d[8], 90 * DEG), or_default(&g->turn, &d[9], 0.0)};
+	size_t idx[10] = {0};
 	for (;;) {
 		pmm_synth_planned r;
 		memset(&r, 0, sizeof r);
@@ -184,6 +184,8 @@ static int expand_grid(const pmm_model *model, const pmm_synth_plan *p, const pm
 			if (g->speed.n == 0 && isfinite(a->speed.value))
 				m->speed = a->speed.value;
 		}
+		/* a rotating arm: r, or U over the arm's radius */
+		m->yaw_rate = g->turn_kind == PMM_SYNTH_TURN_RADIUS ? m->speed / l[9]->v[idx[9]] : l[9]->v[idx[9]];
 		if (pmm_mode_is_dynamic(g->mode)) {
 			double a[3] = {l[5]->v[idx[5]], l[6]->v[idx[6]], l[7]->v[idx[7]]};
 			amplitudes(g, a, p->ship.lpp, m);
@@ -192,7 +194,7 @@ static int expand_grid(const pmm_model *model, const pmm_synth_plan *p, const pm
 		r.nsamples = sample_count(p, m);
 		if (push(e, &r) != PMM_OK)
 			return PMM_ENOMEM;
-		int j = 8;  /* odometer: the last list turns fastest */
+		int j = 9;  /* odometer: the last list turns fastest */
 		while (j >= 0 && ++idx[j] == l[j]->n)
 			idx[j--] = 0;
 		if (j < 0)

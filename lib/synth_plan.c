@@ -364,6 +364,7 @@ pmm_dimension pmm_synth_channel_dimension(int id)
 	case PMM_CH_YAW:
 	case PMM_CH_RUDDER: return PMM_Q_ANGLE;
 	case PMM_CH_PROPELLER: return PMM_Q_REVOLUTIONS;
+	case PMM_CH_YAW_RATE: return PMM_Q_RATE;
 	case PMM_CH_X:
 	case PMM_CH_Y: return PMM_Q_FORCE;
 	case PMM_CH_N: return PMM_Q_MOMENT;
@@ -375,11 +376,12 @@ pmm_dimension pmm_synth_channel_dimension(int id)
  * deg unless a unit is given). */
 static int noise_key(struct reader *r, const char *name, const char *value, double *dst)
 {
-	static const char *const keys[] = {"speed", "sway", "yaw", "rudder", "propeller", "eta",
-					   "X", "Y", "N"};
-	int id = logged_channel(name);
+	static const char *const keys[] = {"speed", "sway", "yaw", "yaw_rate", "rudder", "propeller",
+					   "eta", "X", "Y", "N"};
+	/* yaw_rate: the rotating arm's rate channel (logged in mode H only) */
+	int id = !strcmp(name, "yaw_rate") ? PMM_CH_YAW_RATE : logged_channel(name);
 	if (id < 0 || id == PMM_CH_TIME)
-		return bad_key(r, name, "speed, sway, yaw, rudder, propeller, eta, X, Y, N");
+		return bad_key(r, name, "speed, sway, yaw, yaw_rate, rudder, propeller, eta, X, Y, N");
 	if (!once(r, name, keys, sizeof keys / sizeof keys[0]))
 		return 0;
 	pmm_dimension q = pmm_synth_channel_dimension(id);
@@ -458,6 +460,8 @@ static int mode_uses(int mode, const char *name)
 	const int dyn = pmm_mode_is_dynamic(mode);
 	const unsigned mo = pmm_mode_motion(mode);
 	const int sway = (mo & PMM_MOTION_SWAY) != 0, yaw = (mo & PMM_MOTION_YAW) != 0;
+	if (!strcmp(name, "yaw_rate") || !strcmp(name, "radius"))
+		return pmm_mode_find(mode)->varied == PMM_VARIED_YAW_RATE;
 	if (!strcmp(name, "speed") || !strcmp(name, "eta") || !strcmp(name, "rudder") ||
 	    !strcmp(name, "drift"))
 		return 1;
@@ -479,6 +483,8 @@ static int mode_uses(int mode, const char *name)
 static const char *mode_keys(int mode)
 {
 	const unsigned mo = pmm_mode_motion(mode);
+	if (pmm_mode_find(mode)->varied == PMM_VARIED_YAW_RATE)
+		return "speed, eta, rudder, drift, yaw_rate or radius";
 	if (!pmm_mode_is_dynamic(mode))
 		return "speed, eta, rudder, drift";
 	if ((mo & PMM_MOTION_SWAY) && (mo & PMM_MOTION_YAW))
@@ -508,6 +514,14 @@ static int grid_key(struct reader *r, const char *name, const char *value)
 		return list(r, name, value, PMM_Q_FREQUENCY, "rad/s", &g->frequency);
 	if (!strcmp(name, "phase"))
 		return list(r, name, value, PMM_Q_ANGLE, "deg", &g->phase);
+	if (!strcmp(name, "yaw_rate") || !strcmp(name, "radius")) {
+		const int kind = name[0] == 'y' ? PMM_SYNTH_TURN_RATE : PMM_SYNTH_TURN_RADIUS;
+		if (g->turn_kind && g->turn_kind != kind)
+			return bad_value(r, name, "give the turn as yaw_rate or as radius, not both");
+		g->turn_kind = kind;
+		return kind == PMM_SYNTH_TURN_RATE ? list(r, name, value, PMM_Q_RATE, "deg/s", &g->turn)
+						   : list(r, name, value, PMM_Q_LENGTH, "m", &g->turn);
+	}
 	int prime = name[1] == '_';  /* v_, r_, u_amplitude */
 	int kind = prime ? PMM_SYNTH_AMP_PRIME : PMM_SYNTH_AMP_DIM;
 	if (name[0] == 's' && name[1] == 'w')
@@ -530,7 +544,8 @@ static int start_grid(struct reader *r, const char *section)
 	if (!*s || (s[1] && s[1] != ' ') || !pmm_mode_name(mode)) {
 		snprintf(msg, sizeof msg,
 			 "unknown mode in [%s] (expected [mode X] or [mode X NAME] with X one of A "
-			 "static drift, B static rudder, C pure sway, D yaw, E combined, F surge)", section);
+			 "static drift, B static rudder, C pure sway, D yaw, E combined, F surge, "
+			 "G static drift and rudder, H rotating arm)", section);
 		return fail(r, PMM_EPARSE, msg);
 	}
 	if (r->p->ngrid == PMM_SYNTH_GRID_MAX) {
@@ -608,6 +623,11 @@ static int grid_check(const pmm_synth_plan *p, const pmm_synth_grid *g, pmm_erro
 		why = "needs yaw_amplitude (deg) or r_amplitude (r'a)";
 	else if ((mo & PMM_MOTION_SURGE) && !g->surge_kind)
 		why = "needs surge_amplitude (m) or u_amplitude (u'a)";
+	else if (pmm_mode_find(m)->varied == PMM_VARIED_YAW_RATE && !g->turn_kind)
+		why = "is a rotating arm and needs yaw_rate (deg/s) or radius (m)";
+	for (size_t k = 0; !why && k < g->turn.n; k++)
+		if (!(g->turn.v[k] != 0))
+			why = "yaw rates and radii must be nonzero (a straight run is mode A, B or G)";
 	if (why)
 		return pmm_error_set(err, PMM_EDATA, f, g->line, 0, "[%s] %s", g->name, why);
 	const pmm_synth_list *pos[] = {&g->speed, &g->frequency, &g->sway, &g->surge};
@@ -663,7 +683,7 @@ int pmm_synth_plan_check(const pmm_synth_plan *p, pmm_error *err)
 					     "[noise] standard deviations must be >= 0, offsets finite");
 	if (p->ngrid == 0)
 		return pmm_error_set(err, PMM_EDATA, f, 0, 0,
-				     "no runs: add [mode X] sections (X = A ... F) with their grids");
+				     "no runs: add [mode X] sections (X = A ... H) with their grids");
 	for (size_t i = 0; i < p->ngrid; i++) {
 		int st = grid_check(p, &p->grid[i], err);
 		if (st != PMM_OK)

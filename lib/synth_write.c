@@ -37,7 +37,7 @@
 
 /* The logged columns, in file order. */
 static const int log_channels[] = {PMM_CH_TIME, PMM_CH_SPEED, PMM_CH_SWAY, PMM_CH_YAW,
-				   PMM_CH_RUDDER, PMM_CH_PROPELLER, PMM_CH_ETA, PMM_CH_X,
+				   PMM_CH_YAW_RATE, PMM_CH_RUDDER, PMM_CH_PROPELLER, PMM_CH_ETA, PMM_CH_X,
 				   PMM_CH_Y, PMM_CH_N};
 #define NLOG (sizeof log_channels / sizeof log_channels[0])
 
@@ -48,6 +48,7 @@ static const char *default_column(int id)
 	case PMM_CH_SPEED: return "U";
 	case PMM_CH_SWAY: return "y";
 	case PMM_CH_YAW: return "psi";
+	case PMM_CH_YAW_RATE: return "r";
 	case PMM_CH_RUDDER: return "delta";
 	case PMM_CH_PROPELLER: return "n";
 	case PMM_CH_ETA: return "eta";
@@ -120,8 +121,19 @@ static int close_file(FILE *f, const char *path, pmm_error *err)
 	return PMM_OK;
 }
 
-static int logged(const pmm_synth_plan *p, int id)
+/* Whether a run of mode logs channel id (mode 0: any run of the plan but a
+ * rotating arm's): the propeller when the plan has n0, the yaw rate in a
+ * rotating-arm run (its heading to the arm is the drift, its turn the arm's). */
+static int turns(int mode)
 {
+	const pmm_mode_desc *d = pmm_mode_find(mode);
+	return d && d->varied == PMM_VARIED_YAW_RATE;
+}
+
+static int logged(const pmm_synth_plan *p, int mode, int id)
+{
+	if (id == PMM_CH_YAW_RATE)
+		return turns(mode);
 	return id != PMM_CH_PROPELLER || p->prop_rate > 0;
 }
 
@@ -148,7 +160,7 @@ static int stopped(const struct writer *w)
 	return w->stop && w->stop(w->stop_user);
 }
 
-static size_t write_rows(FILE *f, const pmm_synth_plan *p, double *const ch[PMM_CH_COUNT],
+static size_t write_rows(FILE *f, const pmm_synth_plan *p, int mode, double *const ch[PMM_CH_COUNT],
 			 size_t n)
 {
 	char line[64 * NLOG];
@@ -157,7 +169,7 @@ static size_t write_rows(FILE *f, const pmm_synth_plan *p, double *const ch[PMM_
 		size_t k = 0;
 		for (size_t j = 0; j < NLOG; j++) {
 			int id = log_channels[j];
-			if (!logged(p, id))
+			if (!logged(p, mode, id))
 				continue;
 			if (k)
 				line[k++] = ',';
@@ -198,12 +210,12 @@ static int write_log(struct writer *w, const pmm_synth_planned *r)
 	size_t k = (size_t)snprintf(head, sizeof head, "# pmm synth: run %s, mode %c (%s), model %s\n",
 				    r->id, r->motion.mode, pmm_mode_name(r->motion.mode), w->label);
 	for (size_t j = 0; j < NLOG; j++)
-		if (logged(p, log_channels[j]))
+		if (logged(p, r->motion.mode, log_channels[j]))
 			k += (size_t)snprintf(head + k, sizeof head - k, "%s%s", j ? "," : "",
 					      column(p, log_channels[j]));
 	k += (size_t)snprintf(head + k, sizeof head - k, "\n");
 	fputs(head, f);
-	w->sum.nbytes += k + write_rows(f, p, ch, r->nsamples);
+	w->sum.nbytes += k + write_rows(f, p, r->motion.mode, ch, r->nsamples);
 	w->sum.nsamples += r->nsamples;
 	free(buf);
 	return close_file(f, path, w->err);
@@ -220,6 +232,12 @@ static void run_note(const pmm_synth_planned *r, double L, char *buf, size_t siz
 	const unsigned mo = d ? d->motion : 0u;
 	if (d && d->varied == PMM_VARIED_DRIFT)
 		snprintf(buf, size, "static drift %.4g deg; eta %.4g", m->drift / DEG, m->eta);
+	else if (d && d->varied == PMM_VARIED_DRIFT_RUDDER)
+		snprintf(buf, size, "static drift %.4g deg and rudder %.4g deg; eta %.4g", m->drift / DEG,
+			 m->rudder / DEG, m->eta);
+	else if (d && d->varied == PMM_VARIED_YAW_RATE)
+		snprintf(buf, size, "rotating arm r' %.4g (radius %.4g m); drift %.4g deg; rudder %.4g deg; eta %.4g",
+			 m->yaw_rate * L / U, U / m->yaw_rate, m->drift / DEG, m->rudder / DEG, m->eta);
 	else if (d && d->varied == PMM_VARIED_RUDDER)
 		snprintf(buf, size, "static rudder %.4g deg; eta %.4g", m->rudder / DEG, m->eta);
 	else if (mo == PMM_MOTION_SWAY)
@@ -235,7 +253,7 @@ static void run_note(const pmm_synth_planned *r, double L, char *buf, size_t siz
 		snprintf(buf, size, "surge u'a %.4g; omega' %.4g", m->surge_amplitude * w / U, w * L / U);
 }
 
-static void run_row(FILE *f, const pmm_synth_planned *r, double L)
+static void run_row(FILE *f, const pmm_synth_planned *r, double L, int arm)
 {
 	const pmm_synth_motion *m = &r->motion;
 	char b[12][40], note[256];
@@ -245,12 +263,14 @@ static void run_row(FILE *f, const pmm_synth_planned *r, double L)
 	double yaw = mo == PMM_MOTION_YAW ? atan(m->sway_amplitude * m->omega / m->speed)
 		     : mo == (PMM_MOTION_SWAY | PMM_MOTION_YAW) ? m->yaw_amplitude : 0;
 	run_note(r, L, note, sizeof note);
-	fprintf(f, "%s,runs/%s.csv,%c,%s,%s,%s,%s,%s,%s,%s,%s,%s,%s\n", r->id, r->id, m->mode,
+	fprintf(f, "%s,runs/%s.csv,%c,%s,%s,%s,%s,%s,%s,%s,%s,%s,", r->id, r->id, m->mode,
 		nominal(b[0], 40, r->h_T), nominal(b[1], 40, m->speed), nominal(b[2], 40, m->drift / DEG),
 		nominal(b[3], 40, m->rudder / DEG), nominal(b[4], 40, m->eta),
 		dyn ? nominal(b[5], 40, m->sway_amplitude) : "", dyn ? nominal(b[6], 40, yaw / DEG) : "",
-		dyn ? nominal(b[7], 40, m->surge_amplitude) : "", dyn ? nominal(b[8], 40, m->omega) : "",
-		note);
+		dyn ? nominal(b[7], 40, m->surge_amplitude) : "", dyn ? nominal(b[8], 40, m->omega) : "");
+	if (arm)  /* the yaw rate column, in a plan with rotating-arm runs */
+		fprintf(f, "%s,", turns(m->mode) ? nominal(b[9], 40, m->yaw_rate / DEG) : "");
+	fprintf(f, "%s\n", note);
 }
 
 static int write_runs(struct writer *w, const pmm_synth_planned *run, size_t n)
@@ -262,10 +282,14 @@ static int write_runs(struct writer *w, const pmm_synth_planned *run, size_t n)
 		return pmm_error_set(w->err, PMM_EIO, path, 0, 0, "cannot write (%s)", strerror(errno));
 	fprintf(f, "# runs of '%s' (pmm synth): nominal values; the logs hold the motion itself\n",
 		w->p->name);
-	fprintf(f, "id,file,mode,h_T,speed [m/s],drift [deg],rudder [deg],eta,sway_amplitude [m],"
-		   "yaw_amplitude [deg],surge_amplitude [m],frequency [rad/s],note\n");
+	int arm = 0;
 	for (size_t i = 0; i < n; i++)
-		run_row(f, &run[i], w->p->ship.lpp);
+		arm |= turns(run[i].motion.mode);
+	fprintf(f, "id,file,mode,h_T,speed [m/s],drift [deg],rudder [deg],eta,sway_amplitude [m],"
+		   "yaw_amplitude [deg],surge_amplitude [m],frequency [rad/s],%snote\n",
+		arm ? "yaw_rate [deg/s]," : "");
+	for (size_t i = 0; i < n; i++)
+		run_row(f, &run[i], w->p->ship.lpp, arm);
 	return close_file(f, path, w->err);
 }
 
@@ -303,7 +327,7 @@ static void condition_comment(FILE *f, const pmm_model *m, size_t ci)
 
 static void noise_comment(FILE *f, const pmm_synth_plan *p)
 {
-	static const int ids[] = {PMM_CH_SPEED, PMM_CH_SWAY, PMM_CH_YAW, PMM_CH_RUDDER,
+	static const int ids[] = {PMM_CH_SPEED, PMM_CH_SWAY, PMM_CH_YAW, PMM_CH_YAW_RATE, PMM_CH_RUDDER,
 				  PMM_CH_PROPELLER, PMM_CH_ETA, PMM_CH_X, PMM_CH_Y, PMM_CH_N};
 	char b[40];
 	for (int pass = 0; pass < 2; pass++) {
@@ -349,7 +373,7 @@ static void channels_section(FILE *f, const pmm_synth_plan *p)
 	int any = 0;
 	for (size_t j = 0; j < NLOG; j++) {
 		const pmm_channel *c = &p->channel[log_channels[j]];
-		if (!c->mapped || !logged(p, log_channels[j]))
+		if (!c->mapped || !logged(p, 0, log_channels[j]))
 			continue;
 		if (!any++)
 			fprintf(f, "\n[channels]\n");

@@ -80,7 +80,7 @@ grep -q "Table 3" "$T/all.txt" && grep -q "Table 4" "$T/all.txt" && grep -q "Tab
 # bad input: exit 2 with a clear message
 C=$SRC/testdata/esso-osaka/campaign/campaign.ini
 expect 2 "column 6" "bad term (the missing bar after v|v)" "$PMM" fit "$C" -e N -m A --terms "v v|v vn"
-expect 2 "unknown mode 'G'" "bad mode" "$PMM" fit "$C" -e N -m G
+expect 2 "unknown mode 'Q'" "bad mode" "$PMM" fit "$C" -e N -m Q
 expect 2 "--equation X, Y or N is required" "no equation" "$PMM" fit "$C" -m A
 expect 2 "too few runs for the model" "too few runs" "$PMM" fit "$C" -e X -m F --h-t 1.5 --terms "u. 0 n nn u uu uuu" --select none
 expect 2 "collinear terms" "collinear terms" "$PMM" fit "$C" -e N -m C --h-t 1.5 --terms "v vn v|v|" --select none

@@ -69,7 +69,7 @@ grep -q "Noise sd per sample (SI: m/s, m, rad, rps, N, N m): none" "$T/clean/cam
 sed 's/^drift = -20:4:20 deg$/drfit = -20:4:20 deg/' "$PLAN" >"$T/badkey.ini"
 expect 2 "bad plan key" "$PMM" synth "$MODEL" "$T/badkey.ini" -o "$T/x"
 grep -q "unknown key 'drfit'" "$T/err" || fail "bad key message: $(cat "$T/err")"
-sed 's/^\[mode F\]$/[mode G]/' "$PLAN" >"$T/badmode.ini"
+sed 's/^\[mode F\]$/[mode Q]/' "$PLAN" >"$T/badmode.ini"
 expect 2 "unknown mode" "$PMM" synth "$MODEL" "$T/badmode.ini" -o "$T/x"
 grep -q "unknown mode" "$T/err" || fail "unknown mode message: $(cat "$T/err")"
 expect 2 "missing condition" "$PMM" synth --depth 2.0 "$MODEL" "$PLAN" -o "$T/x"

@@ -184,10 +184,10 @@ static void table_itself(void)
 		      d->letter, d->plot_kind ? d->plot_kind : "");
 	}
 	CHECK(pmm_mode_at(PMM_MODE_COUNT) == NULL, "nothing beyond the table");
-	CHECK(pmm_mode_find('G') == NULL && pmm_mode_index('a') == -1 && pmm_mode_name(0) == NULL &&
+	CHECK(pmm_mode_find('Q') == NULL && pmm_mode_index('a') == -1 && pmm_mode_name(0) == NULL &&
 		      !pmm_mode_is_dynamic('Z') && pmm_mode_motion('Z') == 0,
 	      "letters outside the table");
-	CHECK(pmm_structure_text(PMM_EQ_X, 'G') == NULL, "no terms for an unknown mode");
+	CHECK(pmm_structure_text(PMM_EQ_X, 'Q') == NULL, "no terms for an unknown mode");
 }
 
 int main(void)

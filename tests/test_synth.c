@@ -595,7 +595,7 @@ static void test_plan_file(void)
 		const char *text;
 	} bad[] = {
 		{"[mode A]\ndrfit = 5\n", PMM_EPARSE, 12, "unknown key 'drfit'"},
-		{"[mode G]\ndrift = 5\n", PMM_EPARSE, 11, "unknown mode"},
+		{"[mode Q]\ndrift = 5\n", PMM_EPARSE, 11, "unknown mode"},
 		{"[mode A]\nfrequency = 1\n", PMM_EPARSE, 12, "unknown key 'frequency'"},
 		{"[mode C]\neta = 1\n", PMM_EDATA, 11, "needs sway_amplitude"},
 		{"[mode D]\nsway_amplitude = 0.1\nr_amplitude = 0.2\n", PMM_EDATA, 11, "both"},

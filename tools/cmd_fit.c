@@ -199,7 +199,7 @@ static int parse_args(int argc, char **argv, struct opts *o)
 				return pmm_cli_usage_error("fit", "too many modes '%s'", optarg);
 			for (const char *p = optarg; *p; p++)
 				if (!pmm_mode_name(*p))
-					return pmm_cli_usage_error("fit", "unknown mode '%c' in '%s' (A-F)", *p, optarg);
+					return pmm_cli_usage_error("fit", "unknown mode '%c' in '%s' (A-H)", *p, optarg);
 			snprintf(o->modes, sizeof o->modes, "%s", optarg);
 			break;
 		case 't':

@@ -130,7 +130,7 @@ enum {
 typedef struct pmm_run {
 	char id[PMM_NAME_MAX];
 	char file[PMM_PATH_MAX];     /* resolved path of the run log */
-	int mode;                    /* 'A'..'F' */
+	int mode;                    /* 'A'..'H' (pmm/mode.h) */
 	double h_t;                  /* water depth / draught */
 	double speed;                /* nominal carriage speed, m/s */
 	double drift;                /* drift angle beta, rad (static or mean) */
@@ -140,6 +140,10 @@ typedef struct pmm_run {
 	double yaw_amplitude;        /* rad */
 	double surge_amplitude;      /* m */
 	double omega;                /* nominal angular frequency, rad/s */
+	double yaw_rate;             /* nominal yaw rate r of a rotating-arm run (H), rad/s,
+				      * + bow to starboard: the key yaw_rate, or speed / radius */
+	double radius;               /* the key radius (m, + centre to starboard), 0 when not
+				      * given (private: read into yaw_rate) */
 	char repeat[PMM_NAME_MAX];   /* a repeat group the runs list marks ("": none; pmm/repeats.h) */
 	char source[PMM_PATH_MAX];   /* the file that defined the run */
 	long line;                   /* and its line */

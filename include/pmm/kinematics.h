@@ -29,6 +29,13 @@ typedef struct pmm_motion {
 	pmm_fourier yaw;     /* psi(t), rad */
 	pmm_fourier speed;   /* U(t), m/s */
 	double sway_const, yaw_const, speed_const;
+	/* A steady turn (rotating arm, mode H), rad/s, 0 otherwise: the arm
+	 * turns the model's path at this rate while the heading keeps the
+	 * angle yaw_const to it, so u and v stay constant in ship axes and
+	 * r = yaw_rate_const (+ the yaw signal's rate). With this r the rigid-
+	 * body forces below are the steady turn's centripetal ones:
+	 * X_rb = -m (v r + xG r^2), Y_rb = m u r, N_rb = m xG u r. */
+	double yaw_rate_const;
 } pmm_motion;
 
 /* Ship-axis kinematics at one instant, SI. */

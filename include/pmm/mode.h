@@ -7,24 +7,26 @@
  * `pmm fit`, docs/design-matrices.md) and the `pmm plot fit` family that draws
  * it. Code asks the table (pmm_mode_find, pmm_mode_index) instead of naming
  * letters: adding a mode is one row here and its row builder in design.c. */
-#ifndef PMM_MODE_H
-#define PMM_MODE_H
+#ifndef PMM_MODE_H_INCLUDED
+#define PMM_MODE_H_INCLUDED
 
 #include <stddef.h>
 
-/* The six test modes' letters. */
+/* The test modes' letters. */
 typedef enum pmm_mode {
 	PMM_MODE_A = 'A', /* static drift angle (and speed) */
 	PMM_MODE_B = 'B', /* static rudder angle (and speed) */
 	PMM_MODE_C = 'C', /* pure sway */
 	PMM_MODE_D = 'D', /* yaw, with the heading tangent to the path, optionally with drift */
 	PMM_MODE_E = 'E', /* combined sway and yaw */
-	PMM_MODE_F = 'F'  /* surge */
+	PMM_MODE_F = 'F', /* surge */
+	PMM_MODE_G = 'G', /* static drift and rudder combined */
+	PMM_MODE_H = 'H' /* rotating arm (circular motion test): a constant yaw rate, with drift and rudder */
 } pmm_mode;
 
 /* The number of rows of the table; arrays per mode are sized by it and
  * indexed by pmm_mode_index. */
-#define PMM_MODE_COUNT 6
+#define PMM_MODE_COUNT 8
 
 /* The motion the mechanism imposes on a run of the mode (bits). A sway or
  * surge oscillation needs its motion channel (sway or sway_velocity; speed),
@@ -41,7 +43,9 @@ enum {
 typedef enum pmm_mode_varied {
 	PMM_VARIED_NONE = 0,  /* harmonic modes: the motion amplitude */
 	PMM_VARIED_DRIFT,     /* static drift angle beta */
-	PMM_VARIED_RUDDER     /* static rudder angle delta */
+	PMM_VARIED_RUDDER,    /* static rudder angle delta */
+	PMM_VARIED_DRIFT_RUDDER, /* both beta and delta, at once (mode G) */
+	PMM_VARIED_YAW_RATE   /* a constant yaw rate r, with beta and delta (mode H) */
 } pmm_mode_varied;
 
 /* The kind of design rows a run of the mode gives (docs/design-matrices.md). */
@@ -71,7 +75,7 @@ const pmm_mode_desc *pmm_mode_at(size_t i);
 int pmm_mode_index(int mode);
 /* "static drift", "pure sway", ...; NULL for an unknown mode letter. */
 const char *pmm_mode_name(int mode);
-/* Non-zero for the oscillatory modes (C-F). */
+/* Non-zero for the oscillatory modes (C-F); G and H are steady. */
 int pmm_mode_is_dynamic(int mode);
 /* The PMM_MOTION_* bits of mode, 0 for a steady or unknown mode. */
 unsigned pmm_mode_motion(int mode);

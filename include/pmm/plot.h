@@ -147,10 +147,14 @@ enum pmm_plot_fit_kind {
 	PMM_PLOT_FIT_SWAY,       /* mode C: Y', N' out-of-phase against v'a, in-phase against v.'a */
 	PMM_PLOT_FIT_YAW,        /* mode D: Y', N' out-of-phase against r'a, in-phase against r.'a */
 	PMM_PLOT_FIT_SURGE,      /* mode F: X' out-of-phase against u'a, in-phase against u.'a */
+	PMM_PLOT_FIT_ARM,        /* mode H: X'0, Y'0, N'0 against r', a family per (beta, delta) */
 	PMM_PLOT_FIT_KIND_COUNT
 };
+/* drift and rudder also draw the drift-and-rudder runs (mode G): a family of
+ * curves per rudder angle (drift) or drift angle (rudder), never on the
+ * curves of modes A and B. */
 
-/* "drift", "rudder", "sway", "yaw", "surge"; _parse returns -1 for others. */
+/* "drift", "rudder", "sway", "yaw", "surge", "arm"; _parse returns -1 for others. */
 const char *pmm_plot_fit_kind_name(int kind);
 int pmm_plot_fit_kind_parse(const char *name);
 

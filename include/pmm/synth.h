@@ -1,5 +1,5 @@
 /* pmm/synth.h: virtual PMM campaigns. A hydrodynamic model (pmm/model.h) is
- * "towed" through the test modes A-F of a test plan by a simulated planar
+ * "towed" through the test modes A-H of a test plan by a simulated planar
  * motion mechanism; the forces a dynamometer would log are written as run
  * logs with a campaign file that `pmm harmonics` and every later stage read
  * unchanged. The truth behind the data is known, so each stage can be tested
@@ -42,11 +42,16 @@
  *   E     sway_amplitude, yaw_amplitude, phase: y0 = ya sin(wt + phase),
  *         psi = drift + psia cos(wt) (phase: sway ahead of yaw);
  *   F     surge_amplitude: carriage position U t + xa sin(wt), so the
- *         carriage speed is U + xa w cos(wt); psi = drift.
+ *         carriage speed is U + xa w cos(wt); psi = drift;
+ *   G     none: as A, with the drift and the rudder angle at once;
+ *   H     yaw_rate: a rotating arm; the model keeps the heading psi = drift
+ *         to the arm's tangent while the arm turns at r = yaw_rate, so in
+ *         ship axes u = U cos(drift), v = -U sin(drift), r = yaw_rate,
+ *         u. = v. = r. = 0 (U the speed of the model's origin).
  * ramp: the start-up transient, s: every oscillation amplitude is multiplied
  * by (1 - cos(pi t / ramp))/2 for t < ramp (0: no transient). */
 typedef struct pmm_synth_motion {
-	int mode;               /* 'A'..'F' */
+	int mode;               /* 'A'..'H' */
 	double speed;           /* nominal carriage speed U, m/s (> 0) */
 	double drift;           /* drift angle beta, rad */
 	double rudder;          /* rudder angle delta, rad */
@@ -56,6 +61,7 @@ typedef struct pmm_synth_motion {
 	double surge_amplitude; /* xa, m (F) */
 	double phase;           /* rad (E) */
 	double omega;           /* rad/s (C-F) */
+	double yaw_rate;        /* rad/s (H), + bow to starboard */
 	double ramp;            /* s */
 } pmm_synth_motion;
 
@@ -138,6 +144,14 @@ enum pmm_synth_amp {
 	PMM_SYNTH_AMP_PRIME = 2   /* v'a, r'a or u'a (non-dimensional) */
 };
 
+/* How a rotating-arm grid gives its turn. */
+enum pmm_synth_turn {
+	PMM_SYNTH_TURN_NONE = 0,
+	PMM_SYNTH_TURN_RATE = 1,   /* yaw_rate: r, rad/s */
+	PMM_SYNTH_TURN_RADIUS = 2  /* radius: the arm's radius R to the model's origin, m
+				    * (+ centre to starboard): r = U / R */
+};
+
 /* One grid of runs ([mode X] or [mode X NAME] section): the runs are the
  * Cartesian product of its lists. Empty lists take the defaults: speed the
  * plan speed, drift 0, rudder 0, eta 1, frequency the plan frequency,
@@ -147,6 +161,8 @@ typedef struct pmm_synth_grid {
 	char name[PMM_NAME_MAX];
 	pmm_synth_list speed, frequency, eta, rudder, drift, sway, yaw, surge, phase;
 	int sway_kind, yaw_kind, surge_kind; /* enum pmm_synth_amp */
+	pmm_synth_list turn;    /* H: yaw rates (rad/s) or arm radii (m), by turn_kind */
+	int turn_kind;          /* enum pmm_synth_turn */
 	long line;
 } pmm_synth_grid;
 

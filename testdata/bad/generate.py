@@ -98,8 +98,8 @@ case("mode_mismatch_no_yaw", ["2", "declared mode D (yaw)", "yaw amplitude", "do
      campaign(RUN_C.replace("mode = C", "mode = D")), {"run.csv": good})
 
 # ---- campaign files ----
-case("unknown_mode", ["2", "campaign.ini:16:8:", "unknown mode 'G'"],
-     campaign(RUN_C.replace("mode = C", "mode = G")), {"run.csv": good})
+case("unknown_mode", ["2", "campaign.ini:16:8:", "unknown mode 'Q'"],
+     campaign(RUN_C.replace("mode = C", "mode = Q")), {"run.csv": good})
 case("unknown_unit", ["2", "campaign.ini:13:8:", "unknown length unit 'inch'"],
      campaign(RUN_C, channels="sway = y inch\n"), {"run.csv": good})
 case("unknown_key", ["2", "campaign.ini:6:", "unknown key 'lengt' in [ship]"],
