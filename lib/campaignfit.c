@@ -48,11 +48,12 @@ void pmm_campaign_fit_free(pmm_campaign_fit *f)
 }
 
 /* Static terms: no acceleration, no yaw rate, no surge perturbation: what
- * modes A and B can identify. */
-static int is_static_term(const pmm_term *t)
+ * modes A, B and G can identify; with rotating-arm runs (turn, mode H) the
+ * steady terms in r too. */
+static int is_static_term(const pmm_term *t, int turn)
 {
-	return t->e[PMM_F_R] == 0 && t->e[PMM_F_AR] == 0 && t->e[PMM_F_U] == 0 && t->e[PMM_F_AU] == 0 &&
-	       pmm_term_accel_degree(t) == 0;
+	return (turn || (t->e[PMM_F_R] == 0 && t->e[PMM_F_AR] == 0)) && t->e[PMM_F_U] == 0 &&
+	       t->e[PMM_F_AU] == 0 && pmm_term_accel_degree(t) == 0;
 }
 
 struct ctx {
@@ -352,6 +353,13 @@ static int fit_equation(const struct ctx *x, pmm_fit_condition *fc, int eq)
 		memcpy(cand, x->o->terms[eq], nc * sizeof *cand);
 	} else {
 		pmm_structure_terms(eq, 0, cand, PMM_FIT_MAX_TERMS, &nc);
+		/* and what the condition's modes identify beyond eq. (5) (G, H) */
+		char modes[PMM_MODE_COUNT + 1] = "";
+		for (size_t i = 0, k = 0; i < x->nres; i++)
+			if (pmm_run_in_condition(&x->res[i], fc->h_t, fc->fn) && !strchr(modes, x->res[i].mode) &&
+			    k < PMM_MODE_COUNT)
+				modes[k++] = (char)x->res[i].mode;
+		pmm_structure_add_modes(eq, modes, cand, PMM_FIT_MAX_TERMS, &nc);
 	}
 	if (fc->regime == PMM_REGIME_ASTERN) {
 		/* the astern block: X on its terms in eta, from the steady runs */
@@ -381,7 +389,10 @@ static int fit_equation(const struct ctx *x, pmm_fit_condition *fc, int eq)
 		int st = add_rows(x, s->design, fc, 1, 0);
 		return st == PMM_OK ? run_stage(x, s, fc, 0) : st;
 	}
-	int nstat = count_runs(x, fc, 0), ndyn = count_runs(x, fc, 1);
+	int nstat = count_runs(x, fc, 0), ndyn = count_runs(x, fc, 1), turn = 0;
+	for (size_t i = 0; i < x->nres; i++)  /* steady turns fit the r terms in the static stage */
+		turn |= !x->res[i].flags && pmm_run_in_condition(&x->res[i], fc->h_t, fc->fn) &&
+			pmm_mode_find(x->res[i].mode) && pmm_mode_find(x->res[i].mode)->varied == PMM_VARIED_YAW_RATE;
 	if (x->o->procedure == PMM_FIT_JOINT) {
 		pmm_fit_stage *s = new_stage(fc, eq, "joint", cand, nc);
 		if (!s)
@@ -396,7 +407,7 @@ static int fit_equation(const struct ctx *x, pmm_fit_condition *fc, int eq)
 	pmm_term sterms[PMM_FIT_MAX_TERMS], dterms[PMM_FIT_MAX_TERMS];
 	size_t ns = 0, nd = 0;
 	for (size_t j = 0; j < nc; j++) {
-		if (nstat > 0 && is_static_term(&cand[j]))
+		if (nstat > 0 && is_static_term(&cand[j], turn))
 			sterms[ns++] = cand[j];
 		else
 			dterms[nd++] = cand[j];

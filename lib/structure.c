@@ -65,6 +65,30 @@ int pmm_structure_terms(int eq, int mode, pmm_term *out, size_t max, size_t *n)
 	return pmm_terms_parse_list(s, out, max, n, NULL);
 }
 
+int pmm_structure_add_modes(int eq, const char *modes, pmm_term *out, size_t max, size_t *n)
+{
+	if (!modes || !out || !n)
+		return PMM_EINVAL;
+	for (const char *m = modes; *m; m++) {
+		pmm_term t[64];
+		size_t k = 0;
+		int st = pmm_structure_terms(eq, *m, t, 64, &k);
+		if (st != PMM_OK)
+			return st;
+		for (size_t i = 0; i < k; i++) {
+			int have = 0;
+			for (size_t j = 0; j < *n && !have; j++)
+				have = pmm_term_equal(&out[j], &t[i]);
+			if (have)
+				continue;
+			if (*n == max)
+				return PMM_ERANGE;
+			out[(*n)++] = t[i];
+		}
+	}
+	return PMM_OK;
+}
+
 int pmm_structure_astern_term(const pmm_term *t)
 {
 	for (int f = 0; f < PMM_F_COUNT; f++)

@@ -25,6 +25,13 @@
  * PMM_EINVAL (bad equation or mode) or PMM_ERANGE (max too small). */
 int pmm_structure_terms(int eq, int mode, pmm_term *out, size_t max, size_t *n);
 
+/* Appends to out[0..*n) (at most max) the terms of equation eq that the
+ * modes in the string modes identify (pmm/mode.h's table) and out does not
+ * hold yet, in table order. The campaign fit extends eq. (5) so: modes A-F
+ * identify nothing beyond it, G and H their cross terms. Returns PMM_OK,
+ * PMM_EINVAL or PMM_ERANGE. */
+int pmm_structure_add_modes(int eq, const char *modes, pmm_term *out, size_t max, size_t *n);
+
 /* Whether t belongs to an astern block: a term in eta alone (the constant,
  * eta, eta^2, |eta| ...), what changes when the propeller turns astern and
  * what straight runs with the propeller reversed identify (Table 3's second
