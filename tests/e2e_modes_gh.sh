@@ -1,0 +1,70 @@
+#!/bin/sh
+# End-to-end test of the static drift and rudder (G) and rotating-arm (H)
+# modes through the command line: pmm synth sails the Esso Osaka model
+# (exchanged reading, deep water) through testdata/modes-gh/plan.ini with
+# noise, pmm harmonics analyses the runs (every one ok), pmm fit --all fits
+# them, and the coefficients that only G and H identify here (no dynamic
+# runs: Y'r, N'r, r|r|, vvr, X'rr, X'vr) come back within stated tolerances
+# of the model file's; pmm plot fit draws the arm, drift and rudder figures.
+# Usage: sh e2e_modes_gh.sh PMM_BINARY SOURCE_DIR
+set -u
+PMM=$1
+SRC=$2
+T=$(mktemp -d "${TMPDIR:-/tmp}/pmm-e2e-gh.XXXXXX") || exit 1
+trap 'rm -rf "$T"' EXIT INT TERM
+MODEL=$SRC/testdata/esso-osaka/models/esso-osaka-exchanged.csv
+fails=0
+
+fail() {
+	echo "FAIL: $*" >&2
+	fails=$((fails + 1))
+}
+
+"$PMM" synth -q "$MODEL" "$SRC/testdata/modes-gh/plan.ini" -o "$T/c" 2>"$T/err" ||
+	fail "synth: $(cat "$T/err")"
+grep -q '^id,.*,yaw_rate \[deg/s\],note$' "$T/c/runs.csv" || fail "runs list without a yaw_rate column"
+head -2 "$T/c/runs/h11.9-H01.csv" | grep -q '^time,U,y,psi,r,delta,eta,X,Y,N$' ||
+	fail "arm log without its yaw-rate column r"
+"$PMM" harmonics "$T/c/campaign.ini" >"$T/h.csv" 2>"$T/err" || fail "harmonics: $(cat "$T/err")"
+n=$(grep -c ',ok$' "$T/h.csv")
+[ "$n" -eq 110 ] || fail "harmonics: $n runs ok, expected 110"
+grep -q '^h11.9-G01,G,' "$T/h.csv" && grep -q '^h11.9-H01,H,' "$T/h.csv" || fail "no G or H rows"
+
+"$PMM" fit --all "$T/c/campaign.ini" -o "$T/model.csv" >"$T/fit.txt" 2>"$T/err" ||
+	fail "fit --all: $(cat "$T/err")"
+# EQ TERM TOLERANCE(relative): fitted against the model file's value
+check() {
+	want=$(awk -F, -v e="$1" -v t="$2" '$1 == e && $2 == "11.9" && $5 == t { print $6 }' "$MODEL")
+	got=$(awk -F, -v e="$1" -v t="$2" '$1 == e && $5 == t { print $6 }' "$T/model.csv")
+	[ -n "$got" ] || { fail "$1'$2 not fitted"; return; }
+	awk -v g="$got" -v w="$want" -v tol="$3" 'BEGIN { w += 0; d = g - w; if (d < 0) d = -d;
+		a = w < 0 ? -w : w; exit !(d <= tol * a) }' ||
+		fail "$1'$2 = $got, model $want (tolerance $3 relative)"
+}
+check Y r 0.01
+check N r 0.01
+check Y vvr 0.02
+check N vvr 0.02
+check Y 'r|r|' 0.05
+check N 'r|r|' 0.05
+check X rr 0.02
+check X vr 0.01
+check Y v 0.01
+check N v 0.01
+
+M=$MODEL
+for kind in arm drift rudder; do
+	"$PMM" plot fit "$kind" -m "$M" "$T/h.csv" -o "$T/$kind.svg" 2>"$T/err" || fail "plot $kind: $(cat "$T/err")"
+	[ -s "$T/$kind.svg" ] || fail "plot $kind: no figure"
+done
+# one family per (beta, delta) in the arm figure; G at beta = 0 apart from B
+[ "$(grep -o 'h/T 11.9, H β [-0-9]*° δ [-0-9]*°' "$T/arm.svg" | sort -u | wc -l)" -eq 9 ] ||
+	fail "arm figure: not 9 families"
+grep -q 'h/T 11.9, G β 0°' "$T/rudder.svg" && grep -q 'h/T 11.9, B β 0°' "$T/rudder.svg" ||
+	fail "rudder figure: G runs at beta = 0 not a family of their own"
+
+if [ "$fails" -ne 0 ]; then
+	echo "e2e_modes_gh: $fails failure(s)" >&2
+	exit 1
+fi
+echo "e2e_modes_gh: ok"
