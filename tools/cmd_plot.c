@@ -28,11 +28,15 @@ static const char usage_text[] =
 	"\n"
 	"pmm plot fit KIND: test points of a `pmm harmonics` CSV per depth, with the\n"
 	"model's curves and, below each panel, the residuals (test - model):\n"
-	"  drift    mode A: X', Y', N' against the drift angle beta\n"
-	"  rudder   mode B: X', Y', N' against the rudder angle delta\n"
+	"  drift    mode A: X', Y', N' against the drift angle beta; drift-and-rudder\n"
+	"           runs (G) as a family of curves per rudder angle\n"
+	"  rudder   mode B: X', Y', N' against the rudder angle delta; G runs as a\n"
+	"           family per drift angle\n"
 	"  sway     mode C: Y', N' out-of-phase against v'a, in-phase against v.'a\n"
 	"  yaw      mode D: Y', N' out-of-phase against r'a, in-phase against r.'a\n"
 	"  surge    mode F: X' out-of-phase against u'a, in-phase against u.'a\n"
+	"  arm      mode H: X', Y', N' against the rotating arm's r' = r L/U, a\n"
+	"           family per drift and rudder angle\n"
 	"  -m, --model FILE      model file (docs/model-file.md) for the curves and\n"
 	"                        residuals; without it, the test points only\n"
 	"  -e, --equation EQ     X, Y or N (repeatable; default: those of the kind)\n"
@@ -207,10 +211,10 @@ static void fit_warnings(const pmm_plot_fit_info *info, const char *model)
 static int plot_fit(int argc, char **argv)
 {
 	if (argc < 2 || argv[1][0] == '-')
-		return pmm_cli_usage_error("plot", "fit: expected KIND (drift, rudder, sway, yaw, surge)");
+		return pmm_cli_usage_error("plot", "fit: expected KIND (drift, rudder, sway, yaw, surge, arm)");
 	int kind = pmm_plot_fit_kind_parse(argv[1]);
 	if (kind < 0)
-		return pmm_cli_usage_error("plot", "fit: unknown KIND '%s' (drift, rudder, sway, yaw, surge)",
+		return pmm_cli_usage_error("plot", "fit: unknown KIND '%s' (drift, rudder, sway, yaw, surge, arm)",
 					   argv[1]);
 	pmm_plot_fit_opts fo;
 	pmm_plot_fit_opts_default(&fo, kind);

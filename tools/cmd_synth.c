@@ -15,7 +15,7 @@
 
 static const char usage_text[] =
 	"Usage: pmm synth [OPTIONS] MODEL PLAN -o DIR\n"
-	"Simulate the PMM tests of a test plan (modes A-F, docs/synth.md) on the model\n"
+	"Simulate the PMM tests of a test plan (modes A-H, docs/synth.md) on the model\n"
 	"in MODEL (a model file, docs/model-file.md) and write them as a campaign:\n"
 	"DIR/campaign.ini, DIR/runs.csv and one log per run in DIR/runs/, readable by\n"
 	"`pmm harmonics DIR/campaign.ini`. The same model, plan and seed always give\n"

@@ -12,7 +12,7 @@ static const struct pmm_command commands[] = {
 	{"check", "dry run of a campaign: how every channel of every run resolves, all problems at once", cmd_check},
 	{"fit", "least squares with statistics, term selection, Table-2 reports; --all: Tables 3-5 and the model file", cmd_fit},
 	{"table", "coefficient tables (Tables 3-5) of a model file; interpolation in depth", cmd_table},
-	{"synth", "simulate a PMM campaign (modes A-F) on a model, with known truth", cmd_synth},
+	{"synth", "simulate a PMM campaign (modes A-H) on a model, with known truth", cmd_synth},
 	{"sim", "simulate manoeuvres (turning circle, zig-zag, spiral, stopping ...) with a model", cmd_sim},
 	{"verify", "simulate trial manoeuvres and compare with the trial values", cmd_verify},
 	{"replay", "sail a free-running record's rudder and propeller history and compare with the measured one", cmd_replay},
