@@ -189,7 +189,9 @@ static void people_table(const pmm_campaign *c, const pmm_run_result *res, size_
 		else
 			printf("%-*s%-5s", wid, r->id, mode);
 		for (size_t j = 0; j < sizeof v / sizeof v[0]; j++) {
-			if (steady && dynamic_only[j])
+			/* r'a: a rotating arm's steady r' (mode H) */
+			const int turn_r = j == 8 && r->r_amp != 0;
+			if (steady && dynamic_only[j] && !turn_r)
 				printf(md ? "| " : " %11s", "");
 			else if (isnan(v[j]))
 				printf(md ? "| - " : " %11s", "-");
