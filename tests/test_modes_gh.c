@@ -18,6 +18,7 @@
  *    (delta = 0) curve of the drift figure or the B (beta = 0) curve of the
  *    rudder figure; the arm figure one family per (beta, delta). */
 #include "check.h"
+#include "synthgrid.h"
 #include "tmpdir.h"
 
 #include <pmm/pmm.h>
@@ -33,21 +34,12 @@ static char tmp[256];
 
 static const char *tpath(const char *name)
 {
-	static char buf[4][512];
-	static int k;
-	k = (k + 1) % 4;
-	snprintf(buf[k], sizeof buf[k], "%s/%s", tmp, name);
-	return buf[k];
+	return test_path(tmp, name);
 }
 
 static void write_text(const char *name, const char *text)
 {
-	FILE *f = fopen(tpath(name), "w");
-	CHECK(f != NULL, "writing %s", name);
-	if (!f)
-		return;
-	fputs(text, f);
-	fclose(f);
+	CHECK(test_write_text(tpath(name), text) == 0, "writing %s", name);
 }
 
 /* ---- the steady turn's inertia, by hand ---- */
@@ -210,21 +202,6 @@ static pmm_model *known_model(void)
 	return m;
 }
 
-static void set_list(pmm_synth_list *l, const double *v, size_t n)
-{
-	l->n = n;
-	for (size_t i = 0; i < n; i++)
-		l->v[i] = v[i];
-}
-
-static pmm_synth_grid *add_grid(pmm_synth_plan *p, int mode)
-{
-	pmm_synth_grid *g = &p->grid[p->ngrid++];
-	memset(g, 0, sizeof *g);
-	g->mode = mode;
-	snprintf(g->name, sizeof g->name, "mode %c", mode);
-	return g;
-}
 
 static pmm_synth_plan *known_plan(void)
 {
@@ -247,20 +224,20 @@ static pmm_synth_plan *known_plan(void)
 	p->noise[PMM_CH_YAW_RATE] = 0.02 * DEG;
 	const double drift[] = {-20 * DEG, -12 * DEG, -6 * DEG, 0, 6 * DEG, 12 * DEG, 20 * DEG};
 	const double rudder[] = {-30 * DEG, -15 * DEG, 0, 15 * DEG, 30 * DEG};
-	set_list(&add_grid(p, 'A')->drift, drift, 7);
-	set_list(&add_grid(p, 'B')->rudder, rudder, 5);
-	pmm_synth_grid *g = add_grid(p, 'G');
+	test_set_list(&test_add_grid(p, 'A')->drift, drift, 7);
+	test_set_list(&test_add_grid(p, 'B')->rudder, rudder, 5);
+	pmm_synth_grid *g = test_add_grid(p, 'G');
 	const double gd[] = {-12 * DEG, -6 * DEG, 0, 6 * DEG, 12 * DEG}, gr[] = {-20 * DEG, -10 * DEG, 10 * DEG, 20 * DEG};
-	set_list(&g->drift, gd, 5);
-	set_list(&g->rudder, gr, 4);
+	test_set_list(&g->drift, gd, 5);
+	test_set_list(&g->rudder, gr, 4);
 	/* the arm: r' = r L / U of +-0.2, +-0.4 by radius R = L / r' (r = U / R) */
-	g = add_grid(p, 'H');
+	g = test_add_grid(p, 'H');
 	const double radius[] = {-Lpp / 0.4, -Lpp / 0.2, Lpp / 0.2, Lpp / 0.4};
 	const double hd[] = {-8 * DEG, 0, 8 * DEG}, hr[] = {-20 * DEG, 0, 20 * DEG};
 	g->turn_kind = PMM_SYNTH_TURN_RADIUS;
-	set_list(&g->turn, radius, 4);
-	set_list(&g->drift, hd, 3);
-	set_list(&g->rudder, hr, 3);
+	test_set_list(&g->turn, radius, 4);
+	test_set_list(&g->drift, hd, 3);
+	test_set_list(&g->rudder, hr, 3);
 	return p;
 }
 

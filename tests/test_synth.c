@@ -19,6 +19,7 @@
  *  - the same seed gives the same bytes, another seed other bytes; bad
  *    plans fail with their line. */
 #include "check.h"
+#include "synthgrid.h"
 #include "tmpdir.h"
 
 #include <pmm/analysis.h>
@@ -49,18 +50,12 @@ static char tmp[256];
 
 static const char *tpath(const char *name)
 {
-	static char buf[4][512];
-	static int k;
-	k = (k + 1) % 4;
-	snprintf(buf[k], sizeof buf[k], "%s/%s", tmp, name);
-	return buf[k];
+	return test_path(tmp, name);
 }
 
 static void write_text(const char *name, const char *text)
 {
-	FILE *f = fopen(tpath(name), "w");
-	fputs(text, f);
-	fclose(f);
+	test_write_text(tpath(name), text);
 }
 
 static void esso_ship(pmm_synth_plan *p)
@@ -85,22 +80,6 @@ static pmm_synth_plan *new_plan(double h, double omega)
 	p->speed = U;
 	p->frequency = omega;
 	return p;
-}
-
-static pmm_synth_grid *add_grid(pmm_synth_plan *p, int mode)
-{
-	pmm_synth_grid *g = &p->grid[p->ngrid++];
-	memset(g, 0, sizeof *g);
-	g->mode = mode;
-	snprintf(g->name, sizeof g->name, "mode %c", mode);
-	return g;
-}
-
-static void set_list(pmm_synth_list *l, const double *v, size_t n)
-{
-	l->n = n;
-	for (size_t i = 0; i < n; i++)
-		l->v[i] = v[i];
 }
 
 /* A linear model: Y' = Y'v v' + Y'v. v.' + Y'r r' + Y'r. r.', N' likewise. */
@@ -267,11 +246,11 @@ static void linear_case(double omega, int inertia, int K, double tol, const char
 	if (K)
 		snprintf(p->analysis, sizeof p->analysis, "harmonics = %d\n", K);
 	const double va[] = {0.05, 0.1, 0.2}, ra[] = {0.1, 0.2, 0.3};
-	pmm_synth_grid *g = add_grid(p, 'C');
-	set_list(&g->sway, va, 3);
+	pmm_synth_grid *g = test_add_grid(p, 'C');
+	test_set_list(&g->sway, va, 3);
 	g->sway_kind = PMM_SYNTH_AMP_PRIME;
-	g = add_grid(p, 'D');
-	set_list(&g->yaw, ra, 3);
+	g = test_add_grid(p, 'D');
+	test_set_list(&g->yaw, ra, 3);
 	g->yaw_kind = PMM_SYNTH_AMP_PRIME;
 	pmm_run_result res[8];
 	size_t n = sail(m, p, what, res, 8);
@@ -319,13 +298,13 @@ static void test_static_exact(void)
 	if (!m)
 		return;
 	pmm_synth_plan *p = new_plan(1.5, W);
-	pmm_synth_grid *g = add_grid(p, 'A');
+	pmm_synth_grid *g = test_add_grid(p, 'A');
 	const double drift[] = {-16 * DEG, 8 * DEG}, eta[] = {0.5};
-	set_list(&g->drift, drift, 2);
-	set_list(&g->eta, eta, 1);
-	g = add_grid(p, 'B');
+	test_set_list(&g->drift, drift, 2);
+	test_set_list(&g->eta, eta, 1);
+	g = test_add_grid(p, 'B');
 	const double rud[] = {25 * DEG};
-	set_list(&g->rudder, rud, 1);
+	test_set_list(&g->rudder, rud, 1);
 	p->offset[PMM_CH_Y] = 0.5; /* N */
 	p->prop_rate = 7.5;
 	pmm_run_result res[4];
@@ -378,11 +357,11 @@ static void test_esso_small(void)
 	snprintf(p->analysis, sizeof p->analysis,
 		 "harmonics = 8\nstatic_sway_tolerance = 1 mm\nstatic_yaw_tolerance = 0.05 deg\n");
 	const double va[] = {0.01, 0.02, 0.03}, ra[] = {0.02, 0.04, 0.06};
-	pmm_synth_grid *g = add_grid(p, 'C');
-	set_list(&g->sway, va, 3);
+	pmm_synth_grid *g = test_add_grid(p, 'C');
+	test_set_list(&g->sway, va, 3);
 	g->sway_kind = PMM_SYNTH_AMP_PRIME;
-	g = add_grid(p, 'D');
-	set_list(&g->yaw, ra, 3);
+	g = test_add_grid(p, 'D');
+	test_set_list(&g->yaw, ra, 3);
 	g->yaw_kind = PMM_SYNTH_AMP_PRIME;
 	pmm_run_result res[8];
 	size_t n = sail(m, p, "esso-small", res, 8);
@@ -429,13 +408,13 @@ static void test_noise(void)
 	p->seed = 4242;
 	p->periods = 4;
 	const double va[] = {0.05, 0.1, 0.15, 0.2}, ra[] = {0.1, 0.2, 0.3, 0.4};
-	pmm_synth_grid *g = add_grid(p, 'C');
-	set_list(&g->sway, va, 4);
+	pmm_synth_grid *g = test_add_grid(p, 'C');
+	test_set_list(&g->sway, va, 4);
 	g->sway_kind = PMM_SYNTH_AMP_PRIME;
-	g = add_grid(p, 'D');
-	set_list(&g->yaw, ra, 4);
+	g = test_add_grid(p, 'D');
+	test_set_list(&g->yaw, ra, 4);
 	g->yaw_kind = PMM_SYNTH_AMP_PRIME;
-	add_grid(p, 'A');
+	test_add_grid(p, 'A');
 	pmm_run_result res[12];
 	size_t n = sail(m, p, "noise", res, 12);
 	CHECK(n == 9, "%zu runs", n);
@@ -516,13 +495,13 @@ static void test_reproducible(void)
 	p->noise[PMM_CH_YAW] = 0.01 * DEG;
 	p->digits = 7;
 	p->seed = 77;
-	pmm_synth_grid *g = add_grid(p, 'E');
+	pmm_synth_grid *g = test_add_grid(p, 'E');
 	const double va[] = {0.1}, ra[] = {0.2};
-	set_list(&g->sway, va, 1);
+	test_set_list(&g->sway, va, 1);
 	g->sway_kind = PMM_SYNTH_AMP_PRIME;
-	set_list(&g->yaw, ra, 1);
+	test_set_list(&g->yaw, ra, 1);
 	g->yaw_kind = PMM_SYNTH_AMP_PRIME;
-	add_grid(p, 'A');
+	test_add_grid(p, 'A');
 	pmm_error e;
 	CHECK(pmm_synth_write(m, "m", p, tpath("seed-a"), NULL, &e) == PMM_OK, "%s", e.text);
 	CHECK(pmm_synth_write(m, "m", p, tpath("seed-b"), NULL, &e) == PMM_OK, "%s", e.text);
@@ -627,7 +606,7 @@ static void test_missing_condition(void)
 	if (!m)
 		return;
 	pmm_synth_plan *p = new_plan(2.0, W);  /* the paper tested 2.0 but gave no table */
-	add_grid(p, 'A');
+	test_add_grid(p, 'A');
 	pmm_error e;
 	int st = pmm_synth_write(m, "m", p, tpath("missing"), NULL, &e);
 	CHECK(st == PMM_ENOTFOUND, "status %d", st);
