@@ -1096,7 +1096,7 @@ static int run_yaw_rate(struct parse *p, pmm_run *r)
 	const pmm_mode_desc *d = pmm_mode_find(r->mode);
 	const int arm = d && d->varied == PMM_VARIED_YAW_RATE;
 	if (!why && arm && !(r->yaw_rate != 0 && isfinite(r->yaw_rate)))
-		why = "is a rotating-arm run (mode H) and needs a nonzero yaw_rate (deg/s) or radius (m)";
+		why = "needs a nonzero yaw_rate (deg/s) or radius (m): the yaw rate of the turn, or the arm's radius with r = speed / radius";
 	else if (!why && d && !arm && r->yaw_rate != 0)
 		why = "gives a yaw rate, but only a rotating-arm run (mode H) turns at a constant yaw rate";
 	if (why)

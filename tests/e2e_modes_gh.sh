@@ -63,6 +63,21 @@ done
 grep -q 'h/T 11.9, G β 0°' "$T/rudder.svg" && grep -q 'h/T 11.9, B β 0°' "$T/rudder.svg" ||
 	fail "rudder figure: G runs at beta = 0 not a family of their own"
 
+# bad input: an arm grid without its turn, a turn in a static drift grid,
+# a rotating-arm run without a yaw rate in the campaign: exit 2 with the reason
+sed '/^radius = /d' "$SRC/testdata/modes-gh/plan.ini" >"$T/noturn.ini"
+"$PMM" synth "$MODEL" "$T/noturn.ini" -o "$T/x" 2>"$T/err"
+[ $? -eq 2 ] && grep -q 'rotating arm and needs yaw_rate (deg/s) or radius (m)' "$T/err" ||
+	fail "arm grid without a turn: $(cat "$T/err")"
+sed 's/^drift = -20:4:20 deg$/drift = -20:4:20 deg\nyaw_rate = 1 deg\/s/' "$SRC/testdata/modes-gh/plan.ini" >"$T/aturn.ini"
+"$PMM" synth "$MODEL" "$T/aturn.ini" -o "$T/x" 2>"$T/err"
+[ $? -eq 2 ] && grep -q "unknown key 'yaw_rate' in \[mode A\]" "$T/err" ||
+	fail "yaw_rate in a static drift grid: $(cat "$T/err")"
+sed 's/^\(h11.9-H01,.*\),-0.824777153458,/\1,,/' "$T/c/runs.csv" >"$T/runs2.csv" && mv "$T/runs2.csv" "$T/c/runs.csv"
+"$PMM" harmonics "$T/c/campaign.ini" >/dev/null 2>"$T/err"
+[ $? -eq 2 ] && grep -q "run 'h11.9-H01' (mode H, rotating arm) needs a nonzero yaw_rate" "$T/err" ||
+	fail "arm run without a yaw rate: $(cat "$T/err")"
+
 if [ "$fails" -ne 0 ]; then
 	echo "e2e_modes_gh: $fails failure(s)" >&2
 	exit 1
