@@ -29,7 +29,8 @@ int pmm_runs_repeat(const pmm_run *a, const pmm_run *b, const pmm_repeat_tol *t)
 	if (a->repeat[0] || b->repeat[0])
 		return !strcmp(a->repeat, b->repeat);
 	if (!near_rel(a->speed, b->speed, t->speed) || fabs(a->drift - b->drift) > t->angle ||
-	    fabs(a->rudder - b->rudder) > t->angle || fabs(a->eta - b->eta) > t->eta)
+	    fabs(a->rudder - b->rudder) > t->angle || fabs(a->eta - b->eta) > t->eta ||
+	    !near_rel(a->yaw_rate, b->yaw_rate, t->frequency))  /* a rotating arm's turn (H) */
 		return 0;
 	if (!pmm_mode_is_dynamic(a->mode))
 		return 1;

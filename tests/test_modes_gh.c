@@ -22,6 +22,7 @@
 #include "tmpdir.h"
 
 #include <pmm/pmm.h>
+#include <pmm/repeats.h>
 
 #include <math.h>
 #include <stdio.h>
@@ -147,6 +148,14 @@ static void test_arm_inertia(void)
 	st = pmm_campaign_read(tpath("arm.ini"), &c, &e);
 	CHECK(st == PMM_EDATA && strstr(e.text, "only a rotating-arm run (mode H)"), "turning A run: %s", e.text);
 	pmm_campaign_free(c);
+	/* repeats: arm runs at one drift and rudder angle but other radii are
+	 * other test points; at one radius they repeat */
+	pmm_run a = {.mode = 'H', .h_t = 10, .speed = 1, .eta = 1, .drift = 0.1, .yaw_rate = 0.1}, b = a;
+	pmm_repeat_tol tol;
+	pmm_repeat_tol_default(&tol);
+	CHECK(pmm_runs_repeat(&a, &b, &tol), "one turn: repeats");
+	b.yaw_rate = 0.2;
+	CHECK(!pmm_runs_repeat(&a, &b, &tol), "another turn: not a repeat");
 }
 
 /* ---- a known model sailed through A, B, G, H and fitted back ---- */

@@ -16,7 +16,7 @@ typedef struct pmm_repeat_tol {
 	double angle;       /* drift and rudder, rad, default 0.1 deg */
 	double eta;         /* absolute, default 0.005 */
 	double amplitude;   /* relative, default 0.01 (sway, yaw, surge) */
-	double frequency;   /* relative, default 0.005 */
+	double frequency;   /* relative, default 0.005; also a rotating arm's yaw rate (H) */
 } pmm_repeat_tol;
 
 void pmm_repeat_tol_default(pmm_repeat_tol *t);
