@@ -12,6 +12,7 @@
 #include <pmm/series.h>
 
 #include "runread.h"
+#include "runtable.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -760,6 +761,8 @@ int pmm_analyse_run_samples(const pmm_campaign *c, const pmm_run *r, pmm_run_res
 	int st = start_result(c, r, res, err);
 	if (st != PMM_OK)
 		return st;
+	if (pmm_run_is_table(r))  /* means from a steady-force table: no samples */
+		return pmm_analyse_table_run(c, r, NULL, res, err);
 	pmm_series *s = NULL;
 	struct columns cols;
 	st = pmm_run_read_channels(c, r, &s, &cols, res->note, sizeof res->note, err);
@@ -786,6 +789,10 @@ int pmm_run_log_read(const pmm_campaign *c, const pmm_run *r, pmm_run_log **out,
 	pmm_run_log *l = calloc(1, sizeof *l);
 	if (!l)
 		return pmm_error_set(err, PMM_ENOMEM, r->file, 0, 0, "out of memory");
+	if (pmm_run_is_table(r)) {  /* no log: the table's means are perturbed instead */
+		*out = l;
+		return PMM_OK;
+	}
 	int st = pmm_run_read_channels(c, r, &l->s, &l->cols, l->note, sizeof l->note, err);
 	if (st != PMM_OK) {
 		free(l);
@@ -811,6 +818,8 @@ int pmm_analyse_run_log(const pmm_campaign *c, const pmm_run *r, const pmm_run_l
 		return st;
 	if (!log)
 		return pmm_error_set(err, PMM_EINVAL, NULL, 0, 0, "invalid arguments");
+	if (pmm_run_is_table(r))
+		return pmm_analyse_table_run(c, r, p, res, err);
 	snprintf(res->note, sizeof res->note, "%s", log->note);
 	const pmm_series *s0 = log->s;
 	const size_t n = s0->nrow, nc = s0->ncol;

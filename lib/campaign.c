@@ -11,6 +11,7 @@
 #include "inifile.h"
 #include "textio.h"
 #include "namematch.h"
+#include "runtable.h"
 
 #include <pmm/campaign.h>
 #include <pmm/units.h>
@@ -752,6 +753,9 @@ static int run_set(pmm_run *r, const char *dir, const char *key, const char *val
 	}
 	if (!strcmp(key, "note") || !strcmp(key, "id"))
 		return 0;
+	int tst = pmm_run_table_set(r, key, value, unit, msg, msgsize);
+	if (tst != -2)
+		return tst;
 	if (!strcmp(key, "input")) {
 		static const char *const kinds[] = {"log", "cycle", "fourier"};
 		for (int k = 0; k < 3; k++)
@@ -807,7 +811,8 @@ static int run_set(pmm_run *r, const char *dir, const char *key, const char *val
 static const char run_keys[] =
 	"file, mode, h_T, speed, drift, rudder, eta, sway_amplitude, yaw_amplitude, "
 	"surge_amplitude, frequency, repeat, note, header_line, skip_lines, header, units_row, separator, "
-	"decimal, encoding, zero_window, zero, input";
+	"decimal, encoding, zero_window, zero, input, X, Y, N, X', Y', N', sd_X, sd_Y, sd_N, sd_X', sd_Y', "
+	"sd_N', samples";
 
 static pmm_run *new_run(struct parse *p, const char *id)
 {
@@ -852,6 +857,10 @@ static int run_key(struct parse *p, const char *section, const char *name, const
 		return bad_key(p, section, name, run_keys);
 	if (st == -1)
 		return bad_value(p, section, name, value, msg);
+	if (pmm_run_table_key(name) && !p->cur->table.line) {
+		p->cur->table.line = p->line;
+		p->cur->table.column = value_column(p, value);
+	}
 	return 1;
 }
 
@@ -930,7 +939,8 @@ struct runs_csv {
 static const char *const run_columns[] = {
 	"id", "file", "mode", "h_T", "speed", "drift", "rudder", "eta", "sway_amplitude",
 	"yaw_amplitude", "surge_amplitude", "frequency", "note", "header_line", "skip_lines",
-	"header", "units_row", "separator", "decimal", "encoding", "zero_window", "zero", "input"};
+	"header", "units_row", "separator", "decimal", "encoding", "zero_window", "zero", "input",
+	"X", "Y", "N", "X'", "Y'", "N'", "sd_X", "sd_Y", "sd_N", "sd_X'", "sd_Y'", "sd_N'", "samples"};
 
 static int unknown_runs_column(struct parse *p, long line, char **field, size_t n, size_t j,
 			       const char *key)
@@ -979,6 +989,9 @@ static int runs_row(void *user, long line, char **field, size_t n)
 			if (strcmp(rc->key[j], "id") &&
 			    run_set(&probe, "", rc->key[j], "", NULL, msg, sizeof msg) == -2)
 				return unknown_runs_column(p, line, field, n, j, rc->key[j]);
+			if (pmm_run_table_header(rc->key[j], rc->unit[j], msg, sizeof msg) != 0)
+				return pmm_error_set(p->err, PMM_EPARSE, p->path, line, (long)j + 1, "column '%s': %s",
+						     rc->key[j], msg);
 		}
 		if (!has_id)
 			return pmm_error_set(p->err, PMM_EDATA, p->path, line, 0,
@@ -1001,11 +1014,15 @@ static int runs_row(void *user, long line, char **field, size_t n)
 		char msg[256];
 		if (!strcmp(rc->key[j], "id") || !strcmp(rc->key[j], "note"))
 			continue;
-		if (!*field[j] && strcmp(rc->key[j], "file") && strcmp(rc->key[j], "mode"))
-			continue;  /* an empty cell keeps the default */
+		if (!*field[j] && strcmp(rc->key[j], "mode"))
+			continue;  /* an empty cell keeps the default (an empty file: a table row) */
 		if (run_set(r, p->c->dir, rc->key[j], field[j], rc->unit[j], msg, sizeof msg) != 0)
 			return pmm_error_set(p->err, PMM_EPARSE, p->path, line, (long)j + 1, "column '%s': %s",
 					     rc->key[j], msg);
+		if (pmm_run_table_key(rc->key[j]) && !r->table.line) {
+			r->table.line = line;
+			r->table.column = (long)j + 1;
+		}
 	}
 	return PMM_OK;
 }
@@ -1083,8 +1100,9 @@ static int check_run(struct parse *p, const pmm_run *r)
 	const char *why = NULL;
 	if (!r->mode)
 		why = "has no mode (A-F)";
-	else if (!r->file[0])
-		why = "has no file";
+	else if (!r->file[0] && !pmm_run_is_table(r))
+		why = "has neither a log (file) nor steady forces (X, Y, N or X', Y', N' of a steady-force "
+		      "table): give one";
 	else if (!(r->h_t > 1.0))
 		why = "needs h_T > 1 (water depth / draught)";
 	else if (!(r->speed > 0))
@@ -1163,7 +1181,9 @@ int pmm_campaign_read(const char *path, pmm_campaign **out, pmm_error *err)
 		r->pre.dynamometer_x = c->pre.dynamometer_x;
 		r->pre.lowpass = c->pre.lowpass;
 		r->pre.decimate = c->pre.decimate;
-		st = check_run(&p, r);
+		st = pmm_run_table_finish(r, err);
+		if (st == PMM_OK)
+			st = check_run(&p, r);
 	}
 	if (st == PMM_OK)
 		st = pmm_unc_spec_check(&c->uncertainty, err);

@@ -594,6 +594,8 @@ int pmm_campaign_fit_run(const pmm_campaign *c, const pmm_campaign_fit_opts *o,
 	for (size_t k = 0; st == PMM_OK && k < f->ncond; k++)
 		for (int e = 0; st == PMM_OK && e < 3; e++)
 			st = fit_equation(&x, &f->cond[k], e);
+	if (st == PMM_OK)  /* repeat runs: their pure error where it is the larger (pmm/pureerror.h) */
+		st = pmm_campaign_fit_pure_error(c, res, f);
 	if (st == PMM_OK)
 		st = build_model(c, res, f);
 	f->nrun = c->nrun;

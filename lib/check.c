@@ -128,11 +128,36 @@ static int check_fourier(const pmm_campaign *c, const pmm_run *r, pmm_check_run 
 	return st;
 }
 
+/* A steady run given by its means in a steady-force table: X, Y, N come
+ * from the runs list, in SI (or primed); there is no log to read. */
+static int check_table(const pmm_run *r, pmm_check_run *cr)
+{
+	static const int id[3] = {PMM_CH_X, PMM_CH_Y, PMM_CH_N};
+	const pmm_run_table *t = &r->table;
+	for (int k = 0; k < 3; k++) {
+		pmm_check_channel *ch = &cr->ch[id[k]];
+		const int primed = (t->primed >> k) & 1;
+		ch->derived = 1;  /* given, not read from a column */
+		ch->found_by = "table";
+		snprintf(ch->column, sizeof ch->column, "%s%s, line %ld", pmm_channel_key(id[k]), primed ? "'" : "",
+			 t->line);
+		snprintf(ch->unit, sizeof ch->unit, "%s", primed ? "-" : pmm_unit_si(pmm_channel_quantity(id[k])));
+		ch->unit_from = primed ? "table (prime system)" : "table (in SI)";
+		ch->factor = 1.0;
+	}
+	char w[200];
+	snprintf(w, sizeof w, "steady-force table: the means are given (%s%s), no log: no sampling, trend or "
+		 "window check", t->sd_given ? "with sd" : "no sd", t->samples > 0 ? ", samples" : "");
+	return add_warning(cr, w);
+}
+
 static int check_run(const pmm_campaign *c, const pmm_run *r, pmm_check_run *cr)
 {
 	cr->run = r;
 	pmm_error e;
 	pmm_error_clear(&e);
+	if (pmm_run_is_table(r))
+		return check_table(r, cr);
 	if (r->input == PMM_INPUT_FOURIER)
 		return check_fourier(c, r, cr);
 	pmm_series_header_info h;

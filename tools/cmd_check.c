@@ -129,13 +129,18 @@ static void people_report(const pmm_campaign *c, const pmm_check_report *rep, in
 		const pmm_check_run *cr = &rep->run[i];
 		const pmm_run *r = cr->run;
 		const char *verdict = cr->nproblem ? "PROBLEM" : cr->nwarning ? "warning" : "ok";
+		char file[PMM_PATH_MAX + 64];
+		if (pmm_run_is_table(r))
+			snprintf(file, sizeof file, "none: a steady-force table row (%s line %ld)", r->source, r->table.line);
+		else
+			snprintf(file, sizeof file, "%s", r->file);
 		if (md) {
 			printf("## run %s: %s\n\n", r->id, verdict);
-			printf("- file: `%s`\n- mode %c (%s), h/T %g, speed %.6g m/s (Fn %.4f)", r->file, r->mode,
+			printf("- file: `%s`\n- mode %c (%s), h/T %g, speed %.6g m/s (Fn %.4f)", file, r->mode,
 			       pmm_mode_name(r->mode), r->h_t, r->speed, r->speed / sqrt(G_ACCEL * c->ship.lpp));
 		} else {
 			printf("\nrun %s: %s\n  file %s\n  mode %c (%s), h/T %g, speed %.6g m/s (Fn %.4f)", r->id,
-			       verdict, r->file, r->mode, pmm_mode_name(r->mode), r->h_t, r->speed,
+			       verdict, file, r->mode, pmm_mode_name(r->mode), r->h_t, r->speed,
 			       r->speed / sqrt(G_ACCEL * c->ship.lpp));
 		}
 		if (pmm_mode_is_dynamic(r->mode))

@@ -2,6 +2,7 @@
  * chosen modes, for each condition (h/T, Fn) of a campaign, with term
  * selection and a Table-2 significance report per condition. */
 #include "commands.h"
+#include "fit_repeats.h"
 
 #include <pmm/condition.h>
 #include <pmm/analysis.h>
@@ -374,7 +375,7 @@ static int same_condition(const pmm_run_result *r, const struct condition *c)
  * columns (names and values) of both. */
 static int select_and_report(const pmm_design *d, const pmm_run_result *res, const char *title,
 			     const char *note_rows, const char *key_names, const char *key_values,
-			     const struct opts *o)
+			     const struct opts *o, size_t nres, const size_t *label)
 {
 	unsigned char fin[MAXTERMS] = {0}, fout[MAXTERMS] = {0};
 	for (int pass = 0; pass < 2; pass++)
@@ -401,6 +402,10 @@ static int select_and_report(const pmm_design *d, const pmm_run_result *res, con
 	pmm_error err = {0};
 	int st = pmm_select(d, &so, &sel, &err);
 	int code = PMM_EXIT_OK;
+	/* repeat runs: their pure error where it is the larger estimate */
+	pmm_pure_error pe = {.dof = 0};
+	if (st == PMM_OK && label && pmm_pure_error_rows(d, label, &pe) == PMM_OK)
+		pmm_pure_error_apply(sel->step[sel->chosen].fit, &pe);
 	if (sel) {
 		pmm_report_opts ro = o->rep;
 		ro.title = title;
@@ -414,6 +419,16 @@ static int select_and_report(const pmm_design *d, const pmm_run_result *res, con
 			*o->csv_started = 1;
 		else
 			printf("\n");
+		if (label && pe.dof > 0) {  /* CSV: on stderr, so that stdout stays one table */
+			FILE *to = ro.format == PMM_REPORT_CSV ? stderr : stdout;
+			const int md = ro.format == PMM_REPORT_MARKDOWN;
+			char what[240];
+			if (pmm_fit_print_repeats(to, res, nres, label, md, title) != PMM_OK)
+				code = PMM_EXIT_FAIL;
+			snprintf(what, sizeof what, "equation %c", "XYN"[d->eq]);
+			pmm_fit_print_precision(to, what, &pe, md);
+			fprintf(to, "\n");
+		}
 		if (o->rows_out) {
 			ro.no_header = *o->rows_started;
 			if (pmm_report_rows(o->rows_out, d, sel->step[sel->chosen].fit, res, o->rows_cols, o->nrows_cols,
@@ -465,7 +480,22 @@ static int fit_condition(const pmm_campaign *c, const pmm_run_result *res, size_
 		 pmm_report_real(f, sizeof f, cond->fn));
 	const char *rows = o->rows == 'h' ? "steady means and harmonic components"
 			   : o->rows == 'r' ? "rebuilt time rows" : "logged samples";
-	int code = select_and_report(d, res, title, rows, kn, kv, o);
+	/* the repeat runs among the condition's rows (time rows are not pooled) */
+	size_t *label = malloc((nres ? nres : 1) * sizeof *label);
+	unsigned char *use = malloc(nres ? nres : 1);
+	if (!label || !use) {
+		free(label);
+		free(use);
+		pmm_design_free(d);
+		return PMM_EXIT_FAIL;
+	}
+	for (size_t k = 0; k < nres; k++)
+		use[k] = !res[k].flags && pmm_run_in_condition(&res[k], cond->h_t, cond->fn) &&
+			 strchr(o->modes, res[k].mode);
+	int nrep = pmm_repeat_labels(c, res, nres, use, label) > 0;
+	int code = select_and_report(d, res, title, rows, kn, kv, o, nres, nrep ? label : NULL);
+	free(label);
+	free(use);
 	pmm_design_free(d);
 	return code;
 }
@@ -484,7 +514,7 @@ static int fit_table(const struct opts *o)
 	/* a table's columns are its own numbers: no 1e5 factor */
 	struct opts to = *o;
 	to.rep.scale = 1;
-	int code = select_and_report(d, NULL, title, "the table's rows", NULL, NULL, &to);
+	int code = select_and_report(d, NULL, title, "the table's rows", NULL, NULL, &to, 0, NULL);
 	pmm_design_free(d);
 	return code;
 }
@@ -749,6 +779,9 @@ static int fit_all(const pmm_campaign *c, const struct opts *o)
 	for (size_t k = 0; k < f->ncond; k++)
 		if (f->cond[k].note[0])
 			fprintf(stderr, "pmm fit: %s\n", f->cond[k].note);
+	if (code == PMM_EXIT_OK && pmm_fit_print_campaign_repeats(csv ? stderr : stdout, c, f,
+								  o->rep.format == PMM_REPORT_MARKDOWN) != PMM_OK)
+		code = PMM_EXIT_FAIL;
 	if (f->nleft && !csv) {
 		printf("left out (flagged by the harmonic analysis):");
 		for (size_t i = 0; i < f->nleft; i++)

@@ -126,6 +126,24 @@ enum {
 	PMM_INPUT_FOURIER = 2  /* a table of Fourier coefficients per channel */
 };
 
+/* The means of a steady run given in a steady-force table instead of a log
+ * (runs-list columns or [run ID] keys X, Y, N or X', Y', N', sd_X ...,
+ * samples: docs/campaign-format.md, "Steady-force tables"). Index 0 X, 1 Y,
+ * 2 N. */
+typedef struct pmm_run_table {
+	unsigned given;              /* bit k: force k given (dimensional or primed) */
+	unsigned primed;             /* bit k: given primed (X'), else in SI (N, N m) */
+	unsigned sd_given;           /* bit k: its standard deviation given */
+	unsigned sd_unit;            /* bit k: the sd carried a unit of its own (private) */
+	unsigned sd_primed;          /* bit k: the sd was given as sd_X' (private) */
+	double force[3];             /* the mean: N, N, N m, or primed */
+	double sd[3];                /* the standard deviation of the samples behind it, same kind */
+	double unit[3];              /* the SI factor of the force's unit (private: an sd
+				      * without a unit of its own takes it) */
+	double samples;              /* the sample count behind each mean; 0: not given */
+	long line, column;           /* where the run's first force was given */
+} pmm_run_table;
+
 /* One run of the test programme. Nominal values from the campaign. */
 typedef struct pmm_run {
 	char id[PMM_NAME_MAX];
@@ -148,6 +166,7 @@ typedef struct pmm_run {
 	int input;                   /* PMM_INPUT_LOG, _CYCLE or _FOURIER (dynamic runs only) */
 	pmm_preprocess pre;          /* [preprocess], with the run's own zero_window / zero */
 	int zero_set;                /* the run gave zero_window or zero itself (private) */
+	pmm_run_table table;         /* a steady run given by its means: table.given != 0, no file */
 } pmm_run;
 
 typedef struct pmm_campaign {
@@ -176,6 +195,9 @@ typedef struct pmm_campaign {
 int pmm_campaign_read(const char *path, pmm_campaign **out, pmm_error *err);
 
 void pmm_campaign_free(pmm_campaign *c);
+
+/* Non-zero when run r is given by its means in a steady-force table (no log). */
+int pmm_run_is_table(const pmm_run *r);
 
 /* Looks a run up by id; NULL if absent. */
 const pmm_run *pmm_campaign_find_run(const pmm_campaign *c, const char *id);

@@ -20,6 +20,7 @@
 #include <pmm/campaign.h>
 #include <pmm/design.h>
 #include <pmm/model.h>
+#include <pmm/pureerror.h>
 #include <pmm/select.h>
 
 enum { PMM_FIT_SEQUENTIAL = 0, PMM_FIT_JOINT = 1 };
@@ -46,6 +47,8 @@ typedef struct pmm_fit_stage {
 	pmm_select_result *sel;
 	pmm_regress_result *final;  /* the chosen model's fit (joint: sparse path) */
 	unsigned char *chosen;      /* per design column: in the chosen model */
+	pmm_pure_error pe;          /* the repeat runs' pure error of its rows, and whether it
+				     * replaced the regression's estimate (pmm/pureerror.h) */
 } pmm_fit_stage;
 
 /* The chosen model's fit of a stage (the joint stage's sparse one, else the

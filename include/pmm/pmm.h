@@ -26,6 +26,7 @@
 #include <pmm/structure.h>
 #include <pmm/design.h>
 #include <pmm/campaignfit.h>
+#include <pmm/pureerror.h>
 #include <pmm/report.h>
 #include <pmm/interp.h>
 #include <pmm/parallel.h>

@@ -167,3 +167,18 @@ case("runs_csv_nul_in_path", ["2", "runs.csv:2:", "a NUL byte at byte 7 of the l
 case("runs_csv_control_in_path", ["2", "runs.csv:2:2:", "control character (byte 0x1b at position 4)"],
      campaign("", extra="runs = runs.csv\n"),
      {"runs.csv": "id,file,mode,h_T,speed,frequency [rad/s]\nC1,run\x1b.csv,C,11.9,0.5848,0.3768\n", "run.csv": good})
+
+# ---- issue 14: steady-force tables (docs/campaign-format.md) ----
+TABLE = campaign("", extra="runs = runs.csv\n")
+case("steady_table_force_unit", ["2", "runs.csv:1:7:", "column 'Y': 'deg' is a unit of angle, not of force: Y takes N, kN, kgf"],
+     TABLE, {"runs.csv": "id,mode,h_T,speed [m/s],drift [deg],X [N],Y [deg],N [N*m]\nA1,A,11.9,0.5848,4,-0.5,12.1,30.2\n"})
+case("steady_table_X_and_X_primed", ["2", "runs.csv:3:9:", "both X and X' are given"],
+     TABLE, {"runs.csv": "id,mode,h_T,speed [m/s],drift [deg],X [N],Y [N],N [N*m],X'\n"
+                         "A1,A,11.9,0.5848,4,-0.5,12.1,30.2,\nA2,A,11.9,0.5848,8,-0.9,24.5,61.0,-0.00004\n"})
+case("steady_table_dynamic_mode", ["2", "runs.csv:2:8:", "run 'C1' is mode C (pure sway), a dynamic mode, but gives steady forces",
+                                   "give this run's log in 'file' instead"],
+     TABLE, {"runs.csv": "id,mode,h_T,speed [m/s],frequency [rad/s],sway_amplitude [m],file,Y [N],N [N*m],X [N]\n"
+                         "C1,C,11.9,0.5848,0.3768,0.2,,12.1,30.2,-0.5\n"})
+case("steady_table_neither_file_nor_forces", ["2", "runs.csv:3:", "run 'A2' has neither a log (file) nor steady forces"],
+     TABLE, {"runs.csv": "id,mode,h_T,speed [m/s],drift [deg],file,X [N],Y [N],N [N*m]\n"
+                         "A1,A,11.9,0.5848,4,,-0.5,12.1,30.2\nA2,A,11.9,0.5848,8,,,,\n"})

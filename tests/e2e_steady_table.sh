@@ -1,0 +1,52 @@
+#!/bin/sh
+# Steady-force tables on testdata/steady-table (static drift and rudder runs,
+# most given as a report's table of means, a few as logs): pmm check says
+# which runs are table rows; pmm harmonics gives a table row's X', Y', N' as
+# its means over 1/2 rho U^2 L^2 (L^3) with the row's own speed, and its
+# standard error as sd / sqrt(samples); pmm fit fits the mixed campaign and
+# gives the Y'v of the same campaign analysed from all its logs (-2420.2e-5,
+# measured on the logs of plan.ini: the table holds their means to 6
+# digits); pmm plot fit draws it.
+# Usage: sh e2e_steady_table.sh PMM_BINARY SOURCE_DIR
+set -u
+PMM=$1
+SRC=$2
+C=$SRC/testdata/steady-table/campaign.ini
+T=$(mktemp -d "${TMPDIR:-/tmp}/pmm-e2e-steady-table.XXXXXX") || exit 1
+trap 'rm -rf "$T"' EXIT INT TERM
+pass=0 fails=0
+check() { if eval "$2"; then pass=$((pass + 1)); else echo "FAIL: $1" >&2; fails=$((fails + 1)); fi; }
+
+"$PMM" check "$C" >"$T/check" 2>"$T/check.err"
+rc=$?
+check "check: exit $rc" '[ "$rc" -eq 0 ]'
+check "check: table rows named" 'grep -A1 "^run h11.9-A02:" "$T/check" | grep -q "none: a steady-force table row (.*runs.csv line 7)"'
+check "check: logged rows read" 'grep -A1 "^run h11.9-A01: ok" "$T/check" | grep -q "runs/h11.9-A01.csv"'
+
+"$PMM" harmonics "$C" >"$T/h.csv" 2>"$T/h.err"
+rc=$?
+check "harmonics: exit $rc" '[ "$rc" -eq 0 ]'
+check "harmonics: 18 runs, all ok" '[ "$(grep -c ",ok$" "$T/h.csv")" -eq 18 ]'
+# run A02: speed 0.584805 m/s, Y -87.7947 N (sd 0.202 N, 180 samples), N -177.584 N*m
+awk -F, '$1 == "h11.9-A02" { q = 0.5 * 1000 * 0.584805 ^ 2; L = 8.125;
+	y = -87.7947 / (q * L * L); n = -177.584 / (q * L ^ 3); se = 0.202 / (q * L * L) / sqrt(180);
+	ok = ($4 == 0.584805 && $10 == 180 && ($25 - y) ^ 2 < (1e-12 * y) ^ 2 &&
+	      ($28 - n) ^ 2 < (1e-12 * n) ^ 2 && ($34 - se) ^ 2 < (1e-12 * se) ^ 2) }
+	END { exit !ok }' "$T/h.csv"
+rc=$?
+check "harmonics: U, samples, Y', N', se Y' of a table row by hand" '[ "$rc" -eq 0 ]'
+
+"$PMM" fit -e Y -m AB --terms "v v|v| d d|d| ddd" --select none "$C" >"$T/fit" 2>"$T/fit.err"
+rc=$?
+check "fit: exit $rc" '[ "$rc" -eq 0 ]'
+check "fit: 18 runs in one condition" 'grep -q "h/T 11.9, Fn 0.0655: 18 runs, 18 rows" "$T/fit"'
+awk '$1 == "1<" { found = ($2 > -2420.7 && $2 < -2419.7) } END { exit !found }' "$T/fit"
+rc=$?
+check "fit: the Y'v of the all-log fit" '[ "$rc" -eq 0 ]'
+
+"$PMM" plot fit drift -o "$T/drift.svg" "$T/h.csv" >/dev/null 2>"$T/plot.err"
+rc=$?
+check "plot fit drift: exit $rc" '[ "$rc" -eq 0 ] && [ -s "$T/drift.svg" ]'
+
+echo "$pass passed, $fails failed"
+[ "$fails" -eq 0 ]
