@@ -6,11 +6,12 @@
 # standard error as sd / sqrt(samples); pmm fit fits the mixed campaign and
 # gives the Y'v of the same campaign analysed from all its logs (-2420.2e-5,
 # measured on the logs of plan.ini: the table holds their means to 6
-# digits); pmm plot fit draws it.
+# digits), and reports the two repeated points with the precision rule's
+# verdict; pmm plot fit draws it.
 # Usage: sh e2e_steady_table.sh PMM_BINARY SOURCE_DIR
 set -u
 PMM=$1
-SRC=$2
+SRC=$(cd "$2" && pwd)
 C=$SRC/testdata/steady-table/campaign.ini
 T=$(mktemp -d "${TMPDIR:-/tmp}/pmm-e2e-steady-table.XXXXXX") || exit 1
 trap 'rm -rf "$T"' EXIT INT TERM
@@ -26,7 +27,7 @@ check "check: logged rows read" 'grep -A1 "^run h11.9-A01: ok" "$T/check" | grep
 "$PMM" harmonics "$C" >"$T/h.csv" 2>"$T/h.err"
 rc=$?
 check "harmonics: exit $rc" '[ "$rc" -eq 0 ]'
-check "harmonics: 18 runs, all ok" '[ "$(grep -c ",ok$" "$T/h.csv")" -eq 18 ]'
+check "harmonics: 20 runs, all ok" '[ "$(grep -c ",ok$" "$T/h.csv")" -eq 20 ]'
 # run A02: speed 0.584805 m/s, Y -87.7947 N (sd 0.202 N, 180 samples), N -177.584 N*m
 awk -F, '$1 == "h11.9-A02" { q = 0.5 * 1000 * 0.584805 ^ 2; L = 8.125;
 	y = -87.7947 / (q * L * L); n = -177.584 / (q * L ^ 3); se = 0.202 / (q * L * L) / sqrt(180);
@@ -36,10 +37,21 @@ awk -F, '$1 == "h11.9-A02" { q = 0.5 * 1000 * 0.584805 ^ 2; L = 8.125;
 rc=$?
 check "harmonics: U, samples, Y', N', se Y' of a table row by hand" '[ "$rc" -eq 0 ]'
 
-"$PMM" fit -e Y -m AB --terms "v v|v| d d|d| ddd" --select none "$C" >"$T/fit" 2>"$T/fit.err"
+"$PMM" fit -e Y -m AB --terms "v v|v| d d|d| ddd" --select none "$C" >"$T/fit0" 2>"$T/fit0.err"
 rc=$?
 check "fit: exit $rc" '[ "$rc" -eq 0 ]'
-check "fit: 18 runs in one condition" 'grep -q "h/T 11.9, Fn 0.0655: 18 runs, 18 rows" "$T/fit"'
+check "fit: 20 runs in one condition" 'grep -q "h/T 11.9, Fn 0.0655: 20 runs, 20 rows" "$T/fit0"'
+check "fit: the two repeated points reported" 'grep -q "2 repeated test points, pure-error dof 2" "$T/fit0"'
+check "fit: a point, its runs" 'grep -q "beta 8 deg, delta 0 deg, eta 1; h11.9-A08 h11.9-A08-repeat$" "$T/fit0"'
+check "fit: the precision estimate kept" 'grep -q "precision, equation Y: the residual mean square .* the regression.s estimate is kept" "$T/fit0"'
+
+# the same runs without the two repeats: the runs of the all-log fit
+mkdir "$T/c" && cp "$SRC/testdata/steady-table/campaign.ini" "$T/c/" && ln -s "$SRC/testdata/steady-table/runs" "$T/c/runs" &&
+	grep -v repeat "$SRC/testdata/steady-table/runs.csv" >"$T/c/runs.csv"
+"$PMM" fit -e Y -m AB --terms "v v|v| d d|d| ddd" --select none "$T/c/campaign.ini" >"$T/fit" 2>"$T/fit.err"
+rc=$?
+check "fit without repeats: exit $rc" '[ "$rc" -eq 0 ]'
+check "fit without repeats: 18 runs in one condition" 'grep -q "h/T 11.9, Fn 0.0655: 18 runs, 18 rows" "$T/fit"'
 awk '$1 == "1<" { found = ($2 > -2420.7 && $2 < -2419.7) } END { exit !found }' "$T/fit"
 rc=$?
 check "fit: the Y'v of the all-log fit" '[ "$rc" -eq 0 ]'

@@ -423,7 +423,7 @@ static int select_and_report(const pmm_design *d, const pmm_run_result *res, con
 			FILE *to = ro.format == PMM_REPORT_CSV ? stderr : stdout;
 			const int md = ro.format == PMM_REPORT_MARKDOWN;
 			char what[240];
-			if (pmm_fit_print_repeats(to, res, nres, label, md, title) != PMM_OK)
+			if (pmm_fit_print_repeats(to, res, nres, label, md, "the rows of the report above") != PMM_OK)
 				code = PMM_EXIT_FAIL;
 			snprintf(what, sizeof what, "equation %c", "XYN"[d->eq]);
 			pmm_fit_print_precision(to, what, &pe, md);
