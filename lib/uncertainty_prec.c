@@ -160,7 +160,9 @@ static void stage_cov(const unc_eng *E, const pmm_fit_stage *fs, const double *A
 {
 	const pmm_design *D = fs->design;
 	const pmm_regress_result *r = pmm_fit_stage_result(fs);
-	const double s2 = r->s * r->s;
+	/* the variance the fit's own SEs use: s^2, or the repeats' pure error
+	 * where it was the larger (pmm/pureerror.h) */
+	const double s2 = fs->pe.used ? fs->pe.var : r->s * r->s;
 	const int joint = !strcmp(fs->name, "joint");
 	for (size_t a = 0; a < k * k; a++)
 		C[a] = 0;
