@@ -42,7 +42,19 @@ static inline void fuzz_check_campaign(const pmm_campaign *c)
 	for (size_t i = 0; i < c->nrun; i++) {
 		const pmm_run *r = &c->run[i];
 		FUZZ_ASSERT(r->mode >= 'A' && r->mode <= 'F', "mode %d", r->mode);
-		FUZZ_ASSERT(r->file[0] && memchr(r->file, '\0', sizeof r->file), "file");
+		FUZZ_ASSERT(memchr(r->file, '\0', sizeof r->file), "file not terminated");
+		/* a run has a log, or is a steady-force table row (steady, all
+		 * three forces given, finite, and sds not negative) */
+		FUZZ_ASSERT(r->file[0] || pmm_run_is_table(r), "run %s: neither a file nor forces", r->id);
+		if (pmm_run_is_table(r)) {
+			const pmm_run_table *t = &r->table;
+			FUZZ_ASSERT(!pmm_mode_is_dynamic(r->mode) && t->given == 7, "run %s: table of mode %c, forces %u",
+				    r->id, r->mode, t->given);
+			for (int k = 0; k < 3; k++)
+				FUZZ_ASSERT(isfinite(t->force[k]) && (!((t->sd_given >> k) & 1) || (isfinite(t->sd[k]) &&
+													t->sd[k] >= 0)),
+					    "run %s: table force %d %g sd %g", r->id, k, t->force[k], t->sd[k]);
+		}
 		FUZZ_ASSERT(memchr(r->id, '\0', sizeof r->id), "id not terminated");
 		FUZZ_ASSERT(isfinite(r->h_t) && r->h_t > 1, "h_T %g", r->h_t);
 		FUZZ_ASSERT(fuzz_positive(r->speed), "speed %g", r->speed);
