@@ -80,6 +80,7 @@ struct parse {
 	size_t line_size;
 	char runs_file[PMM_PATH_MAX];
 	long runs_line;
+	long runs_file_column; /* the runs list's 'file' column, 1-based; 0: none */
 	struct ship_in ship;
 	int has_inertia_removal;
 	int analysis_lpp_pending;
@@ -984,6 +985,8 @@ static int runs_row(void *user, long line, char **field, size_t n)
 			if (!rc->key[j] || (b && !rc->unit[j]))
 				return pmm_error_set(p->err, PMM_ENOMEM, p->path, line, 0, "out of memory");
 			has_id |= !strcmp(rc->key[j], "id");
+			if (!strcmp(rc->key[j], "file"))
+				p->runs_file_column = (long)j + 1;
 			pmm_run probe = {0};
 			char msg[256];
 			if (strcmp(rc->key[j], "id") &&
@@ -1098,9 +1101,10 @@ static int finish_ship(struct parse *p)
 static int check_run(struct parse *p, const pmm_run *r)
 {
 	const char *why = NULL;
+	int nofile = 0;
 	if (!r->mode)
 		why = "has no mode (A-F)";
-	else if (!r->file[0] && !pmm_run_is_table(r))
+	else if ((nofile = !r->file[0] && !pmm_run_is_table(r)))
 		why = "has neither a log (file) nor steady forces (X, Y, N or X', Y', N' of a steady-force "
 		      "table): give one";
 	else if (!(r->h_t > 1.0))
@@ -1113,8 +1117,10 @@ static int check_run(struct parse *p, const pmm_run *r)
 		why = "has an implausible eta (|eta| >= 10)";
 	else if (r->input != PMM_INPUT_LOG && !pmm_mode_is_dynamic(r->mode))
 		why = "is static: input = cycle or fourier is for dynamic runs (C-F)";
+	/* a runs-list row without a log points at its empty file cell */
+	long col = nofile && strcmp(r->source, p->path) ? p->runs_file_column : 0;
 	if (why)
-		return pmm_error_set(p->err, PMM_EDATA, r->source, r->line, 0, "run '%s' %s", r->id, why);
+		return pmm_error_set(p->err, PMM_EDATA, r->source, r->line, col, "run '%s' %s", r->id, why);
 	return PMM_OK;
 }
 

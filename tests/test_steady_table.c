@@ -357,7 +357,7 @@ static void bad_input(void)
 	    "both X and X' are given");
 	bad("a force row of a dynamic mode", "id,mode,h_T,speed,frequency,Y,N,X\nR1,C,2,0.5,0.4,2,3,1\n", PMM_EDATA, 2,
 	    6, "mode C (pure sway), a dynamic mode, but gives steady forces");
-	bad("neither a file nor forces", "id,mode,h_T,speed,file,X,Y,N\nR1,A,2,0.5,,,,\n", PMM_EDATA, 2, 0,
+	bad("neither a file nor forces", "id,mode,h_T,speed,file,X,Y,N\nR1,A,2,0.5,,,,\n", PMM_EDATA, 2, 5,
 	    "has neither a log (file) nor steady forces");
 	bad("a file and forces", "id,mode,h_T,speed,file,X,Y,N\nR1,A,2,0.5,r.csv,1,2,3\n", PMM_EDATA, 2, 6,
 	    "gives both a log (file) and steady forces");

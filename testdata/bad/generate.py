@@ -179,6 +179,6 @@ case("steady_table_dynamic_mode", ["2", "runs.csv:2:8:", "run 'C1' is mode C (pu
                                    "give this run's log in 'file' instead"],
      TABLE, {"runs.csv": "id,mode,h_T,speed [m/s],frequency [rad/s],sway_amplitude [m],file,Y [N],N [N*m],X [N]\n"
                          "C1,C,11.9,0.5848,0.3768,0.2,,12.1,30.2,-0.5\n"})
-case("steady_table_neither_file_nor_forces", ["2", "runs.csv:3:", "run 'A2' has neither a log (file) nor steady forces"],
+case("steady_table_neither_file_nor_forces", ["2", "runs.csv:3:6:", "run 'A2' has neither a log (file) nor steady forces"],
      TABLE, {"runs.csv": "id,mode,h_T,speed [m/s],drift [deg],file,X [N],Y [N],N [N*m]\n"
                          "A1,A,11.9,0.5848,4,,-0.5,12.1,30.2\nA2,A,11.9,0.5848,8,,,,\n"})
