@@ -11,6 +11,7 @@
 #include <pmm/design.h>
 #include <pmm/series.h>
 
+#include "analysis_quality.h"
 #include "runread.h"
 
 #include <math.h>
@@ -24,7 +25,8 @@
 char *pmm_flags_text(unsigned flags, char *buf, size_t size)
 {
 	static const char *const names[] = {"frequency", "snr", "harmonics", "trend",
-					    "amplitude", "irregular", "short", "mode"};
+					    "amplitude", "irregular", "short", "mode",
+					    "spike", "dead", "nonfinite"};
 	size_t n = 0;
 	buf[0] = '\0';
 	for (unsigned i = 0; i < sizeof names / sizeof names[0]; i++)
@@ -46,40 +48,6 @@ static double *channel(const pmm_series *s, const struct columns *cols, int id)
 
 /* ---- the time base ---- */
 
-/* The k-th smallest of x[0..n) (x is reordered): Hoare's selection, O(n) on
- * average, because sorting every run's time steps to find their median cost
- * more than parsing them. */
-static double nth_smallest(double *x, size_t n, size_t k)
-{
-	size_t lo = 0, hi = n - 1;
-	while (lo < hi) {
-		double pivot = x[lo + (hi - lo) / 2];
-		size_t i = lo, j = hi;
-		while (i <= j) {
-			while (x[i] < pivot)
-				i++;
-			while (x[j] > pivot)
-				j--;
-			if (i <= j) {
-				double t = x[i];
-				x[i] = x[j];
-				x[j] = t;
-				i++;
-				if (j == 0)
-					break;
-				j--;
-			}
-		}
-		if (k <= j)
-			hi = j;
-		else if (k >= i)
-			lo = i;
-		else
-			return x[k];
-	}
-	return x[k];
-}
-
 int pmm_run_check_time(const pmm_campaign *c, const pmm_run *r, const pmm_series *s,
 		       const double *t, double *jitter, double *median_step, pmm_error *err)
 {
@@ -98,7 +66,7 @@ int pmm_run_check_time(const pmm_campaign *c, const pmm_run *r, const pmm_series
 		return pmm_error_set(err, PMM_ENOMEM, r->file, 0, 0, "out of memory");
 	for (size_t i = 1; i < n; i++)
 		dt[i - 1] = t[i] - t[i - 1];
-	double med = nth_smallest(dt, n - 1, (n - 1) / 2);
+	double med = pmm_nth_smallest(dt, n - 1, (n - 1) / 2);
 	free(dt);
 	if (median_step)
 		*median_step = med;
@@ -203,27 +171,12 @@ static int analyse_steady(const pmm_campaign *c, const pmm_run *r, const pmm_ser
 	if (n - i0 < 8)
 		return pmm_error_set(err, PMM_EDATA, r->file, 0, 0,
 				     "steady window empty: steady_skip leaves %zu samples", n - i0);
-	const double *y = channel(s, cols, PMM_CH_SWAY), *psi = channel(s, cols, PMM_CH_YAW);
-	if (y) {
-		struct stats sy = window_stats(t, y, i0, n);
-		if (sy.sd * M_SQRT2 > c->analysis.static_sway_tol)
-			return pmm_error_set(err, PMM_EDATA, r->file, 0, 0,
-					     "run '%s' is declared mode %c (%s) but its sway position moves "
-					     "(amplitude about %.4g m > static_sway_tolerance %.4g m)",
-					     r->id, r->mode, pmm_mode_name(r->mode), sy.sd * M_SQRT2,
-					     c->analysis.static_sway_tol);
-	}
-	if (psi) {
-		struct stats sp = window_stats(t, psi, i0, n);
-		if (sp.sd * M_SQRT2 > c->analysis.static_yaw_tol)
-			return pmm_error_set(err, PMM_EDATA, r->file, 0, 0,
-					     "run '%s' is declared mode %c (%s) but its yaw angle oscillates "
-					     "(amplitude about %.3g deg > static_yaw_tolerance %.3g deg)",
-					     r->id, r->mode, pmm_mode_name(r->mode), sp.sd * M_SQRT2 / DEG,
-					     c->analysis.static_yaw_tol / DEG);
-	}
 	res->U = safe_mean(t, channel(s, cols, PMM_CH_SPEED), i0, n, r->speed);
-	res->beta = safe_mean(t, psi, i0, n, r->drift);
+	/* the motions of a PMM, a rudder or a yaw rate the mode has no term for */
+	int st = pmm_quality_steady_mode(c, r, s, cols, i0, n, res->U, err);
+	if (st != PMM_OK)
+		return st;
+	res->beta = safe_mean(t, channel(s, cols, PMM_CH_YAW), i0, n, r->drift);
 	res->delta = safe_mean(t, channel(s, cols, PMM_CH_RUDDER), i0, n, r->rudder);
 	res->eta = safe_mean(t, channel(s, cols, PMM_CH_ETA), i0, n, r->eta);
 	res->prop_rate = safe_mean(t, channel(s, cols, PMM_CH_PROPELLER), i0, n, NAN);
@@ -241,6 +194,8 @@ static int analyse_steady(const pmm_campaign *c, const pmm_run *r, const pmm_ser
 	if (fn)
 		emit_samples(res, t, channel(s, cols, PMM_CH_X), channel(s, cols, PMM_CH_Y),
 			     channel(s, cols, PMM_CH_N), i0, n, fn, user);
+	if (pmm_quality_channels(c, r, s, cols, i0, n, NULL, NULL, res) != PMM_OK)
+		return pmm_error_set(err, PMM_ENOMEM, r->file, 0, 0, "out of memory");
 	double mt = c->analysis.max_trend;
 	const pmm_component *cs[3] = {&res->X, &res->Y, &res->N};
 	for (int j = 0; j < 3; j++)
@@ -488,100 +443,116 @@ static void perturb_motion(pmm_motion *mo, const pmm_run_perturbation *p)
 		scale_oscillation(&mo->speed, p->motion_gain[2]);
 }
 
-static int analyse_dynamic(const pmm_campaign *c, const pmm_run *r, pmm_series *s,
-			   const struct columns *cols, pmm_run_result *res, pmm_sample_fn fn,
-			   void *user, const pmm_run_perturbation *pert, pmm_error *err)
+/* The working state of a dynamic analysis, passed between its steps. */
+struct dynamic {
+	const double *t;       /* the log's time stamps */
+	size_t n, i0, i1, m;   /* samples of the log; the window [i0, i1), m = i1 - i0 */
+	double omega, periods; /* the measured (or nominal) frequency; periods analysed */
+	unsigned motion;       /* PMM_MOTION_* of the mode */
+	int yaw_ref, surge;    /* the phase reference is the yaw; the mode is surge */
+	pmm_motion mo;         /* the fitted motion */
+	double vmax;           /* largest |v| about the mean drift over the window, m/s */
+	double *tf;            /* the force samples' own times when they lag the motion (or NULL) */
+	pmm_fourier ff[3];     /* the forces' fits: SI, then prime and referred to the motion */
+};
+
+/* A motion channel that does not move cannot give the frequency: say that
+ * the mode is wrong rather than that the frequency is. */
+static int reference_moves(const pmm_campaign *c, const pmm_run *r, const pmm_series *s,
+			   const struct columns *cols, const struct dynamic *d, pmm_error *err)
 {
 	const pmm_analysis_opts *a = &c->analysis;
-	const double *t = channel(s, cols, PMM_CH_TIME);
-	const int K = a->harmonics;
-	size_t n = s->nrow, i0, i1;
-	double periods;
+	if (d->surge)
+		return PMM_OK;
 	int ref = reference_channel(r->mode, cols);
-	const double *refx = channel(s, cols, ref);
+	/* the second half of the record: past any start-up ramp */
+	struct stats sr = window_stats(d->t, channel(s, cols, ref), d->n / 2, d->n);
+	int rate = (ref == PMM_CH_SWAY_VEL || ref == PMM_CH_YAW_RATE);
+	double amp = sr.sd * M_SQRT2 / (rate ? r->omega : 1.0);
+	double tol = (d->yaw_ref ? a->static_yaw_tol : a->static_sway_tol) / 4;
+	if (amp < tol)
+		return d->yaw_ref ? motion_mismatch(c, r, "yaw", amp / DEG, "deg", tol / DEG, err)
+				  : motion_mismatch(c, r, "sway", amp, "m", tol, err);
+	return PMM_OK;
+}
 
-	/* a motion channel that does not move cannot give the frequency: say
-	 * that the mode is wrong rather than that the frequency is */
-	const unsigned motion = pmm_mode_motion(r->mode);
-	const int yaw_ref = (motion & PMM_MOTION_YAW) != 0, surge = (motion & PMM_MOTION_SURGE) != 0;
-	if (!surge) {
-		/* the second half of the record: past any start-up ramp */
-		struct stats sr = window_stats(t, refx, n / 2, n);
-		int rate = (ref == PMM_CH_SWAY_VEL || ref == PMM_CH_YAW_RATE);
-		double amp = sr.sd * M_SQRT2 / (rate ? r->omega : 1.0);
-		double tol = (yaw_ref ? a->static_yaw_tol : a->static_sway_tol) / 4;
-		if (amp < tol)
-			return yaw_ref ? motion_mismatch(c, r, "yaw", amp / DEG, "deg", tol / DEG, err)
-				       : motion_mismatch(c, r, "sway", amp, "m", tol, err);
-	}
-
-	double omega;
-	int st = r->input != PMM_INPUT_LOG
-			 ? cycle_window(r, t, n, &omega, &i0, &i1, &periods, err)
-			 : log_window(a, r, t, n, refx, ref, K, pert ? pert->omega : 0, &omega, &i0, &i1, &periods,
-				      err);
-	if (st != PMM_OK)
-		return st;
-	size_t m = i1 - i0;
-
-	/* the motion */
-	pmm_motion mo = {0};
+/* The motion over the window: the carriage speed (a motion only in surge,
+ * F: elsewhere its fluctuations are noise, and differentiating their fit
+ * would put that noise into u. and, through m u., into the inertia
+ * removed), the sway and the yaw; then the amplitudes, checked against the
+ * mode. */
+static int fit_motion(const pmm_campaign *c, const pmm_run *r, const pmm_series *s,
+		      const struct columns *cols, const pmm_run_perturbation *pert, struct dynamic *d,
+		      pmm_run_result *res, pmm_error *err)
+{
+	const double *t = d->t;
+	const size_t i0 = d->i0, m = d->m;
+	const int K = c->analysis.harmonics;
+	pmm_motion *mo = &d->mo;
 	const double *speed = channel(s, cols, PMM_CH_SPEED);
 	const double *sway = channel(s, cols, PMM_CH_SWAY), *swayv = channel(s, cols, PMM_CH_SWAY_VEL);
 	const double *yaw = channel(s, cols, PMM_CH_YAW), *yawr = channel(s, cols, PMM_CH_YAW_RATE);
-	/* The carriage speed is part of the motion only in surge (F). Elsewhere
-	 * its fluctuations are noise, and differentiating their fit would put
-	 * that noise into u. and, through m u., into the inertia removed. */
-	if (speed && surge) {
-		st = pmm_harmonic_fit(t + i0, m, (const double *const[]){speed + i0}, 1, omega, 0.0, K, &mo.speed);
-		mo.has_speed = (st == PMM_OK);
+	int st = PMM_OK;
+	if (speed && d->surge) {
+		st = pmm_harmonic_fit(t + i0, m, (const double *const[]){speed + i0}, 1, d->omega, 0.0, K,
+				      &mo->speed);
+		mo->has_speed = (st == PMM_OK);
 	} else {
-		mo.speed_const = speed ? window_stats(t, speed, i0, i1).mean : r->speed;
+		mo->speed_const = speed ? window_stats(t, speed, i0, d->i1).mean : r->speed;
 	}
 	if (st == PMM_OK) {
 		const double *pos[2] = {sway, yaw}, *rate[2] = {swayv, yawr};
 		pmm_fourier fm[2];
 		int has[2];
-		st = fit_motions(t, i0, m, pos, rate, omega, K, fm, has);
+		st = fit_motions(t, i0, m, pos, rate, d->omega, K, fm, has);
 		if (st == PMM_OK && has[0]) {
-			mo.sway = fm[0];
-			mo.has_sway = 1;
+			mo->sway = fm[0];
+			mo->has_sway = 1;
 		}
 		if (st == PMM_OK && has[1]) {
-			mo.yaw = fm[1];
-			mo.has_yaw = 1;
+			mo->yaw = fm[1];
+			mo->has_yaw = 1;
 		}
 	}
 	if (st == PMM_OK && !yaw && !yawr)
-		mo.yaw_const = r->drift;
+		mo->yaw_const = r->drift;
 	if (st != PMM_OK)
 		return pmm_error_set(err, PMM_EDATA, r->file, 0, 0,
 				     "run '%s': the motion channels cannot be fitted (%s)", r->id, pmm_strerror(st));
 	if (pert)
-		perturb_motion(&mo, pert);
+		perturb_motion(mo, pert);
 
-	res->U = mo.has_speed ? mo.speed.c0 : mo.speed_const;
-	res->sway_amp = mo.has_sway ? pmm_fourier_amplitude(&mo.sway, 1) : 0;
-	res->yaw_amp = mo.has_yaw ? pmm_fourier_amplitude(&mo.yaw, 1) : 0;
-	res->surge_amp = mo.has_speed ? pmm_fourier_amplitude(&mo.speed, 1) / omega : 0;
-	st = check_mode_motion(c, r, res, err);
-	if (st != PMM_OK)
-		return st;
+	res->U = mo->has_speed ? mo->speed.c0 : mo->speed_const;
+	res->sway_amp = mo->has_sway ? pmm_fourier_amplitude(&mo->sway, 1) : 0;
+	res->yaw_amp = mo->has_yaw ? pmm_fourier_amplitude(&mo->yaw, 1) : 0;
+	res->surge_amp = mo->has_speed ? pmm_fourier_amplitude(&mo->speed, 1) / d->omega : 0;
+	return check_mode_motion(c, r, res, err);
+}
 
-	/* ship-axis kinematics and, if asked, the inertia added back */
+/* The ship-axis kinematics of every window sample from the fitted motion
+ * and, if asked, the model's inertia added back to the force samples (in
+ * place); d->vmax. */
+static int add_inertia(const pmm_campaign *c, const pmm_run *r, pmm_series *s,
+		       const struct columns *cols, const pmm_run_perturbation *pert, struct dynamic *d,
+		       pmm_run_result *res, pmm_error *err)
+{
+	const double *t = d->t;
+	const size_t i0 = d->i0, i1 = d->i1, m = d->m;
+	const double omega = d->omega;
+	const pmm_motion *mo = &d->mo;
 	double *X = channel(s, cols, PMM_CH_X) + i0, *Y = channel(s, cols, PMM_CH_Y) + i0;
 	double *N = channel(s, cols, PMM_CH_N) + i0;
 	double vmax = 0;
 	/* evenly sampled: rotate the motion's phase from sample to sample (one
 	 * cos and sin every 1024 samples keeps the rotation exact) */
 	const double tau = pert ? pert->force_delay : 0;
-	double *tf = NULL;  /* the force samples' own times when they lag the motion */
 	if (tau != 0) {
-		if (!(tf = malloc(m * sizeof *tf)))
+		if (!(d->tf = malloc(m * sizeof *d->tf)))
 			return pmm_error_set(err, PMM_ENOMEM, r->file, 0, 0, "out of memory");
 		for (size_t i = 0; i < m; i++)
-			tf[i] = t[i0 + i] + tau;
+			d->tf[i] = t[i0 + i] + tau;
 	}
+	const double *tf = d->tf;
 	const int even = res->jitter < 1e-9 && tau == 0;
 	const double h = (t[i1 - 1] - t[i0]) / (double)(m > 1 ? m - 1 : 1);
 	const double cr = cos(omega * h), sr = sin(omega * h);
@@ -589,7 +560,7 @@ static int analyse_dynamic(const pmm_campaign *c, const pmm_run *r, pmm_series *
 	for (size_t i = 0; i < m; i++) {
 		pmm_kin k;
 		if (!even) {
-			pmm_kinematics_at(&mo, tf ? tf[i] : t[i0 + i], &k);
+			pmm_kinematics_at(mo, tf ? tf[i] : t[i0 + i], &k);
 		} else {
 			if (i % 1024 == 0) {
 				cp = cos(omega * t[i0 + i]);
@@ -599,10 +570,10 @@ static int analyse_dynamic(const pmm_campaign *c, const pmm_run *r, pmm_series *
 				sp = sp * cr + cp * sr;
 				cp = cn;
 			}
-			pmm_kinematics_at_phase(&mo, cp, sp, &k);
+			pmm_kinematics_at_phase(mo, cp, sp, &k);
 		}
-		if (fabs(k.v + mo.yaw.c0 * k.u) > vmax)  /* v oscillation about the mean drift */
-			vmax = fabs(k.v + mo.yaw.c0 * k.u);
+		if (fabs(k.v + mo->yaw.c0 * k.u) > vmax)  /* v oscillation about the mean drift */
+			vmax = fabs(k.v + mo->yaw.c0 * k.u);
 		if (c->remove_inertia) {
 			double xr, yr, nr;
 			pmm_rigid_body(&c->ship, &k, &xr, &yr, &nr);
@@ -611,56 +582,77 @@ static int analyse_dynamic(const pmm_campaign *c, const pmm_run *r, pmm_series *
 			N[i] += nr;
 		}
 	}
+	d->vmax = vmax;
 	res->inertia_removed = c->remove_inertia;
 	res->inertia_included = c->forces_include_inertia && !c->remove_inertia;
+	return PMM_OK;
+}
 
-	/* the forces' harmonics, referred to the measured motion */
-	const double *fx[3] = {X, Y, N};
-	pmm_fourier ff[3];
-	st = pmm_harmonic_fit(tf ? tf : t + i0, m, fx, 3, omega, 0.0, K, ff);
-	free(tf);
+/* The forces' harmonics at the measured frequency, the channel checks on
+ * their residuals, and the phases referred to the measured motion. */
+static int fit_forces(const pmm_campaign *c, const pmm_run *r, const pmm_series *s,
+		      const struct columns *cols, struct dynamic *d, pmm_run_result *res, pmm_error *err)
+{
+	const size_t i0 = d->i0, m = d->m;
+	const double *fx[3] = {channel(s, cols, PMM_CH_X) + i0, channel(s, cols, PMM_CH_Y) + i0,
+			       channel(s, cols, PMM_CH_N) + i0};
+	pmm_fourier *ff = d->ff;
+	int st = pmm_harmonic_fit(d->tf ? d->tf : d->t + i0, m, fx, 3, d->omega, 0.0, c->analysis.harmonics, ff);
 	if (st != PMM_OK)
 		return pmm_error_set(err, PMM_EDATA, r->file, 0, 0,
 				     "run '%s': the force channels cannot be fitted (%s)", r->id, pmm_strerror(st));
-	const pmm_fourier *rf = yaw_ref ? &mo.yaw : (surge ? &mo.speed : &mo.sway);
+	if (pmm_quality_channels(c, r, s, cols, i0, d->i1, ff, d->tf, res) != PMM_OK)
+		return pmm_error_set(err, PMM_ENOMEM, r->file, 0, 0, "out of memory");
+	const pmm_motion *mo = &d->mo;
+	const pmm_fourier *rf = d->yaw_ref ? &mo->yaw : (d->surge ? &mo->speed : &mo->sway);
 	/* surge: the displacement is a pure sine when the speed is a pure cosine */
-	double t_ref = reference_origin(rf, yaw_ref || surge);
+	double t_ref = reference_origin(rf, d->yaw_ref || d->surge);
 	for (int j = 0; j < 3; j++)
 		pmm_fourier_shift(&ff[j], t_ref);
-	res->motion = mo;
-	if (mo.has_sway)
+	res->motion = *mo;
+	if (mo->has_sway)
 		pmm_fourier_shift(&res->motion.sway, t_ref);
-	if (mo.has_yaw)
+	if (mo->has_yaw)
 		pmm_fourier_shift(&res->motion.yaw, t_ref);
-	if (mo.has_speed)
+	if (mo->has_speed)
 		pmm_fourier_shift(&res->motion.speed, t_ref);
-	if (mo.has_sway && mo.has_yaw) {
-		pmm_fourier sw = mo.sway;
+	if (mo->has_sway && mo->has_yaw) {
+		pmm_fourier sw = mo->sway;
 		pmm_fourier_shift(&sw, t_ref);
 		/* yaw is cos(wt) at t_ref; sway = A sin(wt + phase) */
 		res->sway_phase = atan2(sw.a[1], sw.b[1]);
 	}
+	return PMM_OK;
+}
 
+/* The result in the prime system: the components, the frequency, the
+ * window, the means of the other channels, the kinematic amplitudes. */
+static void fill_dynamic_result(const pmm_campaign *c, const pmm_run *r, const pmm_series *s,
+				const struct columns *cols, struct dynamic *d, pmm_run_result *res)
+{
 	const pmm_ship *sh = &c->ship;
-	const double U = res->U, L = sh->lpp;
+	const double U = res->U, L = sh->lpp, omega = d->omega;
+	const double *t = d->t;
+	const size_t i0 = d->i0, i1 = d->i1;
 	double q = 0.5 * sh->rho * U * U;
+	pmm_fourier *ff = d->ff;
 	scale_fourier(&ff[0], 1.0 / (q * L * L));
 	scale_fourier(&ff[1], 1.0 / (q * L * L));
 	scale_fourier(&ff[2], 1.0 / (q * L * L * L));
 	res->fx = ff[0];
 	res->fy = ff[1];
 	res->fn_ = ff[2];
-	fill_dynamic_component(&res->X, &ff[0], yaw_ref);
-	fill_dynamic_component(&res->Y, &ff[1], yaw_ref);
-	fill_dynamic_component(&res->N, &ff[2], yaw_ref);
+	fill_dynamic_component(&res->X, &ff[0], d->yaw_ref);
+	fill_dynamic_component(&res->Y, &ff[1], d->yaw_ref);
+	fill_dynamic_component(&res->N, &ff[2], d->yaw_ref);
 
 	res->omega = omega;
 	res->omega_prime = omega * L / U;
-	res->periods = periods;
-	res->nused = m;
+	res->periods = d->periods;
+	res->nused = d->m;
 	res->t0 = t[i0];
 	res->t1 = t[i1 - 1];
-	res->beta = mo.has_yaw ? mo.yaw.c0 : r->drift;
+	res->beta = d->mo.has_yaw ? d->mo.yaw.c0 : r->drift;
 	res->delta = safe_mean(t, channel(s, cols, PMM_CH_RUDDER), i0, i1, r->rudder);
 	res->eta = safe_mean(t, channel(s, cols, PMM_CH_ETA), i0, i1, r->eta);
 	res->prop_rate = safe_mean(t, channel(s, cols, PMM_CH_PROPELLER), i0, i1, NAN);
@@ -670,30 +662,69 @@ static int analyse_dynamic(const pmm_campaign *c, const pmm_run *r, pmm_series *
 	res->rdot_amp = res->yaw_amp * omega * omega * L * L / (U * U);
 	res->u_amp = res->surge_amp * omega / U;
 	res->udot_amp = res->surge_amp * omega * omega * L / (U * U);
+}
 
-	/* quality */
-	if (fabs(omega / r->omega - 1) > a->max_frequency_error)
+/* The quality flags of the harmonic analysis proper. */
+static void dynamic_flags(const pmm_campaign *c, const pmm_run *r, const struct dynamic *d,
+			  pmm_run_result *res)
+{
+	const pmm_analysis_opts *a = &c->analysis;
+	const double U = res->U;
+	if (fabs(d->omega / r->omega - 1) > a->max_frequency_error)
 		res->flags |= PMM_FLAG_FREQUENCY;
 	/* judged on the forces the motion excites at its own frequency: Y and N
 	 * in sway and yaw (X oscillates at 2w there), X in surge; and on how
 	 * well the fit determines their first harmonic, not on the per-sample
 	 * ratio: a long, fast, unfiltered log of a clean signal is good data */
-	double snr = surge ? res->X.snr_estimate
-				    : fmin(res->Y.snr_estimate, res->N.snr_estimate);
-	double higher = surge ? res->X.higher_share : fmax(res->Y.higher_share, res->N.higher_share);
+	double snr = d->surge ? res->X.snr_estimate : fmin(res->Y.snr_estimate, res->N.snr_estimate);
+	double higher = d->surge ? res->X.higher_share : fmax(res->Y.higher_share, res->N.higher_share);
 	if (snr < a->min_snr)
 		res->flags |= PMM_FLAG_SNR;
 	if (higher > a->max_higher_share)
 		res->flags |= PMM_FLAG_HARMONICS;
-	if (periods < 2 && r->input == PMM_INPUT_LOG)
+	if (d->periods < 2 && r->input == PMM_INPUT_LOG)
 		res->flags |= PMM_FLAG_SHORT;  /* an averaged cycle is one period by design */
-	if (yaw_ref && !(motion & PMM_MOTION_SWAY) && vmax / U > 0.25 * res->yaw_amp)
+	if (d->yaw_ref && !(d->motion & PMM_MOTION_SWAY) && d->vmax / U > 0.25 * res->yaw_amp)
 		res->flags |= PMM_FLAG_MODE;  /* the heading is not tangent to the path */
-	if (yaw_ref && (motion & PMM_MOTION_SWAY) && vmax / U < 0.05 * res->yaw_amp)
+	if (d->yaw_ref && (d->motion & PMM_MOTION_SWAY) && d->vmax / U < 0.05 * res->yaw_amp)
 		res->flags |= PMM_FLAG_MODE;  /* looks like pure yaw */
 	nominal_amplitude_check(r, res);
+}
+
+static int analyse_dynamic(const pmm_campaign *c, const pmm_run *r, pmm_series *s,
+			   const struct columns *cols, pmm_run_result *res, pmm_sample_fn fn,
+			   void *user, const pmm_run_perturbation *pert, pmm_error *err)
+{
+	struct dynamic d = {0};
+	d.t = channel(s, cols, PMM_CH_TIME);
+	d.n = s->nrow;
+	d.motion = pmm_mode_motion(r->mode);
+	d.yaw_ref = (d.motion & PMM_MOTION_YAW) != 0;
+	d.surge = (d.motion & PMM_MOTION_SURGE) != 0;
+	int st = reference_moves(c, r, s, cols, &d, err);
+	if (st == PMM_OK) {
+		int ref = reference_channel(r->mode, cols);
+		st = r->input != PMM_INPUT_LOG
+			     ? cycle_window(r, d.t, d.n, &d.omega, &d.i0, &d.i1, &d.periods, err)
+			     : log_window(&c->analysis, r, d.t, d.n, channel(s, cols, ref), ref,
+					  c->analysis.harmonics, pert ? pert->omega : 0, &d.omega, &d.i0, &d.i1,
+					  &d.periods, err);
+		d.m = d.i1 - d.i0;
+	}
+	if (st == PMM_OK)
+		st = fit_motion(c, r, s, cols, pert, &d, res, err);
+	if (st == PMM_OK)
+		st = add_inertia(c, r, s, cols, pert, &d, res, err);
+	if (st == PMM_OK)
+		st = fit_forces(c, r, s, cols, &d, res, err);
+	free(d.tf);
+	if (st != PMM_OK)
+		return st;
+	fill_dynamic_result(c, r, s, cols, &d, res);
+	dynamic_flags(c, r, &d, res);
 	if (fn)
-		emit_samples(res, t, X - i0, Y - i0, N - i0, i0, i1, fn, user);
+		emit_samples(res, d.t, channel(s, cols, PMM_CH_X), channel(s, cols, PMM_CH_Y),
+			     channel(s, cols, PMM_CH_N), d.i0, d.i1, fn, user);
 	return PMM_OK;
 }
 
@@ -726,6 +757,8 @@ static int analyse_series(const pmm_campaign *c, const pmm_run *r, pmm_series *s
 			st = pmm_error_set(err, PMM_EDATA, r->file, 0, 0,
 					   "run '%s': %c' is not finite in the prime system (mean carriage "
 					   "speed %.4g m/s)", r->id, "XYN"[k], res->U);
+	if (st == PMM_OK)
+		pmm_quality_finite(res);
 	if (st == PMM_OK) {
 		res->fn = res->U / sqrt(G_ACCEL * c->ship.lpp);
 		res->lpp = c->ship.lpp;
@@ -751,7 +784,7 @@ static int start_result(const pmm_campaign *c, const pmm_run *r, pmm_run_result 
 	res->sway_phase = NAN;
 	res->lpp = c->ship.lpp;
 	res->rho = c->ship.rho;
-	return PMM_OK;
+	return pmm_quality_nominal(r, err);
 }
 
 int pmm_analyse_run_samples(const pmm_campaign *c, const pmm_run *r, pmm_run_result *res,
@@ -768,6 +801,13 @@ int pmm_analyse_run_samples(const pmm_campaign *c, const pmm_run *r, pmm_run_res
 	st = analyse_series(c, r, s, &cols, res, fn, user, NULL, err);
 	pmm_series_free(s);
 	return st;
+}
+
+int pmm_run_analyse_read(const pmm_campaign *c, const pmm_run *r, pmm_series *s,
+			 const struct columns *cols, pmm_run_result *res, pmm_error *err)
+{
+	int st = start_result(c, r, res, err);
+	return st != PMM_OK ? st : analyse_series(c, r, s, cols, res, NULL, NULL, NULL, err);
 }
 
 /* ---- a run's channels held in memory, analysed with perturbed inputs ---- */

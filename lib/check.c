@@ -128,6 +128,39 @@ static int check_fourier(const pmm_campaign *c, const pmm_run *r, pmm_check_run 
 	return st;
 }
 
+/* The analysis itself on the channels read: what contradicts the mode is a
+ * problem, a quality flag (a spike, a dead channel...) a warning. */
+static int verdict(const pmm_campaign *c, const pmm_run *r, pmm_check_run *cr, pmm_series *s,
+		   const struct columns *cols)
+{
+	pmm_run_result *res = malloc(sizeof *res);
+	if (!res)
+		return PMM_ENOMEM;
+	pmm_error e;
+	pmm_error_clear(&e);
+	int st = pmm_run_analyse_read(c, r, s, cols, res, &e);
+	if (st == PMM_ENOMEM) {
+		free(res);
+		return st;
+	}
+	if (st != PMM_OK) {
+		free(res);
+		return add_error(cr, &e);
+	}
+	cr->analysed = 1;
+	cr->flags = res->flags;
+	snprintf(cr->quality, sizeof cr->quality, "%s", res->quality);
+	st = PMM_OK;
+	if (res->flags) {
+		char w[1024], names[160];
+		snprintf(w, sizeof w, "flagged '%s' by the analysis%s%s",
+			 pmm_flags_text(res->flags, names, sizeof names), res->quality[0] ? ": " : "", res->quality);
+		st = add_warning(cr, w);
+	}
+	free(res);
+	return st;
+}
+
 static int check_run(const pmm_campaign *c, const pmm_run *r, pmm_check_run *cr)
 {
 	cr->run = r;
@@ -192,6 +225,8 @@ static int check_run(const pmm_campaign *c, const pmm_run *r, pmm_check_run *cr)
 		if (resolve_note && skip <= strlen(cr->note))
 			memmove(cr->note, cr->note + skip, strlen(cr->note + skip) + 1);
 		st = sampling(c, r, cr, s, s->col[cols.idx[PMM_CH_TIME]]);
+		if (st == PMM_OK && cr->nproblem == 0)
+			st = verdict(c, r, cr, s, &cols);
 		pmm_series_free(s);
 		return st;
 	}

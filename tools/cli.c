@@ -115,6 +115,13 @@ int pmm_cli_parse_procedure(const char *cmd, const char *s, int *procedure)
 
 void pmm_cli_run_notes(const char *cmd, const pmm_run_result *res, size_t n)
 {
+	/* why the channel checks flagged a run: the channel, the time, the values */
+	for (size_t i = 0; i < n; i++)
+		if (res[i].quality[0]) {
+			char flags[160];
+			fprintf(stderr, "pmm %s: run '%s' flagged %s: %s\n", cmd, res[i].id,
+				pmm_flags_text(res[i].flags, flags, sizeof flags), res[i].quality);
+		}
 	for (size_t i = 0; i < n; i++) {
 		if (!res[i].note[0])
 			continue;

@@ -2,10 +2,13 @@
  * each channel resolved to with its unit and factor, the sampling rate and
  * its regularity, the duration, the motion cycles at the nominal frequency,
  * the mode and condition, and every warning and problem, of all runs at once
- * (lib/check.c). Exit 2 when a channel does not resolve or a log cannot be
- * read: the analysis would refuse that run. */
+ * (lib/check.c), and the analysis's verdict on each run that reads: its
+ * quality flags (a spike, a dead channel...) as a warning, a contradiction
+ * of its mode as a problem. Exit 2 when a channel does not resolve, a log
+ * cannot be read or the analysis refuses a run. */
 #include "commands.h"
 
+#include <pmm/analysis.h>
 #include <pmm/check.h>
 
 #include <getopt.h>
@@ -22,7 +25,11 @@ static const char usage_text[] =
 	"run, the file, which column each channel comes from with its unit and factor\n"
 	"(raw value * factor = SI), the sampling rate and its regularity, the duration,\n"
 	"the motion cycles at the nominal frequency, the mode and condition, and every\n"
-	"warning and problem. All problems of the campaign are reported in one run.\n"
+	"warning and problem. Each run that reads is then analysed as pmm harmonics\n"
+	"would: its quality flags (docs/harmonics.md: a spike in a force or rudder\n"
+	"channel, a dead channel...) are printed (`analysis:`) and, with the reason, as\n"
+	"a warning; what the analysis refuses (a rudder angle in a static drift run...)\n"
+	"is a problem. All problems of the campaign are reported in one run.\n"
 	"\n"
 	"Options:\n"
 	"  -f, --format FMT   text (default), markdown, or csv (one row per item:\n"
@@ -30,7 +37,8 @@ static const char usage_text[] =
 	"  -h, --help         this help\n"
 	"\n"
 	"Exit status: 0 every run can be analysed (warnings may remain), 1 a failed\n"
-	"write, 2 bad usage, a channel that does not resolve, or a log that cannot be read.\n";
+	"write, 2 bad usage, a channel that does not resolve, a log that cannot be read,\n"
+	"or a run the analysis refuses.\n";
 
 static const char *delimiter_name(char d)
 {
@@ -112,6 +120,11 @@ static void csv_report(const pmm_check_report *rep)
 		}
 		if (cr->note[0])
 			csv_item(cr, "preprocessing", NULL, NULL, NULL, NAN, NAN, cr->note);
+		if (cr->analysed) {
+			char flags[160];
+			csv_item(cr, "flags", NULL, NULL, NULL, NAN, (double)cr->flags,
+				 pmm_flags_text(cr->flags, flags, sizeof flags));
+		}
 		for (size_t k = 0; k < cr->nwarning; k++)
 			csv_item(cr, "warning", NULL, NULL, NULL, NAN, NAN, cr->warning[k]);
 		for (size_t k = 0; k < cr->nproblem; k++)
@@ -194,6 +207,10 @@ static void people_report(const pmm_campaign *c, const pmm_check_report *rep, in
 		}
 		if (cr->note[0])
 			printf(md ? "- preprocessing: %s\n" : "  preprocessing: %s\n", cr->note);
+		if (cr->analysed) {
+			char flags[160];
+			printf(md ? "- analysis: %s\n" : "  analysis: %s\n", pmm_flags_text(cr->flags, flags, sizeof flags));
+		}
 		for (size_t k = 0; k < cr->nwarning; k++)
 			printf(md ? "- **warning**: %s\n" : "  warning: %s\n", cr->warning[k]);
 		for (size_t k = 0; k < cr->nproblem; k++)

@@ -85,7 +85,9 @@ int pmm_cli_fit_campaign(const char *cmd, const char *path, int procedure, int n
  * ignoring case, zero readings subtracted...), on stderr, once per distinct
  * note in run order: "pmm CMD: note: run 'ID': NOTE", with "(and K more
  * runs)" after the id when other runs have the same note. res[0..n); runs
- * with an empty note (or not analysed: zeroed) say nothing. */
+ * with an empty note (or not analysed: zeroed) say nothing. Before the
+ * notes, each run that the channel checks flagged: "pmm CMD: run 'ID'
+ * flagged FLAGS: WHY" (the channel, the time, the values). */
 struct pmm_run_result;
 void pmm_cli_run_notes(const char *cmd, const struct pmm_run_result *res, size_t n);
 

@@ -36,7 +36,13 @@ enum {
 	PMM_FLAG_AMPLITUDE = 1 << 4,  /* measured motion amplitude differs from the nominal by > 10 % */
 	PMM_FLAG_IRREGULAR = 1 << 5,  /* sampling steps vary by more than 1 % */
 	PMM_FLAG_SHORT = 1 << 6,      /* fewer than 2 periods (dynamic) analysed */
-	PMM_FLAG_MODE = 1 << 7        /* the motion looks like another dynamic mode */
+	PMM_FLAG_MODE = 1 << 7,       /* the motion looks like another dynamic mode */
+	PMM_FLAG_SPIKE = 1 << 8,      /* a force channel (X, Y, N) or the rudder channel has a
+				       * spike: a residual beyond 10 robust sd (docs/harmonics.md) */
+	PMM_FLAG_DEAD = 1 << 9,       /* a force channel the mode predicts is 0 throughout, or
+				       * frozen at one value (a dead or stuck dynamometer) */
+	PMM_FLAG_NONFINITE = 1 << 10  /* a statistic of X', Y' or N' is not finite (an overflowing
+				       * force: 1e308 gives an infinite sd) */
 };
 
 /* Writes the names of the set flags ("frequency|snr") into buf, or "ok". */
@@ -94,6 +100,8 @@ typedef struct pmm_run_result {
 	double jitter;       /* max |dt - median dt| / median dt */
 	char note[512];      /* how the log was read, for people (a header name
 			      * matched ignoring case...); "" when nothing to say */
+	char quality[512];   /* why the channel checks flagged the run (spike, dead,
+			      * nonfinite): the channel, the time, the values; "" when none */
 } pmm_run_result;
 
 /* Analyses run r of campaign c: reads its log, checks it, and fills *out.

@@ -35,6 +35,9 @@ typedef struct pmm_check_run {
 	double jitter;              /* max |dt - median| / median */
 	double cycles;              /* duration * omega_nominal / 2 pi (dynamic runs) */
 	char note[512];             /* the preprocessing: what was subtracted, moved */
+	int analysed;               /* the analysis ran on the channels read (no problem before it) */
+	unsigned flags;             /* its quality flags (PMM_FLAG_*, pmm/analysis.h) */
+	char quality[512];          /* why the channel checks flagged it ("" when they did not) */
 	size_t nproblem, nwarning;
 	char **problem;             /* messages that stop the analysis of the run */
 	char **warning;             /* messages that do not */
