@@ -598,9 +598,21 @@ static int fit_forces(const pmm_campaign *c, const pmm_run *r, const pmm_series 
 			       channel(s, cols, PMM_CH_N) + i0};
 	pmm_fourier *ff = d->ff;
 	int st = pmm_harmonic_fit(d->tf ? d->tf : d->t + i0, m, fx, 3, d->omega, 0.0, c->analysis.harmonics, ff);
-	if (st != PMM_OK)
+	if (st != PMM_OK) {
+		/* the likely cause: a sample so large that the sums overflow */
+		size_t at = 0;
+		int k = 0;
+		for (int j = 0; j < 3; j++)
+			for (size_t i = 0; i < m; i++)
+				if (!(fabs(fx[j][i]) <= fabs(fx[k][at]))) {
+					k = j;
+					at = i;
+				}
 		return pmm_error_set(err, PMM_EDATA, r->file, 0, 0,
-				     "run '%s': the force channels cannot be fitted (%s)", r->id, pmm_strerror(st));
+				     "run '%s': the force channels cannot be fitted (%s); the largest sample is "
+				     "%c = %.6g at t = %.6g s (a corrupt or overflowing sample?)", r->id,
+				     pmm_strerror(st), "XYN"[k], fx[k][at], d->t[i0 + at]);
+	}
 	if (pmm_quality_channels(c, r, s, cols, i0, d->i1, ff, d->tf, res) != PMM_OK)
 		return pmm_error_set(err, PMM_ENOMEM, r->file, 0, 0, "out of memory");
 	const pmm_motion *mo = &d->mo;

@@ -86,32 +86,40 @@ int pmm_quality_spike(const double *x, const double *e, size_t n, pmm_spike *out
 	memset(out, 0, sizeof *out);
 	if (n < 8)
 		return PMM_OK;
+	/* a sample so large that the residuals overflow: the largest is the spike */
+	for (size_t i = 0; i < n; i++)
+		if (!isfinite(e[i])) {
+			for (size_t j = 0; j < n; j++)
+				if (!(fabs(x[j]) <= fabs(x[out->at])))
+					out->at = j;
+			out->dev = INFINITY;
+			out->found = 1;
+			return PMM_OK;
+		}
 	double *w = malloc(n * sizeof *w);
 	if (!w)
 		return PMM_ENOMEM;
 	memcpy(w, e, n * sizeof *w);
 	double med = pmm_nth_smallest(w, n, n / 2);
-	double rms = 0;
+	double big = 0;
 	for (size_t i = 0; i < n; i++) {
 		w[i] = fabs(e[i] - med);
-		rms += x[i] / (double)n * x[i];
+		big = fmax(big, fabs(x[i]));
 	}
 	double mad = pmm_nth_smallest(w, n, n / 2);
 	free(w);
 	/* the floors: the channel's resolution (a quantised channel whose noise
 	 * is below one step has a MAD of 0) and the rounding of the arithmetic */
-	double scale = fmax(1.4826 * mad, fmax(resolution(x, n), 1e-9 * sqrt(rms)));
+	double scale = fmax(1.4826 * mad, fmax(resolution(x, n), 1e-9 * big));
 	for (size_t i = 0; i < n; i++) {
 		double d = fabs(e[i] - med);
-		if (!(d <= out->dev)) {  /* also a NaN or an infinity */
+		if (d > out->dev) {
 			out->dev = d;
 			out->at = i;
-			if (isnan(d))
-				break;
 		}
 	}
 	out->scale = scale;
-	out->found = !(out->dev <= PMM_SPIKE_LIMIT * scale);
+	out->found = out->dev > PMM_SPIKE_LIMIT * scale;
 	return PMM_OK;
 }
 
@@ -130,12 +138,6 @@ static void say(pmm_run_result *res, const char *fmt, ...)
 	va_start(ap, fmt);
 	vsnprintf(res->quality + k, sizeof res->quality - k, fmt, ap);
 	va_end(ap);
-}
-
-/* The name of a channel in the log ("X", or its mapped column). */
-static const char *key(int id)
-{
-	return pmm_channel_key(id);
 }
 
 /* ---- what the mode identifies and predicts ---- */
@@ -240,39 +242,37 @@ int pmm_quality_steady_mode(const pmm_campaign *c, const pmm_run *r, const pmm_s
 		const double *v = ch[PMM_CH_SWAY_VEL];
 		double amp = window_sd(v, i0, i1, window_mean(v, i0, i1)) * M_SQRT2;
 		if (amp / U > STEADY_RATE_TOL)
-			return contradiction(r, err, "its sway velocity channel '%s' oscillates (amplitude "
-					     "about %.4g m/s, v' %.4g > %g)", key(PMM_CH_SWAY_VEL), amp, amp / U,
+			return contradiction(r, err, "its logged sway velocity oscillates (amplitude "
+					     "about %.4g m/s, v' %.4g > %g)", amp, amp / U,
 					     STEADY_RATE_TOL);
 	}
 	if (ch[PMM_CH_YAW_RATE] && U > 0 && !mode_identifies(r->mode, PMM_F_R)) {
 		const double *yr = ch[PMM_CH_YAW_RATE];
 		double mean = window_mean(yr, i0, i1), amp = window_sd(yr, i0, i1, mean) * M_SQRT2;
 		if (fabs(mean) * L / U > STEADY_RATE_TOL)
-			return contradiction(r, err, "its yaw rate channel '%s' reads a mean of %.4g deg/s "
+			return contradiction(r, err, "its logged yaw rate is %.4g deg/s on average "
 					     "(r' = r L/U = %.4g, more than %g): its fit has no yaw-rate term "
 					     "and would ignore it (a steady run at a yaw rate, on a rotating "
-					     "arm, is mode H)", key(PMM_CH_YAW_RATE), mean / DEG, mean * L / U,
+					     "arm, is mode H)", mean / DEG, mean * L / U,
 					     STEADY_RATE_TOL);
 		if (amp * L / U > STEADY_RATE_TOL)
-			return contradiction(r, err, "its yaw rate channel '%s' oscillates (amplitude about "
-					     "%.4g deg/s, r' %.4g > %g)", key(PMM_CH_YAW_RATE), amp / DEG,
+			return contradiction(r, err, "its logged yaw rate oscillates (amplitude about "
+					     "%.4g deg/s, r' %.4g > %g)", amp / DEG,
 					     amp * L / U, STEADY_RATE_TOL);
 	}
 	if (ch[PMM_CH_RUDDER] && !mode_identifies(r->mode, PMM_F_D)) {
 		double d = window_mean(ch[PMM_CH_RUDDER], i0, i1);
 		if (fabs(d) > STEADY_ANGLE_TOL)
-			return contradiction(r, err, "its rudder channel '%s' reads a mean of %.4g deg "
+			return contradiction(r, err, "its logged rudder angle is %.4g deg on average "
 					     "(more than %g deg): its fit has no rudder term and would ignore "
-					     "it (a static drift and rudder run is mode G)", key(PMM_CH_RUDDER),
-					     d / DEG, STEADY_ANGLE_TOL / DEG);
+					     "it (a static drift and rudder run is mode G)", d / DEG, STEADY_ANGLE_TOL / DEG);
 	}
 	if (ch[PMM_CH_YAW] && !mode_identifies(r->mode, PMM_F_V)) {
 		double b = window_mean(ch[PMM_CH_YAW], i0, i1);
 		if (fabs(b) > STEADY_ANGLE_TOL)
-			return contradiction(r, err, "its yaw channel '%s' reads a drift angle of %.4g deg "
+			return contradiction(r, err, "its logged yaw angle gives a drift angle of %.4g deg "
 					     "(more than %g deg): its fit has no drift term and would ignore "
-					     "it (a static drift and rudder run is mode G)", key(PMM_CH_YAW),
-					     b / DEG, STEADY_ANGLE_TOL / DEG);
+					     "it (a static drift and rudder run is mode G)", b / DEG, STEADY_ANGLE_TOL / DEG);
 	}
 	return PMM_OK;
 }
@@ -333,7 +333,7 @@ static void dead_channels(const pmm_run *r, const double *F[3], size_t i0, size_
 }
 
 /* The spike test of one channel, with its residuals e; says where. */
-static int spike_channel(int id, const char *unit, double unit_scale, const char *about,
+static int spike_channel(const char *name, const char *unit, double unit_scale, const char *about,
 			 const double *t, const double *x, const double *e, size_t n, pmm_run_result *res)
 {
 	pmm_spike sp;
@@ -341,9 +341,13 @@ static int spike_channel(int id, const char *unit, double unit_scale, const char
 	if (st != PMM_OK || !sp.found)
 		return st;
 	res->flags |= PMM_FLAG_SPIKE;
-	say(res, "spike in %s at t = %.6g s: %.6g %s, %.4g %s from the %s (%.3g robust sd; limit %g)",
-	    key(id), t[sp.at], x[sp.at] / unit_scale, unit, sp.dev / unit_scale, unit, about,
-	    sp.dev / sp.scale, PMM_SPIKE_LIMIT);
+	if (isinf(sp.dev))
+		say(res, "spike in %s at t = %.6g s: %.6g %s, so large that its residuals overflow",
+		    name, t[sp.at], x[sp.at] / unit_scale, unit);
+	else
+		say(res, "spike in %s at t = %.6g s: %.6g %s, %.4g %s from the %s (%.3g robust sd; limit %g)",
+		    name, t[sp.at], x[sp.at] / unit_scale, unit, sp.dev / unit_scale, unit, about,
+		    sp.dev / sp.scale, PMM_SPIKE_LIMIT);
 	return PMM_OK;
 }
 
@@ -394,14 +398,14 @@ int pmm_quality_channels(const pmm_campaign *c, const pmm_run *r, const pmm_seri
 		} else {
 			line_residuals(t, x, n, e);
 		}
-		st = spike_channel(ids[k], unit_of(k), 1.0, fit ? "harmonic fit" : "line through the window",
+		st = spike_channel(pmm_channel_key(ids[k]), unit_of(k), 1.0, fit ? "harmonic fit" : "line through the window",
 				   t, x, e, n, res);
 	}
 	/* the rudder is held in every mode: its mean enters the design rows */
 	if (st == PMM_OK && cols->idx[PMM_CH_RUDDER] >= 0) {
 		const double *x = s->col[cols->idx[PMM_CH_RUDDER]] + i0;
 		line_residuals(t, x, n, e);
-		st = spike_channel(PMM_CH_RUDDER, "deg", DEG, "line through the window", t, x, e, n, res);
+		st = spike_channel("the rudder angle", "deg", DEG, "line through the window", t, x, e, n, res);
 	}
 	free(e);
 	return st;

@@ -167,3 +167,46 @@ case("runs_csv_nul_in_path", ["2", "runs.csv:2:", "a NUL byte at byte 7 of the l
 case("runs_csv_control_in_path", ["2", "runs.csv:2:2:", "control character (byte 0x1b at position 4)"],
      campaign("", extra="runs = runs.csv\n"),
      {"runs.csv": "id,file,mode,h_T,speed,frequency [rad/s]\nC1,run\x1b.csv,C,11.9,0.5848,0.3768\n", "run.csv": good})
+
+# ---- runs whose channels contradict their mode (issue 14) ----
+def static_rows(n=300, rate=5.0, drift_deg=8.0, rudder_deg=0.0, yaw_rate_deg=None, seed=7):
+    """A static drift run with a little noise: time, U, psi [deg], delta [deg],
+    X, Y, N (and r [deg/s] when yaw_rate_deg is given)."""
+    import random
+    g = random.Random(seed)
+    rows = []
+    for i in range(n):
+        t = i / rate
+        row = [t, U + 0.0005 * g.gauss(0, 1), drift_deg + 0.01 * g.gauss(0, 1), rudder_deg,
+               -16.0 + 0.2 * g.gauss(0, 1), 400.0 + 0.5 * g.gauss(0, 1), 800.0 + 2 * g.gauss(0, 1)]
+        if yaw_rate_deg is not None:
+            row.append(yaw_rate_deg + 0.02 * g.gauss(0, 1))
+        rows.append(row)
+    return rows
+
+STATIC_HEADER = "time,U,psi,delta,X,Y,N\n"
+RUN_A = "[run A1]\nfile = run.csv\nmode = A\nh_T = 11.9\nspeed = 0.5848\ndrift = 8\n"
+ANGLES_DEG = "yaw = psi deg\nrudder = delta deg\n"
+case("contradiction_rudder_in_static_drift",
+     ["2", "run 'A1' is declared mode A (static drift)", "its logged rudder angle is 10 deg on average",
+      "its fit has no rudder term", "a static drift and rudder run is mode G"],
+     campaign(RUN_A, channels=ANGLES_DEG), {"run.csv": STATIC_HEADER + fmt(static_rows(rudder_deg=10.0))})
+case("contradiction_nominal_rudder_in_static_drift",
+     ["2", "run 'A1' is declared mode A (static drift)", "the runs list gives it a rudder angle of 5 deg",
+      "mode G"],
+     campaign(RUN_A + "rudder = 5\n", channels=ANGLES_DEG), {"run.csv": STATIC_HEADER + fmt(static_rows())})
+case("contradiction_drift_in_static_rudder",
+     ["2", "run 'A1' is declared mode B (static rudder)", "its logged yaw angle gives a drift angle of 8 deg",
+      "mode G"],
+     campaign(RUN_A.replace("mode = A", "mode = B").replace("drift = 8\n", "rudder = 10\n"), channels=ANGLES_DEG),
+     {"run.csv": STATIC_HEADER + fmt(static_rows(rudder_deg=10.0))})
+case("contradiction_yaw_rate_in_static",
+     ["2", "run 'A1' is declared mode A (static drift)", "its logged yaw rate is 1.501 deg/s on average",
+      "r' = r L/U", "its fit has no yaw-rate term", "mode H"],
+     campaign(RUN_A, channels=ANGLES_DEG + "yaw_rate = r deg/s\n"),
+     {"run.csv": STATIC_HEADER.replace("\n", ",r\n") + fmt(static_rows(yaw_rate_deg=1.5))})
+r = [list(x) for x in rows]; r[150][4] = 1e308
+case("force_overflow_dynamic",
+     ["2", "run 'C1': the force channels cannot be fitted", "the largest sample is X = 1e+308 at t = 37.5 s",
+      "corrupt or overflowing sample"],
+     campaign(RUN_C), {"run.csv": HEADER + fmt(r)})
