@@ -48,6 +48,15 @@ static const char usage_text[] =
 	"yaw phases to the measured yaw angle psi = psia cos(wt) (in-phase = cosine).\n"
 	"The header says whether the model's inertia was removed from the forces.\n"
 	"\n"
+	"Quality flags (column flags; docs/harmonics.md): frequency, snr, harmonics,\n"
+	"trend, amplitude, irregular, short, mode, and the channel checks of every force\n"
+	"channel (X included) and the rudder: spike (a sample beyond 10 robust sd of its\n"
+	"fit), dead (a force the mode predicts is 0, or frozen), nonfinite (an\n"
+	"overflowing statistic); their reason goes to stderr. A run whose channels\n"
+	"contradict its mode (a rudder angle in a static drift run: mode G; a yaw rate\n"
+	"in a static run: mode H; motion in a steady run, none in a dynamic one) is\n"
+	"refused.\n"
+	"\n"
 	"Exit status: 0 ok, 1 a failed computation or write, 2 bad usage or bad input.\n";
 
 
