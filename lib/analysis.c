@@ -88,45 +88,12 @@ int pmm_run_check_time(const pmm_campaign *c, const pmm_run *r, const pmm_series
 
 /* ---- steady runs (A, B) ---- */
 
-struct stats {
-	double mean, sd, trend, se_trend;
-};
-
-/* Mean, standard deviation and least-squares change over [i0, i1). */
-static struct stats window_stats(const double *t, const double *x, size_t i0, size_t i1)
-{
-	struct stats st = {0, 0, 0, 0};
-	size_t n = i1 - i0;
-	double tm = 0, xm = 0;
-	for (size_t i = i0; i < i1; i++) {
-		tm += t[i];
-		xm += x[i];
-	}
-	tm /= n;
-	xm /= n;
-	double stt = 0, stx = 0, sxx = 0;
-	for (size_t i = i0; i < i1; i++) {
-		double dt = t[i] - tm, dx = x[i] - xm;
-		stt += dt * dt;
-		stx += dt * dx;
-		sxx += dx * dx;
-	}
-	st.mean = xm;
-	st.sd = n > 1 ? sqrt(sxx / (n - 1)) : 0;
-	double dur = t[i1 - 1] - t[i0];
-	st.trend = stt > 0 ? stx / stt * dur : 0;
-	/* the standard error of that change, from the scatter about the line */
-	double rss = stt > 0 ? sxx - stx * stx / stt : sxx;
-	st.se_trend = (stt > 0 && n > 2) ? sqrt(fmax(rss, 0) / (n - 2) / stt) * dur : 0;
-	return st;
-}
-
 static double safe_mean(const double *t, const double *x, size_t i0, size_t i1, double dflt)
 {
-	return x ? window_stats(t, x, i0, i1).mean : dflt;
+	return x ? pmm_window_stats(t, x, i0, i1).mean : dflt;
 }
 
-static void fill_steady_component(pmm_component *c, struct stats st, double scale, size_t n)
+static void fill_steady_component(pmm_component *c, struct pmm_stats st, double scale, size_t n)
 {
 	c->mean = st.mean * scale;
 	c->sd = st.sd * scale;
@@ -188,9 +155,9 @@ static int analyse_steady(const pmm_campaign *c, const pmm_run *r, const pmm_ser
 	const pmm_ship *sh = &c->ship;
 	double q = 0.5 * sh->rho * res->U * res->U;
 	double fscale = 1.0 / (q * sh->lpp * sh->lpp), mscale = fscale / sh->lpp;
-	fill_steady_component(&res->X, window_stats(t, channel(s, cols, PMM_CH_X), i0, n), fscale, res->nused);
-	fill_steady_component(&res->Y, window_stats(t, channel(s, cols, PMM_CH_Y), i0, n), fscale, res->nused);
-	fill_steady_component(&res->N, window_stats(t, channel(s, cols, PMM_CH_N), i0, n), mscale, res->nused);
+	fill_steady_component(&res->X, pmm_window_stats(t, channel(s, cols, PMM_CH_X), i0, n), fscale, res->nused);
+	fill_steady_component(&res->Y, pmm_window_stats(t, channel(s, cols, PMM_CH_Y), i0, n), fscale, res->nused);
+	fill_steady_component(&res->N, pmm_window_stats(t, channel(s, cols, PMM_CH_N), i0, n), mscale, res->nused);
 	if (fn)
 		emit_samples(res, t, channel(s, cols, PMM_CH_X), channel(s, cols, PMM_CH_Y),
 			     channel(s, cols, PMM_CH_N), i0, n, fn, user);
@@ -466,7 +433,7 @@ static int reference_moves(const pmm_campaign *c, const pmm_run *r, const pmm_se
 		return PMM_OK;
 	int ref = reference_channel(r->mode, cols);
 	/* the second half of the record: past any start-up ramp */
-	struct stats sr = window_stats(d->t, channel(s, cols, ref), d->n / 2, d->n);
+	struct pmm_stats sr = pmm_window_stats(d->t, channel(s, cols, ref), d->n / 2, d->n);
 	int rate = (ref == PMM_CH_SWAY_VEL || ref == PMM_CH_YAW_RATE);
 	double amp = sr.sd * M_SQRT2 / (rate ? r->omega : 1.0);
 	double tol = (d->yaw_ref ? a->static_yaw_tol : a->static_sway_tol) / 4;
@@ -498,7 +465,7 @@ static int fit_motion(const pmm_campaign *c, const pmm_run *r, const pmm_series 
 				      &mo->speed);
 		mo->has_speed = (st == PMM_OK);
 	} else {
-		mo->speed_const = speed ? window_stats(t, speed, i0, d->i1).mean : r->speed;
+		mo->speed_const = speed ? pmm_window_stats(t, speed, i0, d->i1).mean : r->speed;
 	}
 	if (st == PMM_OK) {
 		const double *pos[2] = {sway, yaw}, *rate[2] = {swayv, yawr};

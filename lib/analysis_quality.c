@@ -60,6 +60,36 @@ double pmm_nth_smallest(double *x, size_t n, size_t k)
 	return x[k];
 }
 
+struct pmm_stats pmm_window_stats(const double *t, const double *x, size_t i0, size_t i1)
+{
+	struct pmm_stats st = {0, 0, 0, 0, 0, 0};
+	size_t n = i1 - i0;
+	double tm = 0, xm = 0;
+	for (size_t i = i0; i < i1; i++) {
+		tm += t[i];
+		xm += x[i];
+	}
+	tm /= n;
+	xm /= n;
+	double stt = 0, stx = 0, sxx = 0;
+	for (size_t i = i0; i < i1; i++) {
+		double dt = t[i] - tm, dx = x[i] - xm;
+		stt += dt * dt;
+		stx += dt * dx;
+		sxx += dx * dx;
+	}
+	st.mean = xm;
+	st.t_mean = tm;
+	st.sd = n > 1 ? sqrt(sxx / (n - 1)) : 0;
+	double dur = t[i1 - 1] - t[i0];
+	st.slope = stt > 0 ? stx / stt : 0;
+	st.trend = stt > 0 ? stx / stt * dur : 0;
+	/* the standard error of that change, from the scatter about the line */
+	double rss = stt > 0 ? sxx - stx * stx / stt : sxx;
+	st.se_trend = (stt > 0 && n > 2) ? sqrt(fmax(rss, 0) / (n - 2) / stt) * dur : 0;
+	return st;
+}
+
 /* ---- the spike test ---- */
 
 /* The resolution of a channel: its smallest non-zero step between
@@ -169,22 +199,6 @@ static int mode_identifies(int mode, int f)
 	return 0;
 }
 
-static double window_mean(const double *x, size_t i0, size_t i1)
-{
-	double m = 0;
-	for (size_t i = i0; i < i1; i++)
-		m += x[i];
-	return m / (double)(i1 - i0);
-}
-
-static double window_sd(const double *x, size_t i0, size_t i1, double mean)
-{
-	double s = 0;
-	for (size_t i = i0; i < i1; i++)
-		s += (x[i] - mean) * (x[i] - mean);
-	return i1 - i0 > 1 ? sqrt(s / (double)(i1 - i0 - 1)) : 0;
-}
-
 /* ---- contradictions of the mode ---- */
 
 static int contradiction(const pmm_run *r, pmm_error *err, const char *fmt, ...)
@@ -222,25 +236,25 @@ int pmm_quality_steady_mode(const pmm_campaign *c, const pmm_run *r, const pmm_s
 	const double *ch[PMM_CH_COUNT];
 	for (int id = 0; id < PMM_CH_COUNT; id++)
 		ch[id] = cols->idx[id] >= 0 ? s->col[cols->idx[id]] : NULL;
-	const double L = c->ship.lpp;
+	const double L = c->ship.lpp, *t = ch[PMM_CH_TIME];
 	/* the motions a PMM imposes: a static run must not show them */
 	if (ch[PMM_CH_SWAY]) {
 		const double *y = ch[PMM_CH_SWAY];
-		double amp = window_sd(y, i0, i1, window_mean(y, i0, i1)) * M_SQRT2;
+		double amp = pmm_window_stats(t, y, i0, i1).sd * M_SQRT2;
 		if (amp > a->static_sway_tol)
 			return contradiction(r, err, "its sway position moves (amplitude about %.4g m > "
 					     "static_sway_tolerance %.4g m)", amp, a->static_sway_tol);
 	}
 	if (ch[PMM_CH_YAW]) {
 		const double *psi = ch[PMM_CH_YAW];
-		double amp = window_sd(psi, i0, i1, window_mean(psi, i0, i1)) * M_SQRT2;
+		double amp = pmm_window_stats(t, psi, i0, i1).sd * M_SQRT2;
 		if (amp > a->static_yaw_tol)
 			return contradiction(r, err, "its yaw angle oscillates (amplitude about %.3g deg > "
 					     "static_yaw_tolerance %.3g deg)", amp / DEG, a->static_yaw_tol / DEG);
 	}
 	if (ch[PMM_CH_SWAY_VEL] && U > 0) {
 		const double *v = ch[PMM_CH_SWAY_VEL];
-		double amp = window_sd(v, i0, i1, window_mean(v, i0, i1)) * M_SQRT2;
+		double amp = pmm_window_stats(t, v, i0, i1).sd * M_SQRT2;
 		if (amp / U > STEADY_RATE_TOL)
 			return contradiction(r, err, "its logged sway velocity oscillates (amplitude "
 					     "about %.4g m/s, v' %.4g > %g)", amp, amp / U,
@@ -248,7 +262,8 @@ int pmm_quality_steady_mode(const pmm_campaign *c, const pmm_run *r, const pmm_s
 	}
 	if (ch[PMM_CH_YAW_RATE] && U > 0 && !mode_identifies(r->mode, PMM_F_R)) {
 		const double *yr = ch[PMM_CH_YAW_RATE];
-		double mean = window_mean(yr, i0, i1), amp = window_sd(yr, i0, i1, mean) * M_SQRT2;
+		struct pmm_stats sr = pmm_window_stats(t, yr, i0, i1);
+		double mean = sr.mean, amp = sr.sd * M_SQRT2;
 		if (fabs(mean) * L / U > STEADY_RATE_TOL)
 			return contradiction(r, err, "its logged yaw rate is %.4g deg/s on average "
 					     "(r' = r L/U = %.4g, more than %g): its fit has no yaw-rate term "
@@ -261,14 +276,14 @@ int pmm_quality_steady_mode(const pmm_campaign *c, const pmm_run *r, const pmm_s
 					     amp * L / U, STEADY_RATE_TOL);
 	}
 	if (ch[PMM_CH_RUDDER] && !mode_identifies(r->mode, PMM_F_D)) {
-		double d = window_mean(ch[PMM_CH_RUDDER], i0, i1);
+		double d = pmm_window_stats(t, ch[PMM_CH_RUDDER], i0, i1).mean;
 		if (fabs(d) > STEADY_ANGLE_TOL)
 			return contradiction(r, err, "its logged rudder angle is %.4g deg on average "
 					     "(more than %g deg): its fit has no rudder term and would ignore "
 					     "it (a static drift and rudder run is mode G)", d / DEG, STEADY_ANGLE_TOL / DEG);
 	}
 	if (ch[PMM_CH_YAW] && !mode_identifies(r->mode, PMM_F_V)) {
-		double b = window_mean(ch[PMM_CH_YAW], i0, i1);
+		double b = pmm_window_stats(t, ch[PMM_CH_YAW], i0, i1).mean;
 		if (fabs(b) > STEADY_ANGLE_TOL)
 			return contradiction(r, err, "its logged yaw angle gives a drift angle of %.4g deg "
 					     "(more than %g deg): its fit has no drift term and would ignore "
@@ -351,22 +366,12 @@ static int spike_channel(const char *name, const char *unit, double unit_scale, 
 	return PMM_OK;
 }
 
-/* Residuals of x about its least-squares line over the times t. */
+/* Residuals of x[0..n) about its least-squares line over the times t. */
 static void line_residuals(const double *t, const double *x, size_t n, double *e)
 {
-	double tm = 0, xm = 0;
-	for (size_t i = 0; i < n; i++) {
-		tm += t[i] / (double)n;
-		xm += x[i] / (double)n;
-	}
-	double stt = 0, stx = 0;
-	for (size_t i = 0; i < n; i++) {
-		stt += (t[i] - tm) * (t[i] - tm);
-		stx += (t[i] - tm) * (x[i] - xm);
-	}
-	double b = stt > 0 ? stx / stt : 0;
+	struct pmm_stats st = pmm_window_stats(t, x, 0, n);
 	for (size_t i = 0; i < n; i++)
-		e[i] = x[i] - xm - b * (t[i] - tm);
+		e[i] = x[i] - st.mean - st.slope * (t[i] - st.t_mean);
 }
 
 int pmm_quality_channels(const pmm_campaign *c, const pmm_run *r, const pmm_series *s,

@@ -23,6 +23,18 @@
  * on average. */
 double pmm_nth_smallest(double *x, size_t n, size_t k);
 
+/* The statistics of a channel over a window of samples. */
+struct pmm_stats {
+	double mean, sd;     /* sd with n - 1 */
+	double t_mean;       /* mean time of the window */
+	double slope;        /* least-squares slope, units of x per second */
+	double trend;        /* the change of that line over the window */
+	double se_trend;     /* its standard error, from the scatter about the line */
+};
+
+/* The statistics of x over [i0, i1) against the times t. */
+struct pmm_stats pmm_window_stats(const double *t, const double *x, size_t i0, size_t i1);
+
 /* A sample is a spike when its residual lies more than PMM_SPIKE_LIMIT
  * robust standard deviations (1.4826 times the median absolute deviation of
  * the residuals) from their median. */
