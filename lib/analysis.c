@@ -339,7 +339,7 @@ static int check_mode_motion(const pmm_campaign *c, const pmm_run *r, const pmm_
 				     "run '%s' is declared mode %c (%s) but it sways or yaws: the motion "
 				     "does not match the mode", r->id, r->mode, pmm_mode_name(r->mode));
 	if (surge && res->surge_amp < ytol / 4)
-		return motion_mismatch(c, r, "surge", res->surge_amp, "m", ytol, err);
+		return motion_mismatch(c, r, "surge", res->surge_amp, "m", ytol / 4, err);
 	return PMM_OK;
 }
 
@@ -429,17 +429,19 @@ static int reference_moves(const pmm_campaign *c, const pmm_run *r, const pmm_se
 			   const struct columns *cols, const struct dynamic *d, pmm_error *err)
 {
 	const pmm_analysis_opts *a = &c->analysis;
-	if (d->surge)
-		return PMM_OK;
 	int ref = reference_channel(r->mode, cols);
+	const double *x = channel(s, cols, ref);
+	if (!x)  /* a surge run without a speed channel: said by the fit */
+		return PMM_OK;
 	/* the second half of the record: past any start-up ramp */
-	struct pmm_stats sr = pmm_window_stats(d->t, channel(s, cols, ref), d->n / 2, d->n);
-	int rate = (ref == PMM_CH_SWAY_VEL || ref == PMM_CH_YAW_RATE);
+	struct pmm_stats sr = pmm_window_stats(d->t, x, d->n / 2, d->n);
+	/* the speed is the rate of the surge displacement */
+	int rate = (ref == PMM_CH_SWAY_VEL || ref == PMM_CH_YAW_RATE || ref == PMM_CH_SPEED);
 	double amp = sr.sd * M_SQRT2 / (rate ? r->omega : 1.0);
 	double tol = (d->yaw_ref ? a->static_yaw_tol : a->static_sway_tol) / 4;
 	if (amp < tol)
 		return d->yaw_ref ? motion_mismatch(c, r, "yaw", amp / DEG, "deg", tol / DEG, err)
-				  : motion_mismatch(c, r, "sway", amp, "m", tol, err);
+				  : motion_mismatch(c, r, d->surge ? "surge" : "sway", amp, "m", tol, err);
 	return PMM_OK;
 }
 

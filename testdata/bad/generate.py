@@ -210,3 +210,10 @@ case("force_overflow_dynamic",
      ["2", "run 'C1': the force channels cannot be fitted", "the largest sample is X = 1e+308 at t = 37.5 s",
       "corrupt or overflowing sample"],
      campaign(RUN_C), {"run.csv": HEADER + fmt(r)})
+case("no_motion_in_sway", ["2", "run 'C1' is declared mode C (pure sway) but its sway amplitude is 0 m",
+                           "threshold 0.01016 m", "does not match the mode"],
+     campaign(RUN_C), {"run.csv": HEADER + fmt(sway_rows(ya=0.0))})
+surge = [[i / 4.0, U, 0.0, 0.0, -1.5 + 0.3 * math.sin(W * i / 4.0), 0.1, 0.2] for i in range(240)]
+case("no_motion_in_surge", ["2", "run 'C1' is declared mode F (surge) but its surge amplitude is",
+                            "threshold 0.01016 m", "does not match the mode"],
+     campaign(RUN_C.replace("mode = C", "mode = F")), {"run.csv": HEADER + fmt(surge)})
