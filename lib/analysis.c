@@ -126,7 +126,7 @@ static void emit_samples(const pmm_run_result *res, const double *t, const doubl
 
 static int analyse_steady(const pmm_campaign *c, const pmm_run *r, const pmm_series *s,
 			  const struct columns *cols, pmm_run_result *res, pmm_sample_fn fn,
-			  void *user, pmm_error *err)
+			  void *user, const pmm_run_perturbation *pert, pmm_error *err)
 {
 	const double *t = channel(s, cols, PMM_CH_TIME);
 	size_t n = s->nrow;
@@ -140,7 +140,7 @@ static int analyse_steady(const pmm_campaign *c, const pmm_run *r, const pmm_ser
 				     "steady window empty: steady_skip leaves %zu samples", n - i0);
 	res->U = safe_mean(t, channel(s, cols, PMM_CH_SPEED), i0, n, r->speed);
 	/* the motions of a PMM, a rudder or a yaw rate the mode has no term for */
-	int st = pmm_quality_steady_mode(c, r, s, cols, i0, n, res->U, err);
+	int st = pmm_quality_steady_mode(c, r, s, cols, i0, n, res->U, pert, err);
 	if (st != PMM_OK)
 		return st;
 	res->beta = safe_mean(t, channel(s, cols, PMM_CH_YAW), i0, n, r->drift);
@@ -725,7 +725,7 @@ static int analyse_series(const pmm_campaign *c, const pmm_run *r, pmm_series *s
 		res->flags |= PMM_FLAG_IRREGULAR;
 	if (st == PMM_OK)
 		st = pmm_mode_is_dynamic(r->mode) ? analyse_dynamic(c, r, s, cols, res, fn, user, pert, err)
-						   : analyse_steady(c, r, s, cols, res, fn, user, err);
+						   : analyse_steady(c, r, s, cols, res, fn, user, pert, err);
 	if (st == PMM_OK && !(res->U > 0))
 		st = pmm_error_set(err, PMM_EDATA, r->file, 0, 0,
 				   "run '%s': the mean carriage speed is %.4g m/s; the prime system needs U > 0",

@@ -229,8 +229,15 @@ int pmm_quality_nominal(const pmm_run *r, pmm_error *err)
 	return PMM_OK;
 }
 
+/* The mean of channel id as logged: the perturbation's gain and offset off. */
+static double logged(double mean, int id, const pmm_run_perturbation *p)
+{
+	return p ? (mean - p->offset[id]) / (1 + p->gain[id]) : mean;
+}
+
 int pmm_quality_steady_mode(const pmm_campaign *c, const pmm_run *r, const pmm_series *s,
-			    const struct columns *cols, size_t i0, size_t i1, double U, pmm_error *err)
+			    const struct columns *cols, size_t i0, size_t i1, double U,
+			    const pmm_run_perturbation *p, pmm_error *err)
 {
 	const pmm_analysis_opts *a = &c->analysis;
 	const double *ch[PMM_CH_COUNT];
@@ -263,7 +270,7 @@ int pmm_quality_steady_mode(const pmm_campaign *c, const pmm_run *r, const pmm_s
 	if (ch[PMM_CH_YAW_RATE] && U > 0 && !mode_identifies(r->mode, PMM_F_R)) {
 		const double *yr = ch[PMM_CH_YAW_RATE];
 		struct pmm_stats sr = pmm_window_stats(t, yr, i0, i1);
-		double mean = sr.mean, amp = sr.sd * M_SQRT2;
+		double mean = logged(sr.mean, PMM_CH_YAW_RATE, p), amp = sr.sd * M_SQRT2;
 		if (fabs(mean) * L / U > STEADY_RATE_TOL)
 			return contradiction(r, err, "its logged yaw rate is %.4g deg/s on average "
 					     "(r' = r L/U = %.4g, more than %g): its fit has no yaw-rate term "
@@ -276,14 +283,14 @@ int pmm_quality_steady_mode(const pmm_campaign *c, const pmm_run *r, const pmm_s
 					     amp * L / U, STEADY_RATE_TOL);
 	}
 	if (ch[PMM_CH_RUDDER] && !mode_identifies(r->mode, PMM_F_D)) {
-		double d = pmm_window_stats(t, ch[PMM_CH_RUDDER], i0, i1).mean;
+		double d = logged(pmm_window_stats(t, ch[PMM_CH_RUDDER], i0, i1).mean, PMM_CH_RUDDER, p);
 		if (fabs(d) > STEADY_ANGLE_TOL)
 			return contradiction(r, err, "its logged rudder angle is %.4g deg on average "
 					     "(more than %g deg): its fit has no rudder term and would ignore "
 					     "it (a static drift and rudder run is mode G)", d / DEG, STEADY_ANGLE_TOL / DEG);
 	}
 	if (ch[PMM_CH_YAW] && !mode_identifies(r->mode, PMM_F_V)) {
-		double b = pmm_window_stats(t, ch[PMM_CH_YAW], i0, i1).mean;
+		double b = logged(pmm_window_stats(t, ch[PMM_CH_YAW], i0, i1).mean, PMM_CH_YAW, p);
 		if (fabs(b) > STEADY_ANGLE_TOL)
 			return contradiction(r, err, "its logged yaw angle gives a drift angle of %.4g deg "
 					     "(more than %g deg): its fit has no drift term and would ignore "

@@ -53,9 +53,13 @@ typedef struct pmm_spike {
 int pmm_quality_spike(const double *x, const double *e, size_t n, pmm_spike *out);
 
 /* Contradictions of a steady mode in the window [i0, i1) of s: PMM_OK, or
- * PMM_EDATA with err naming the channel, the value and the mode to use. */
+ * PMM_EDATA with err naming the channel, the value and the mode to use.
+ * With a perturbation p (may be NULL) the means are judged as logged, with
+ * its gains and offsets taken off: an uncertainty's error laid on a reading
+ * is not a contradiction of the mode. */
 int pmm_quality_steady_mode(const pmm_campaign *c, const pmm_run *r, const pmm_series *s,
-			    const struct columns *cols, size_t i0, size_t i1, double U, pmm_error *err);
+			    const struct columns *cols, size_t i0, size_t i1, double U,
+			    const pmm_run_perturbation *p, pmm_error *err);
 
 /* The nominal values of the runs list that contradict the mode (a rudder
  * angle given for a static drift run): PMM_OK or PMM_EDATA. */

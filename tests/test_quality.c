@@ -252,6 +252,20 @@ static void analysed_runs(void)
 			      "force of 1e300: %u '%s'", res.flags, res.quality);
 		}
 	}
+	/* an uncertainty's 1 deg offset laid on the rudder reading of a static
+	 * drift run is not a rudder angle the run carries: judged as logged */
+	const pmm_run *a0 = pmm_campaign_find_run(c, "A00");
+	pmm_run_log *lg = NULL;
+	pmm_error e;
+	if (a0 && pmm_run_log_read(c, a0, &lg, &e) == PMM_OK) {
+		pmm_run_perturbation pt = {0};
+		pt.offset[PMM_CH_RUDDER] = M_PI / 180;
+		pmm_run_result res;
+		int st = pmm_analyse_run_log(c, a0, lg, &pt, &res, &e);
+		CHECK(st == PMM_OK && fabs(res.delta - M_PI / 180) < 1e-3, "rudder offset 1 deg: %d %s", st,
+		      st ? e.text : "");
+		pmm_run_log_free(lg);
+	}
 	CHECK(clean == 3 * seeds && alarms == 0, "%d false alarms in %d clean runs", alarms, clean);
 	CHECK(spiked == 3 * seeds && caught == spiked, "15 sd spike in X caught in %d of %d runs", caught, spiked);
 	printf("analysed runs (A, C, D; 10 Hz, 120 s): %d false alarms in %d clean runs; a 15 sd spike in X "
