@@ -733,6 +733,9 @@ static int analyse_series(const pmm_campaign *c, const pmm_run *r, pmm_series *s
 			res->inertia_removed = 0;
 			res->inertia_included = 0; /* no accelerations in a steady run */
 		}
+		/* its test condition (pmm/condition.h); a perturbed analysis is not
+		 * judged against the nominal speed */
+		st = pmm_run_condition_apply(c, r, res, pert == NULL, err);
 	}
 	return st;
 }

@@ -13,6 +13,7 @@
 #include "namematch.h"
 
 #include <pmm/campaign.h>
+#include <pmm/condition.h>
 #include <pmm/units.h>
 
 #include <ctype.h>
@@ -84,6 +85,8 @@ struct parse {
 	int analysis_lpp_pending;
 	double steady_skip_value;
 	pmm_run *cur;          /* the [run ...] section being read */
+	pmm_test_condition *cur_cond; /* the [condition ...] section being read */
+	size_t cond_cap;
 	char cur_section[PMM_NAME_MAX];
 	size_t run_cap;
 	pmm_error *err;
@@ -719,6 +722,7 @@ static int run_set(pmm_run *r, const char *dir, const char *key, const char *val
 		{"drift", PMM_Q_ANGLE, "deg", &r->drift},
 		{"rudder", PMM_Q_ANGLE, "deg", &r->rudder},
 		{"eta", PMM_Q_NONE, "", &r->eta},
+		{"propeller_rate", PMM_Q_REVOLUTIONS, "rps", &r->propeller_rate},
 		{"sway_amplitude", PMM_Q_LENGTH, "m", &r->sway_amplitude},
 		{"yaw_amplitude", PMM_Q_ANGLE, "deg", &r->yaw_amplitude},
 		{"surge_amplitude", PMM_Q_LENGTH, "m", &r->surge_amplitude},
@@ -771,6 +775,16 @@ static int run_set(pmm_run *r, const char *dir, const char *key, const char *val
 		r->zero_set |= lst == 0 ? (key[4] == '_' ? 1 : 2) : 0;
 		return lst;
 	}
+	if (!strcmp(key, "condition")) {
+		if (strlen(value) >= sizeof r->condition) {
+			snprintf(msg, msgsize, "a condition name of at most %zu characters", sizeof r->condition - 1);
+			return -1;
+		}
+		snprintf(r->condition, sizeof r->condition, "%s", value);
+		return 0;
+	}
+	if (!strcmp(key, "eta"))
+		r->eta_given = 1;
 	if (!strcmp(key, "repeat")) {
 		if (strlen(value) >= sizeof r->repeat) {
 			snprintf(msg, msgsize, "a repeat group name of at most %zu characters", sizeof r->repeat - 1);
@@ -805,7 +819,7 @@ static int run_set(pmm_run *r, const char *dir, const char *key, const char *val
 }
 
 static const char run_keys[] =
-	"file, mode, h_T, speed, drift, rudder, eta, sway_amplitude, yaw_amplitude, "
+	"file, mode, h_T, speed, drift, rudder, eta, propeller_rate, condition, sway_amplitude, yaw_amplitude, "
 	"surge_amplitude, frequency, repeat, note, header_line, skip_lines, header, units_row, separator, "
 	"decimal, encoding, zero_window, zero, input";
 
@@ -838,6 +852,7 @@ static pmm_run *new_run(struct parse *p, const char *id)
 	r->h_t = NAN;
 	r->speed = NAN;
 	r->eta = 1.0;
+	r->propeller_rate = NAN;
 	r->omega = NAN;
 	snprintf(r->source, sizeof r->source, "%s", p->path);
 	r->line = p->line;
@@ -855,12 +870,93 @@ static int run_key(struct parse *p, const char *section, const char *name, const
 	return 1;
 }
 
+/* ---- test conditions ([conditions], [condition NAME]; the rules are
+ * lib/condition.c's) ---- */
+
+static int conditions_key(struct parse *p, const char *section, const char *name, const char *value)
+{
+	char msg[256];
+	double v;
+	double *dst = !strcmp(name, "speed_tolerance")   ? &p->c->conditions.speed_tolerance
+		      : !strcmp(name, "group_tolerance") ? &p->c->conditions.group_tolerance
+							 : NULL;
+	if (!dst)
+		return bad_key(p, section, name, "speed_tolerance, group_tolerance");
+	/* relative: a plain fraction (0.02) or a percentage (2 %) */
+	char buf[128], *tok[3];
+	int n = pmm_cfg_tokens(value, tok, 3, buf, sizeof buf);
+	if (n < 1 || n > 2 || pmm_cfg_number(tok[0], &v, msg, sizeof msg) || (n == 2 && strcmp(tok[1], "%")))
+		return bad_value(p, section, name, value, "expected a relative tolerance: a fraction (0.02) or a "
+							  "percentage (2 %)");
+	if (n == 2)
+		v /= 100;
+	if (!(v > 0 && v < 0.5))
+		return bad_value(p, section, name, value, "expected a tolerance above 0 and below 50 %");
+	*dst = v;
+	return 1;
+}
+
+static pmm_test_condition *new_condition(struct parse *p, const char *name)
+{
+	pmm_campaign *c = p->c;
+	while (*name == ' ')
+		name++;
+	const char *why = !*name ? "a [condition] section needs a name: [condition NAME]"
+			  : strlen(name) >= sizeof c->cond->name ? "a condition name is too long" : NULL;
+	for (size_t k = 0; !why && k < c->ncond; k++)
+		if (!strcmp(c->cond[k].name, name))
+			why = "this condition is defined twice";
+	if (why) {
+		pmm_error_set(p->err, PMM_EPARSE, p->path, p->section_line, 1, "[condition %s]: %s", name, why);
+		p->status = PMM_EPARSE;
+		return NULL;
+	}
+	if (c->ncond == p->cond_cap) {
+		size_t cap = p->cond_cap ? 2 * p->cond_cap : 8;
+		pmm_test_condition *t = realloc(c->cond, cap * sizeof *t);
+		if (!t) {
+			pmm_error_set(p->err, PMM_ENOMEM, p->path, p->line, 0, "out of memory");
+			p->status = PMM_ENOMEM;
+			return NULL;
+		}
+		c->cond = t;
+		p->cond_cap = cap;
+	}
+	pmm_test_condition *t = &c->cond[c->ncond++];
+	*t = (pmm_test_condition){.h_t = NAN, .speed = NAN, .propeller_rate = NAN, .line = p->section_line};
+	snprintf(t->name, sizeof t->name, "%s", name);
+	return t;
+}
+
+static int condition_key(struct parse *p, const char *section, const char *name, const char *value)
+{
+	char msg[256];
+	pmm_test_condition *t = p->cur_cond;
+	if (!strcmp(name, "h_T"))
+		QTY(PMM_Q_NONE, "", &t->h_t);
+	else if (!strcmp(name, "speed"))
+		QTY(PMM_Q_SPEED, "m/s", &t->speed);
+	else if (!strcmp(name, "propeller_rate"))
+		QTY(PMM_Q_REVOLUTIONS, "rps", &t->propeller_rate);
+	else if (!strcmp(name, "pool")) {
+		if (pmm_cfg_flag(value, &t->pool, msg, sizeof msg))
+			return bad_value(p, section, name, value, msg);
+	} else if (!strcmp(name, "note"))
+		;
+	else
+		return bad_key(p, section, name, "h_T, speed, propeller_rate, pool, note");
+	return 1;
+}
+
 static int key_value(struct parse *p, const char *section, const char *name, const char *value)
 {
 	if (p->new_section || strcmp(section, p->cur_section) != 0) {
 		p->new_section = 0;
 		snprintf(p->cur_section, sizeof p->cur_section, "%s", section);
 		p->cur = NULL;
+		p->cur_cond = NULL;
+		if (!strncmp(section, "condition ", 10) && !(p->cur_cond = new_condition(p, section + 10)))
+			return 0;
 		if (!strncmp(section, "run ", 4)) {
 			const char *id = section + 4;
 			while (*id == ' ')
@@ -894,10 +990,14 @@ static int key_value(struct parse *p, const char *section, const char *name, con
 		p->status = pmm_unc_spec_set(&p->c->uncertainty, name, value, p->path, p->line, p->err);
 		return p->status == PMM_OK;
 	}
+	if (!strcmp(section, "conditions"))
+		return conditions_key(p, section, name, value);
+	if (p->cur_cond)
+		return condition_key(p, section, name, value);
 	if (p->cur)
 		return run_key(p, section, name, value);
 	pmm_error_set(p->err, PMM_EPARSE, p->path, p->line, 1,
-		      "unknown section [%s] (expected [campaign], [ship], [channels], [gauges], [preprocess], [analysis], [logs], [uncertainty] or [run ID])",
+		      "unknown section [%s] (expected [campaign], [ship], [channels], [gauges], [preprocess], [analysis], [logs], [uncertainty], [conditions], [condition NAME] or [run ID])",
 		      section);
 	p->status = PMM_EPARSE;
 	return 0;
@@ -928,7 +1028,7 @@ struct runs_csv {
 
 /* The names a runs-list header may use, for the closest match. */
 static const char *const run_columns[] = {
-	"id", "file", "mode", "h_T", "speed", "drift", "rudder", "eta", "sway_amplitude",
+	"id", "file", "mode", "h_T", "speed", "drift", "rudder", "eta", "propeller_rate", "condition", "sway_amplitude",
 	"yaw_amplitude", "surge_amplitude", "frequency", "note", "header_line", "skip_lines",
 	"header", "units_row", "separator", "decimal", "encoding", "zero_window", "zero", "input"};
 
@@ -1124,6 +1224,7 @@ int pmm_campaign_read(const char *path, pmm_campaign **out, pmm_error *err)
 		c->channel[i].factor = 1.0;
 	pmm_analysis_defaults(&c->analysis, 1.0);
 	pmm_unc_spec_init(&c->uncertainty);
+	pmm_condition_opts_defaults(&c->conditions);
 	snprintf(c->uncertainty.path, sizeof c->uncertainty.path, "%s", path);
 	struct parse p = {.c = c, .path = path, .err = err, .status = PMM_OK,
 			  .analysis_lpp_pending = 1};
@@ -1147,6 +1248,8 @@ int pmm_campaign_read(const char *path, pmm_campaign **out, pmm_error *err)
 		st = finish_channels(&p);
 	if (st == PMM_OK)
 		resolve_zero(c, c->pre.zero, sizeof c->pre.zero);
+	if (st == PMM_OK)
+		st = pmm_conditions_form(c, err);
 	for (size_t i = 0; st == PMM_OK && i < c->nrun; i++) {
 		pmm_run *r = &c->run[i];
 		merge_logs(&c->logs, r);
@@ -1182,6 +1285,7 @@ void pmm_campaign_free(pmm_campaign *c)
 	if (!c)
 		return;
 	free(c->run);
+	free(c->cond);
 	free(c);
 }
 

@@ -60,6 +60,8 @@ typedef struct pmm_run_result {
 	char id[PMM_NAME_MAX];
 	int mode;
 	double h_t;
+	size_t cond;         /* its test condition: an index into the campaign's cond */
+	double cond_h_t, cond_fn; /* the condition's key (pmm/condition.h); cond_fn = 0: none */
 	double U;            /* mean carriage speed, m/s */
 	double fn;           /* Froude number U / sqrt(g Lpp) */
 	size_t nsamples;     /* in the file */
@@ -70,8 +72,8 @@ typedef struct pmm_run_result {
 	double omega_prime;  /* omega L / U */
 	double beta;         /* mean drift angle, rad (from the yaw channel or nominal) */
 	double delta;        /* mean rudder angle, rad */
-	double eta;          /* mean propulsion ratio */
-	double prop_rate;    /* mean propeller rate, rps (NAN if no channel) */
+	double eta;          /* mean propulsion ratio; (n/n0)(U0/U) in a condition with n0 */
+	double prop_rate;    /* mean propeller rate, rps (the nominal without a channel; NAN: none) */
 	/* measured motion amplitudes */
 	double sway_amp;     /* m */
 	double yaw_amp;      /* rad */

@@ -126,6 +126,29 @@ enum {
 	PMM_INPUT_FOURIER = 2  /* a table of Fourier coefficients per channel */
 };
 
+/* A test condition (docs/campaign-format.md, "Test conditions"): a water
+ * depth and a reference speed U0 whose runs are fitted together. Named in a
+ * [condition NAME] section, or formed by the reader from the runs without
+ * one: their depth and nominal speed within group_tolerance
+ * (pmm/condition.h). */
+typedef struct pmm_test_condition {
+	char name[PMM_NAME_MAX];     /* the section's NAME; "" for a condition the reader formed */
+	double h_t;                  /* water depth / draught */
+	double speed;                /* U0, the reference speed, m/s */
+	double propeller_rate;       /* n0, rps, the rate at U0 (eta = 1); NAN when not given */
+	int pool;                    /* runs at other speeds enter through eta = (n/n0)(U0/U) */
+	double fn;                   /* the condition's key: U0 / sqrt(g Lpp), to 1e-4 */
+	size_t nrun;                 /* its runs */
+	long line;                   /* the line of its section (0: formed by the reader) */
+} pmm_test_condition;
+
+/* The tolerances of the condition rules ([conditions]). */
+typedef struct pmm_condition_opts {
+	double speed_tolerance;      /* |U/U_nominal - 1| above it is an error (default 0.02) */
+	double group_tolerance;      /* runs without a condition are grouped by nominal speed
+				      * within it, relative (default 0.01) */
+} pmm_condition_opts;
+
 /* One run of the test programme. Nominal values from the campaign. */
 typedef struct pmm_run {
 	char id[PMM_NAME_MAX];
@@ -136,6 +159,11 @@ typedef struct pmm_run {
 	double drift;                /* drift angle beta, rad (static or mean) */
 	double rudder;               /* rudder angle, rad */
 	double eta;                  /* propulsion ratio */
+	double propeller_rate;       /* nominal propeller rate n, rps (NAN: not given); a logged
+				      * propeller channel overrides it */
+	char condition[PMM_NAME_MAX]; /* the [condition NAME] it belongs to ("": grouped) */
+	size_t cond;                 /* its condition: an index into pmm_campaign.cond */
+	int eta_given;               /* the run gave eta itself (private) */
 	double sway_amplitude;       /* m */
 	double yaw_amplitude;        /* rad */
 	double surge_amplitude;      /* m */
@@ -166,6 +194,9 @@ typedef struct pmm_campaign {
 	size_t nrun;
 	pmm_run *run;
 	pmm_unc_spec uncertainty;    /* [uncertainty] (pmm/uncspec.h); present = 0 without one */
+	pmm_condition_opts conditions; /* [conditions] */
+	size_t ncond;                /* the test conditions: the named ones in file order, then */
+	pmm_test_condition *cond;    /* those the reader formed (pmm_conditions_form) */
 } pmm_campaign;
 
 /* Reads a campaign file (and the runs CSV it names). On success *out is a new
