@@ -83,26 +83,28 @@ static const char *eq_name(int eq)
 	return eq == PMM_EQ_X ? "X" : eq == PMM_EQ_Y ? "Y" : "N";
 }
 
+/* run_stage's answer for a stage with no more rows than candidate terms:
+ * the data cannot determine it, and its equation is left out with a note. */
+#define STAGE_UNDETERMINED 1
+
 /* Selects and fits one stage; fills final and chosen. */
 static int run_stage(const struct ctx *x, pmm_fit_stage *s, const pmm_fit_condition *fc, int sparse)
 {
 	pmm_design *d = s->design;
-	if (d->n <= d->p && x->o->sel.method == PMM_SELECT_NONE)
-		return pmm_error_set(x->err, PMM_EDATA, x->c->path, 0, 0,
-				     "h/T %g, Fn %.4f, equation %s, %s stage: %zu observation rows for %zu terms: "
-				     "too few runs for the model", fc->h_t, fc->fn, eq_name(s->eq), s->name, d->n, d->p);
+	if (d->n <= d->p)
+		return STAGE_UNDETERMINED;
 	pmm_select_opts so = x->o->sel;
 	so.intercept_col = pmm_design_intercept(d);
 	pmm_error e = {0};
 	int st = pmm_select(d, &so, &s->sel, &e);
 	if (st != PMM_OK && !(st == PMM_ESINGULAR && s->sel))
-		return pmm_error_set(x->err, st, x->c->path, 0, 0, "h/T %g, Fn %.4f, equation %s, %s stage: %s",
-				     fc->h_t, fc->fn, eq_name(s->eq), s->name, e.text);
+		return pmm_error_set(x->err, st, x->c->path, 0, 0, "condition %s, equation %s, %s stage: %s",
+				     fc->label, eq_name(s->eq), s->name, e.text);
 	if (st == PMM_ESINGULAR) {
 		char buf[400];
 		pmm_regress_aliased_text(s->sel->step[0].fit, buf, sizeof buf);
 		return pmm_error_set(x->err, PMM_ESINGULAR, x->c->path, 0, 0,
-				     "h/T %g, Fn %.4f, equation %s, %s stage: collinear terms: %s", fc->h_t, fc->fn,
+				     "condition %s, equation %s, %s stage: collinear terms: %s", fc->label,
 				     eq_name(s->eq), s->name, buf);
 	}
 	const pmm_select_step *ch = &s->sel->step[s->sel->chosen];
@@ -144,7 +146,8 @@ static int run_stage(const struct ctx *x, pmm_fit_stage *s, const pmm_fit_condit
 			}
 		st = pmm_regress_sparse(&in, &s->final, &e);
 		if (st != PMM_OK)
-			st = pmm_error_set(x->err, st, x->c->path, 0, 0, "joint sparse fit: %s", e.text);
+			st = pmm_error_set(x->err, st, x->c->path, 0, 0, "condition %s, equation %s, joint sparse "
+					   "fit: %s", fc->label, eq_name(s->eq), e.text);
 	}
 	pmm_regress_csc_free(A);
 	free(X);
@@ -343,7 +346,7 @@ static pmm_fit_stage *new_stage(pmm_fit_condition *fc, int eq, const char *name,
 	return s;
 }
 
-static int fit_equation(const struct ctx *x, pmm_fit_condition *fc, int eq)
+static int fit_stages(const struct ctx *x, pmm_fit_condition *fc, int eq, pmm_fit_stage **failed)
 {
 	pmm_term cand[PMM_FIT_MAX_TERMS];
 	size_t nc = 0;
@@ -365,19 +368,20 @@ static int fit_equation(const struct ctx *x, pmm_fit_condition *fc, int eq)
 		 * the note says why (as pmm fit for one equation does) */
 		if (k == 0) {
 			snprintf(fc->note, sizeof fc->note,
-				 "condition h/T %g Fn %.4f (propeller astern) left out: no X candidate in eta "
-				 "alone (add 0 n nn to the X terms to fit its astern block)", fc->h_t, fc->fn);
+				 "condition %s (propeller astern) left out: no X candidate in eta "
+				 "alone (add 0 n nn to the X terms to fit its astern block)", fc->label);
 			return PMM_OK;
 		}
 		if (count_runs(x, fc, 0) == 0) {
 			snprintf(fc->note, sizeof fc->note,
-				 "condition h/T %g Fn %.4f (propeller astern) left out: no steady run to fit its "
-				 "astern block on", fc->h_t, fc->fn);
+				 "condition %s (propeller astern) left out: no steady run to fit its "
+				 "astern block on", fc->label);
 			return PMM_OK;
 		}
 		pmm_fit_stage *s = new_stage(fc, eq, "astern", cand, k);
 		if (!s)
 			return PMM_ENOMEM;
+		*failed = s;
 		int st = add_rows(x, s->design, fc, 1, 0);
 		return st == PMM_OK ? run_stage(x, s, fc, 0) : st;
 	}
@@ -386,6 +390,7 @@ static int fit_equation(const struct ctx *x, pmm_fit_condition *fc, int eq)
 		pmm_fit_stage *s = new_stage(fc, eq, "joint", cand, nc);
 		if (!s)
 			return PMM_ENOMEM;
+		*failed = s;
 		int st = add_rows(x, s->design, fc, 1, 1);
 		if (st == PMM_OK)
 			st = weight_rows(s->design);
@@ -405,6 +410,7 @@ static int fit_equation(const struct ctx *x, pmm_fit_condition *fc, int eq)
 	if (ns > 0) {
 		if (!(ss = new_stage(fc, eq, "static", sterms, ns)))
 			return PMM_ENOMEM;
+		*failed = ss;
 		int st = add_rows(x, ss->design, fc, 1, 0);
 		if (st == PMM_OK)
 			st = run_stage(x, ss, fc, 0);
@@ -413,12 +419,34 @@ static int fit_equation(const struct ctx *x, pmm_fit_condition *fc, int eq)
 	}
 	if (nd > 0 && ndyn > 0) {
 		pmm_fit_stage *ds = new_stage(fc, eq, "dynamic", NULL, 0);
+		*failed = ds;
 		int st = dynamic_design(x, fc, eq, dterms, nd, ss, &ds->design);
 		if (st == PMM_OK)
 			st = run_stage(x, ds, fc, 0);
 		if (st != PMM_OK)
 			return st;
 	}
+	return PMM_OK;
+}
+
+/* Equation eq of condition fc: its stages, or, when a stage has no more
+ * rows than candidate terms, none and a note that says what it lacks. */
+static int fit_equation(const struct ctx *x, pmm_fit_condition *fc, int eq)
+{
+	pmm_fit_stage *failed = NULL;
+	int st = fit_stages(x, fc, eq, &failed);
+	if (st != STAGE_UNDETERMINED)
+		return st;
+	char lacks[320];
+	pmm_condition_lacks(&fc->span, eq, failed->design->term, failed->design->p,
+			    !strcmp(failed->name, "dynamic") ? 0 : 1, !strcmp(failed->name, "dynamic") ||
+			    !strcmp(failed->name, "joint"), lacks, sizeof lacks);
+	snprintf(fc->eq_note[eq], sizeof fc->eq_note[eq],
+		 "condition %s: equation %s left out: its %s stage has %zu observation rows for %zu candidate "
+		 "terms (%s)", fc->label, eq_name(eq), failed->name, failed->design->n, failed->design->p, lacks);
+	for (int s = 0; s < fc->nstage[eq]; s++)
+		stage_free(&fc->stage[eq][s]);
+	fc->nstage[eq] = 0;
 	return PMM_OK;
 }
 
@@ -442,14 +470,13 @@ static int store_stage(pmm_model *m, size_t ci, const pmm_fit_stage *s)
 	return PMM_OK;
 }
 
-/* The tested range of condition fc: the smallest and largest eta, v', r',
- * delta and drift angle over the unflagged runs that fitted it (dynamic
- * runs sampled at 72 instants of a cycle of their fitted motion), and u'
- * when the condition has surge runs. The simulator warns outside it. */
-static int record_range(pmm_model *m, size_t ci, const pmm_run_result *res, size_t nrun,
-			const pmm_fit_condition *fc)
+/* The smallest and largest eta, v', r', delta, drift angle and u' (the
+ * PMM_RANGE_* quantities) over the unflagged runs of condition (h_t, fn),
+ * dynamic runs sampled at 72 instants of a cycle of their fitted motion;
+ * *surge when it has surge runs. */
+static void condition_states(const pmm_run_result *res, size_t nrun, double h_t, double fn, double *lo,
+			     double *hi, int *surge_out)
 {
-	double lo[PMM_RANGE_COUNT], hi[PMM_RANGE_COUNT];
 	for (int q = 0; q < PMM_RANGE_COUNT; q++) {
 		lo[q] = INFINITY;
 		hi[q] = -INFINITY;
@@ -457,7 +484,7 @@ static int record_range(pmm_model *m, size_t ci, const pmm_run_result *res, size
 	int surge = 0;
 	for (size_t i = 0; i < nrun; i++) {
 		const pmm_run_result *r = &res[i];
-		if (r->flags || !pmm_run_in_condition(r, fc->h_t, fc->fn))
+		if (r->flags || !pmm_run_in_condition(r, h_t, fn))
 			continue;
 		int dyn = pmm_mode_is_dynamic(r->mode) && r->omega > 0.0;
 		surge |= (pmm_mode_motion(r->mode) & PMM_MOTION_SURGE) != 0;
@@ -472,6 +499,85 @@ static int record_range(pmm_model *m, size_t ci, const pmm_run_result *res, size
 			}
 		}
 	}
+	*surge_out = surge;
+}
+
+void pmm_condition_span_of(const pmm_run_result *res, size_t n, double h_t, double fn, pmm_condition_span *s)
+{
+	memset(s, 0, sizeof *s);
+	double lo[PMM_RANGE_COUNT], hi[PMM_RANGE_COUNT];
+	int surge;
+	condition_states(res, n, h_t, fn, lo, hi, &surge);
+	s->lo[PMM_SPAN_U] = INFINITY;
+	s->hi[PMM_SPAN_U] = -INFINITY;
+	for (size_t i = 0; i < n; i++) {
+		const pmm_run_result *r = &res[i];
+		if (!pmm_run_in_condition(r, h_t, fn))
+			continue;
+		if (r->flags) {
+			s->nflagged++;
+			continue;
+		}
+		int g = pmm_mode_index(r->mode);
+		if (g >= 0)
+			s->nmode[g]++;
+		s->lo[PMM_SPAN_U] = fmin(s->lo[PMM_SPAN_U], r->U);
+		s->hi[PMM_SPAN_U] = fmax(s->hi[PMM_SPAN_U], r->U);
+	}
+	static const int from[] = {[PMM_SPAN_ETA] = PMM_RANGE_ETA, [PMM_SPAN_BETA] = PMM_RANGE_BETA,
+				   [PMM_SPAN_DELTA] = PMM_RANGE_DELTA, [PMM_SPAN_R] = PMM_RANGE_R};
+	for (int q = PMM_SPAN_ETA; q < PMM_SPAN_COUNT; q++) {
+		s->lo[q] = lo[from[q]];
+		s->hi[q] = hi[from[q]];
+	}
+}
+
+char *pmm_condition_lacks(const pmm_condition_span *s, int eq, const pmm_term *terms, size_t p, int steady,
+			  int dynamic, char *buf, size_t size)
+{
+	size_t len = (size_t)snprintf(buf, size, "runs:");
+	int any = 0;
+	for (size_t g = 0; g < PMM_MODE_COUNT && len < size; g++)
+		if (s->nmode[g]) {
+			len += (size_t)snprintf(buf + len, size - len, "%s %c %zu", any ? "," : "",
+						pmm_mode_at(g)->letter, s->nmode[g]);
+			any = 1;
+		}
+	if (!any && len < size)
+		len += (size_t)snprintf(buf + len, size - len, " none unflagged");
+	int missing = 0;
+	for (size_t g = 0; g < PMM_MODE_COUNT && len < size; g++) {
+		const pmm_mode_desc *d = pmm_mode_at(g);
+		if (s->nmode[g] || !(d->dynamic ? dynamic : steady))
+			continue;
+		pmm_term t[PMM_FIT_MAX_TERMS];
+		size_t nt = 0;
+		pmm_structure_terms(eq, d->letter, t, PMM_FIT_MAX_TERMS, &nt);
+		int useful = 0;
+		for (size_t i = 0; i < nt && !useful; i++)
+			for (size_t j = 0; j < p && !useful; j++)
+				useful = pmm_term_equal(&t[i], &terms[j]);
+		if (useful) {
+			len += (size_t)snprintf(buf + len, size - len, "%s %c (%s)", missing ? "," : "; missing modes:",
+						d->letter, d->name);
+			missing = 1;
+		}
+	}
+	if (!missing && len < size)
+		snprintf(buf + len, size - len, "; no mode is missing: it needs more test points than terms, "
+			 "or fewer candidate terms");
+	return buf;
+}
+
+/* The tested range of condition fc: the smallest and largest eta, v', r',
+ * delta and drift angle over the unflagged runs that fitted it, and u'
+ * when the condition has surge runs. The simulator warns outside it. */
+static int record_range(pmm_model *m, size_t ci, const pmm_run_result *res, size_t nrun,
+			const pmm_fit_condition *fc)
+{
+	double lo[PMM_RANGE_COUNT], hi[PMM_RANGE_COUNT];
+	int surge;
+	condition_states(res, nrun, fc->h_t, fc->fn, lo, hi, &surge);
 	for (int q = 0; q < PMM_RANGE_COUNT; q++) {
 		if (q == PMM_RANGE_U && !surge)
 			continue;
@@ -504,7 +610,11 @@ static int build_model(const pmm_campaign *c, const pmm_run_result *res, pmm_cam
 		if (st != PMM_OK)
 			return st;
 		size_t ci = fc->model_index;
-		pmm_model_set_speed(f->model, ci, fc->U, PMM_SOURCE_MEASURED, "mean carriage speed of the runs", 0);
+		if (isnan(fc->n0))
+			pmm_model_set_speed(f->model, ci, fc->U, PMM_SOURCE_MEASURED, "mean carriage speed of the runs", 0);
+		else  /* its eta values are (n/n0)(U0/U): the simulator's eta needs the same U0 */
+			pmm_model_set_speed(f->model, ci, fc->U0, PMM_SOURCE_MEASURED,
+					    "the condition's reference speed U0 (eta = (n/n0)(U0/U))", 0);
 		pmm_model_set_mass(f->model, ci, PMM_MASS_M, sh->mass / (q * L * L * L), PMM_SOURCE_MEASURED,
 				   "campaign mass / (rho/2 Lpp^3)", 0);
 		pmm_model_set_mass(f->model, ci, PMM_MASS_IZ, sh->iz / (q * L * L * L * L * L),
@@ -525,9 +635,11 @@ static int build_model(const pmm_campaign *c, const pmm_run_result *res, pmm_cam
 
 /* ---- the whole ---- */
 
-static int analyse_all(const pmm_campaign *c, int nthreads, pmm_run_result *res, pmm_campaign_fit *f,
-		       pmm_error *err)
+static int analyse_all(const pmm_campaign *c, const pmm_campaign_fit_opts *o, pmm_run_result *res,
+		       pmm_campaign_fit *f, pmm_error *err)
 {
+	const int nthreads = o->nthreads, one = o->one;
+	const double h_one = o->h_t, fn_one = o->fn;
 	int *status = malloc((c->nrun ? c->nrun : 1) * sizeof *status);
 	if (!status)
 		return pmm_error_set(err, PMM_ENOMEM, NULL, 0, 0, "out of memory");
@@ -555,6 +667,8 @@ static int analyse_all(const pmm_campaign *c, int nthreads, pmm_run_result *res,
 			l->flags = res[i].flags;
 			continue;
 		}
+		if (one && !pmm_run_in_condition(&res[i], h_one, fn_one))
+			continue;
 		size_t k = 0;
 		while (k < f->ncond && !pmm_run_in_condition(&res[i], f->cond[k].h_t, f->cond[k].fn))
 			k++;
@@ -566,9 +680,19 @@ static int analyse_all(const pmm_campaign *c, int nthreads, pmm_run_result *res,
 		f->cond[k].nruns++;
 	}
 	for (size_t k = 0; k < f->ncond; k++) {
-		f->cond[k].U /= (double)f->cond[k].nruns;
-		f->cond[k].regime = pmm_run_condition_regime(res, c->nrun, f->cond[k].h_t, f->cond[k].fn);
+		pmm_fit_condition *fc = &f->cond[k];
+		fc->U /= (double)fc->nruns;
+		fc->regime = pmm_run_condition_regime(res, c->nrun, fc->h_t, fc->fn);
+		const pmm_test_condition *t = pmm_condition_find(c, fc->h_t, fc->fn);
+		snprintf(fc->name, sizeof fc->name, "%s", t ? t->name : "");
+		fc->U0 = t ? t->speed : fc->U;
+		fc->n0 = t ? t->propeller_rate : NAN;
+		pmm_condition_label(c, fc->h_t, fc->fn, fc->label, sizeof fc->label);
+		pmm_condition_span_of(res, c->nrun, fc->h_t, fc->fn, &fc->span);
 	}
+	if (one && f->ncond == 0)
+		return pmm_error_set(err, PMM_EDATA, c->path, 0, 0, "no unflagged run in condition h/T %g Fn %.4f",
+				     h_one, fn_one);
 	return PMM_OK;
 }
 
@@ -589,11 +713,37 @@ int pmm_campaign_fit_run(const pmm_campaign *c, const pmm_campaign_fit_opts *o,
 		pmm_campaign_fit_free(f);
 		return pmm_error_set(err, PMM_ENOMEM, NULL, 0, 0, "out of memory");
 	}
-	int st = analyse_all(c, o->nthreads, res, f, err);
+	int st = analyse_all(c, o, res, f, err);
+	if (st == PMM_OK && o->formed) {
+		f->nrun = c->nrun;
+		f->run = res;
+		o->formed(o->user, f);
+	}
 	struct ctx x = {c, o, res, c->nrun, err, NULL};
-	for (size_t k = 0; st == PMM_OK && k < f->ncond; k++)
+	size_t nfitted = 0;
+	for (size_t k = 0; st == PMM_OK && k < f->ncond; k++) {
+		pmm_fit_condition *fc = &f->cond[k];
 		for (int e = 0; st == PMM_OK && e < 3; e++)
-			st = fit_equation(&x, &f->cond[k], e);
+			st = fit_equation(&x, fc, e);
+		int neq = 0;
+		for (int e = 0; e < 3; e++)
+			neq += fc->nstage[e] > 0;
+		if (st == PMM_OK && !fc->note[0] && neq == 0)
+			snprintf(fc->note, sizeof fc->note, "condition %s left out: the data determine none of its "
+				 "equations", fc->label);
+		nfitted += st == PMM_OK && !fc->note[0];
+	}
+	if (st == PMM_OK && nfitted == 0) {
+		/* nothing the data determine: bad input, with the first reason */
+		const char *first = NULL;
+		for (size_t k = 0; k < f->ncond && !first; k++)
+			for (int e = 0; e < 3 && !first; e++)
+				if (f->cond[k].eq_note[e][0])
+					first = f->cond[k].eq_note[e];
+		if (first)
+			st = pmm_error_set(err, PMM_EDATA, c->path, 0, 0, "no condition of the campaign could be "
+					   "fitted: %s", first);
+	}
 	if (st == PMM_OK)
 		st = build_model(c, res, f);
 	f->nrun = c->nrun;

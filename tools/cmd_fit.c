@@ -106,6 +106,7 @@ struct opts {
 	int rows;            /* 'h' harmonic, 'r' rebuilt, 's' samples */
 	int K;
 	double h_t;          /* NAN: all */
+	const char *condition; /* --condition NAME or h/T,Fn: only that one */
 	char *force_in[MAXTERMS], *force_out[MAXTERMS];
 	int nin, nout;
 	int all, procedure, show, reports;
@@ -123,7 +124,207 @@ struct opts {
 
 enum { OPT_PENTER = 256, OPT_PREMOVE, OPT_HIER, OPT_NOPARITY, OPT_FIN, OPT_FOUT, OPT_HT, OPT_VIF,
        OPT_ALL, OPT_PROC, OPT_SHOW, OPT_REPORTS, OPT_XT, OPT_YT, OPT_NT, OPT_WROWS, OPT_TABLE,
-       OPT_RESPONSE };
+       OPT_RESPONSE, OPT_COND };
+
+/* The option parts return 0 (taken), NOT_MINE (another part's), -1 (help
+ * printed) or an exit code. */
+#define NOT_MINE (-2)
+
+/* Term selection: --select, --criterion, --alpha, --p-enter, --p-remove,
+ * --hierarchy, --no-parity, --force-in, --force-out. */
+static int selection_option(int ch, struct opts *o)
+{
+	static const char *const methods[] = {"none", "backward", "forward", "stepwise", "subsets"};
+	static const char *const crits[] = {"adjr2", "aic", "bic", "cp", "press"};
+	double v;
+	switch (ch) {
+	case 's':
+	case 'c': {
+		const char *const *names = ch == 's' ? methods : crits;
+		int found = -1;
+		for (int i = 0; i < 5; i++)
+			if (!strcmp(optarg, names[i]))
+				found = i;
+		if (found < 0)
+			return pmm_cli_usage_error("fit", "unknown %s '%s'", ch == 's' ? "selection method" : "criterion", optarg);
+		if (ch == 's')
+			o->sel.method = (pmm_select_method)found;
+		else
+			o->sel.criterion = (pmm_select_criterion)found;
+		return 0;
+	}
+	case 'a':
+	case OPT_PENTER:
+	case OPT_PREMOVE:
+		if (pmm_cli_parse_double(optarg, &v) || !(v > 0 && v < 1))
+			return pmm_cli_usage_error("fit", "expected a probability in (0, 1), found '%s'", optarg);
+		if (ch == 'a')
+			o->sel.alpha = v;
+		else if (ch == OPT_PENTER)
+			o->sel.p_enter = v;
+		else
+			o->sel.p_remove = v;
+		return 0;
+	case OPT_HIER:
+		o->sel.hierarchy = 1;
+		return 0;
+	case OPT_NOPARITY:
+		o->sel.parity = 0;
+		return 0;
+	case OPT_FIN:
+		o->force_in[o->nin++ % MAXTERMS] = optarg;
+		return 0;
+	case OPT_FOUT:
+		o->force_out[o->nout++ % MAXTERMS] = optarg;
+		return 0;
+	}
+	return NOT_MINE;
+}
+
+/* The whole campaign: --all, --procedure, --output, --show, --reports,
+ * --x-terms, --y-terms, --n-terms. */
+static int all_option(int ch, struct opts *o)
+{
+	switch (ch) {
+	case OPT_ALL:
+		o->all = 1;
+		return 0;
+	case OPT_PROC:
+		return pmm_cli_parse_procedure("fit", optarg, &o->procedure) ? PMM_EXIT_USAGE : 0;
+	case 'o':
+		o->output = optarg;
+		return 0;
+	case OPT_SHOW:
+		if (!strcmp(optarg, "values"))
+			o->show = PMM_TABLE_VALUES;
+		else if (!strcmp(optarg, "se"))
+			o->show = PMM_TABLE_SE;
+		else if (!strcmp(optarg, "t"))
+			o->show = PMM_TABLE_T;
+		else
+			return pmm_cli_usage_error("fit", "unknown --show '%s' (values, se, t)", optarg);
+		return 0;
+	case OPT_REPORTS:
+		o->reports = 1;
+		return 0;
+	case OPT_XT:
+	case OPT_YT:
+	case OPT_NT:
+		o->eq_terms[ch - OPT_XT] = optarg;
+		return 0;
+	}
+	return NOT_MINE;
+}
+
+/* One equation's fit, and what both fits share: --equation, --mode,
+ * --terms, --h-t, --condition, --rows, --harmonics, --write-rows. */
+static int equation_option(int ch, struct opts *o)
+{
+	long k;
+	switch (ch) {
+	case 'e':
+		if ((o->eq = pmm_eq_parse(optarg)) < 0)
+			return pmm_cli_usage_error("fit", "unknown equation '%s' (X, Y or N)", optarg);
+		return 0;
+	case 'm':
+		if (strlen(optarg) >= sizeof o->modes)
+			return pmm_cli_usage_error("fit", "too many modes '%s'", optarg);
+		for (const char *p = optarg; *p; p++)
+			if (!pmm_mode_name(*p))
+				return pmm_cli_usage_error("fit", "unknown mode '%c' in '%s' (A-F)", *p, optarg);
+		snprintf(o->modes, sizeof o->modes, "%s", optarg);
+		return 0;
+	case 't':
+		o->terms = optarg;
+		return 0;
+	case OPT_HT:
+		if (pmm_cli_parse_double(optarg, &o->h_t) || !(o->h_t > 1))
+			return pmm_cli_usage_error("fit", "expected h/T > 1, found '%s'", optarg);
+		return 0;
+	case OPT_COND:
+		o->condition = optarg;
+		return 0;
+	case 'r':
+		if (!strcmp(optarg, "harmonic") || !strcmp(optarg, "rebuilt") || !strcmp(optarg, "samples"))
+			o->rows = optarg[0] == 'h' ? 'h' : optarg[0] == 'r' ? 'r' : 's';
+		else
+			return pmm_cli_usage_error("fit", "unknown row kind '%s' (harmonic, rebuilt, samples)", optarg);
+		return 0;
+	case 'k':
+		if (pmm_cli_parse_int(optarg, 1, 8, &k))
+			return pmm_cli_usage_error("fit", "expected a number of harmonics 1-8, found '%s'", optarg);
+		o->K = (int)k;
+		return 0;
+	case OPT_WROWS:
+		o->write_rows = optarg;
+		return 0;
+	}
+	return NOT_MINE;
+}
+
+/* Input and output: --table, --response, --format, --vif, --threads, --help. */
+static int io_option(int ch, struct opts *o)
+{
+	switch (ch) {
+	case OPT_TABLE:
+		o->table = optarg;
+		return 0;
+	case OPT_RESPONSE:
+		o->response = optarg;
+		return 0;
+	case 'f':
+		if ((int)(o->rep.format = (pmm_report_format)pmm_report_format_parse(optarg)) < 0)
+			return pmm_cli_usage_error("fit", "unknown format '%s' (text, markdown, csv, latex)", optarg);
+		return 0;
+	case OPT_VIF:
+		o->rep.show_vif = 1;
+		return 0;
+	case 'j':
+		return pmm_cli_parse_threads("fit", optarg, &o->nthreads) ? PMM_EXIT_USAGE : 0;
+	case 'h':
+		fputs(usage_text, stdout);
+		return -1;
+	}
+	return NOT_MINE;
+}
+
+/* --table: the options that apply to a table fit. */
+static int check_table_args(int argc, struct opts *o)
+{
+	if (o->all || o->eq >= 0 || o->modes[0] || !isnan(o->h_t) || o->output || o->condition)
+		return pmm_cli_usage_error("fit", "--table fits one table: --all, --equation, --mode, --h-t, "
+						  "--condition and --output do not apply");
+	if (!o->response || !o->terms)
+		return pmm_cli_usage_error("fit", "--table needs --response COLUMN and --terms LIST");
+	if (o->sel.hierarchy)
+		return pmm_cli_usage_error("fit", "--hierarchy needs terms of the term algebra, not "
+						  "table columns");
+	if (optind != argc)
+		return pmm_cli_usage_error("fit", "--table FILE takes no CAMPAIGN");
+	o->sel.parity = 0;  /* columns have no parity */
+	return 0;
+}
+
+/* A campaign: one equation (--equation, --mode) or --all, and one file. */
+static int check_campaign_args(int argc, const struct opts *o)
+{
+	if (o->response)
+		return pmm_cli_usage_error("fit", "--response goes with --table");
+	if (o->all && o->write_rows)
+		return pmm_cli_usage_error("fit", "--write-rows goes with a single-equation fit (--all: "
+						  "-o DIR writes every stage's table)");
+	if (o->condition && !isnan(o->h_t))
+		return pmm_cli_usage_error("fit", "--condition and --h-t both select conditions: give one");
+	if (!o->all && o->eq < 0)
+		return pmm_cli_usage_error("fit", "--equation X, Y or N is required (or --all)");
+	if (!o->all && !o->modes[0])
+		return pmm_cli_usage_error("fit", "--mode is required (e.g. --mode A), or --all");
+	if (o->all && (o->eq >= 0 || o->modes[0] || o->terms))
+		return pmm_cli_usage_error("fit", "--all fits every equation and mode: use --x-terms/--y-terms/--n-terms");
+	if (optind != argc - 1)
+		return pmm_cli_usage_error("fit", optind >= argc ? "missing CAMPAIGN file" : "expected one CAMPAIGN file");
+	return 0;
+}
 
 static int parse_args(int argc, char **argv, struct opts *o)
 {
@@ -144,170 +345,23 @@ static int parse_args(int argc, char **argv, struct opts *o)
 		{"y-terms", required_argument, NULL, OPT_YT}, {"n-terms", required_argument, NULL, OPT_NT},
 		{"threads", required_argument, NULL, 'j'},  {"write-rows", required_argument, NULL, OPT_WROWS},
 		{"table", required_argument, NULL, OPT_TABLE}, {"response", required_argument, NULL, OPT_RESPONSE},
+		{"condition", required_argument, NULL, OPT_COND},
 		{NULL, 0, NULL, 0}};
-	static const char *const methods[] = {"none", "backward", "forward", "stepwise", "subsets"};
-	static const char *const crits[] = {"adjr2", "aic", "bic", "cp", "press"};
+	int (*const parts[])(int, struct opts *) = {selection_option, all_option, equation_option, io_option};
 	int ch;
-	long k;
-	double v;
 	optind = 1;
 	while ((ch = getopt_long(argc, argv, "e:m:t:s:c:a:r:k:f:o:j:h", longopts, NULL)) != -1) {
-		switch (ch) {
-		case OPT_ALL:
-			o->all = 1;
-			break;
-		case OPT_WROWS:
-			o->write_rows = optarg;
-			break;
-		case OPT_TABLE:
-			o->table = optarg;
-			break;
-		case OPT_RESPONSE:
-			o->response = optarg;
-			break;
-		case OPT_PROC:
-			if (pmm_cli_parse_procedure("fit", optarg, &o->procedure))
-				return PMM_EXIT_USAGE;
-			break;
-		case 'o':
-			o->output = optarg;
-			break;
-		case OPT_SHOW:
-			if (!strcmp(optarg, "values"))
-				o->show = PMM_TABLE_VALUES;
-			else if (!strcmp(optarg, "se"))
-				o->show = PMM_TABLE_SE;
-			else if (!strcmp(optarg, "t"))
-				o->show = PMM_TABLE_T;
-			else
-				return pmm_cli_usage_error("fit", "unknown --show '%s' (values, se, t)", optarg);
-			break;
-		case OPT_REPORTS:
-			o->reports = 1;
-			break;
-		case OPT_XT:
-		case OPT_YT:
-		case OPT_NT:
-			o->eq_terms[ch - OPT_XT] = optarg;
-			break;
-		case 'e':
-			if ((o->eq = pmm_eq_parse(optarg)) < 0)
-				return pmm_cli_usage_error("fit", "unknown equation '%s' (X, Y or N)", optarg);
-			break;
-		case 'm':
-			if (strlen(optarg) >= sizeof o->modes)
-				return pmm_cli_usage_error("fit", "too many modes '%s'", optarg);
-			for (const char *p = optarg; *p; p++)
-				if (!pmm_mode_name(*p))
-					return pmm_cli_usage_error("fit", "unknown mode '%c' in '%s' (A-F)", *p, optarg);
-			snprintf(o->modes, sizeof o->modes, "%s", optarg);
-			break;
-		case 't':
-			o->terms = optarg;
-			break;
-		case 's':
-		case 'c': {
-			const char *const *names = ch == 's' ? methods : crits;
-			int found = -1;
-			for (int i = 0; i < 5; i++)
-				if (!strcmp(optarg, names[i]))
-					found = i;
-			if (found < 0)
-				return pmm_cli_usage_error("fit", "unknown %s '%s'", ch == 's' ? "selection method" : "criterion", optarg);
-			if (ch == 's')
-				o->sel.method = (pmm_select_method)found;
-			else
-				o->sel.criterion = (pmm_select_criterion)found;
-			break;
-		}
-		case 'a':
-		case OPT_PENTER:
-		case OPT_PREMOVE:
-			if (pmm_cli_parse_double(optarg, &v) || !(v > 0 && v < 1))
-				return pmm_cli_usage_error("fit", "expected a probability in (0, 1), found '%s'", optarg);
-			if (ch == 'a')
-				o->sel.alpha = v;
-			else if (ch == OPT_PENTER)
-				o->sel.p_enter = v;
-			else
-				o->sel.p_remove = v;
-			break;
-		case OPT_HIER:
-			o->sel.hierarchy = 1;
-			break;
-		case OPT_NOPARITY:
-			o->sel.parity = 0;
-			break;
-		case OPT_FIN:
-		case OPT_FOUT:
-			if (ch == OPT_FIN)
-				o->force_in[o->nin++ % MAXTERMS] = optarg;
-			else
-				o->force_out[o->nout++ % MAXTERMS] = optarg;
-			break;
-		case OPT_HT:
-			if (pmm_cli_parse_double(optarg, &o->h_t) || !(o->h_t > 1))
-				return pmm_cli_usage_error("fit", "expected h/T > 1, found '%s'", optarg);
-			break;
-		case 'r':
-			if (!strcmp(optarg, "harmonic") || !strcmp(optarg, "rebuilt") || !strcmp(optarg, "samples"))
-				o->rows = optarg[0] == 'h' ? 'h' : optarg[0] == 'r' ? 'r' : 's';
-			else
-				return pmm_cli_usage_error("fit", "unknown row kind '%s' (harmonic, rebuilt, samples)", optarg);
-			break;
-		case 'k':
-			if (pmm_cli_parse_int(optarg, 1, 8, &k))
-				return pmm_cli_usage_error("fit", "expected a number of harmonics 1-8, found '%s'", optarg);
-			o->K = (int)k;
-			break;
-		case 'f':
-			if ((int)(o->rep.format = (pmm_report_format)pmm_report_format_parse(optarg)) < 0)
-				return pmm_cli_usage_error("fit", "unknown format '%s' (text, markdown, csv, latex)", optarg);
-			break;
-		case OPT_VIF:
-			o->rep.show_vif = 1;
-			break;
-		case 'j':
-			if (pmm_cli_parse_threads("fit", optarg, &o->nthreads))
-				return PMM_EXIT_USAGE;
-			break;
-		case 'h':
-			fputs(usage_text, stdout);
-			return -1;
-		default:
+		int st = NOT_MINE;
+		for (size_t i = 0; st == NOT_MINE && i < sizeof parts / sizeof *parts; i++)
+			st = parts[i](ch, o);
+		if (st == NOT_MINE)
 			return pmm_cli_usage_error("fit", "bad option");
-		}
+		if (st != 0)
+			return st;
 	}
 	if (o->nin > MAXTERMS || o->nout > MAXTERMS)
 		return pmm_cli_usage_error("fit", "too many --force-in/--force-out terms");
-	if (o->table) {
-		if (o->all || o->eq >= 0 || o->modes[0] || !isnan(o->h_t) || o->output)
-			return pmm_cli_usage_error("fit", "--table fits one table: --all, --equation, --mode, --h-t "
-							  "and --output do not apply");
-		if (!o->response || !o->terms)
-			return pmm_cli_usage_error("fit", "--table needs --response COLUMN and --terms LIST");
-		if (o->sel.hierarchy)
-			return pmm_cli_usage_error("fit", "--hierarchy needs terms of the term algebra, not "
-							  "table columns");
-		if (optind != argc)
-			return pmm_cli_usage_error("fit", "--table FILE takes no CAMPAIGN");
-		o->sel.parity = 0;  /* columns have no parity */
-		return 0;
-	}
-	if (o->response)
-		return pmm_cli_usage_error("fit", "--response goes with --table");
-	if (o->all && o->write_rows)
-		return pmm_cli_usage_error("fit", "--write-rows goes with a single-equation fit (--all: "
-						  "-o DIR writes every stage's table)");
-	if (!o->all && o->eq < 0)
-		return pmm_cli_usage_error("fit", "--equation X, Y or N is required (or --all)");
-	if (!o->all && !o->modes[0])
-		return pmm_cli_usage_error("fit", "--mode is required (e.g. --mode A), or --all");
-	if (o->all && (o->eq >= 0 || o->modes[0] || o->terms))
-		return pmm_cli_usage_error("fit", "--all fits every equation and mode: use --x-terms/--y-terms/--n-terms");
-	if (optind != argc - 1)
-		return pmm_cli_usage_error("fit", optind >= argc ? "missing CAMPAIGN file" : "expected one CAMPAIGN file");
-	return 0;
+	return o->table ? check_table_args(argc, o) : check_campaign_args(argc, o);
 }
 
 /* The candidate terms: given, or the union of what the modes identify. */
@@ -362,7 +416,49 @@ static int term_index(const pmm_design *d, const char *s, const char *what)
 
 struct condition {
 	double h_t, fn;
+	char label[PMM_NAME_MAX + 40]; /* pmm_condition_label */
+	const pmm_campaign *c;
 };
+
+/* A stage or condition whose rows do not outnumber its terms: left out
+ * with a note, the other conditions fitted. */
+#define LEFT_OUT 100
+
+/* --condition NAME or h/T,Fn: the key of the campaign's condition it
+ * names; 0, or PMM_EXIT_USAGE with the campaign's conditions listed. */
+static int resolve_condition(const pmm_campaign *c, const char *arg, double *h_t, double *fn)
+{
+	const char *comma = strchr(arg, ',');
+	const pmm_test_condition *t = NULL;
+	if (comma) {
+		char a[64];
+		double h, f;
+		snprintf(a, sizeof a, "%.*s", (int)(comma - arg < 63 ? comma - arg : 63), arg);
+		if (pmm_cli_parse_double(a, &h) || pmm_cli_parse_double(comma + 1, &f))
+			return pmm_cli_usage_error("fit", "--condition '%s': expected a name or h/T,Fn (e.g. 1.5,0.0655)",
+						   arg);
+		t = pmm_condition_find(c, round(h * 100) / 100, round(f * 1e4) / 1e4);
+	} else {
+		for (size_t k = 0; !t && k < c->ncond; k++)
+			if (!strcmp(c->cond[k].name, arg))
+				t = &c->cond[k];
+	}
+	if (t && t->nrun) {
+		*h_t = round(t->h_t * 100) / 100;
+		*fn = t->fn;
+		return 0;
+	}
+	fprintf(stderr, "pmm fit: --condition '%s': no such condition with runs in %s; its conditions:", arg,
+		c->path);
+	for (size_t k = 0; k < c->ncond; k++) {
+		char l[200];
+		if (c->cond[k].nrun)
+			fprintf(stderr, "%s %s", k ? ";" : "",
+				pmm_condition_label(c, round(c->cond[k].h_t * 100) / 100, c->cond[k].fn, l, sizeof l));
+	}
+	fprintf(stderr, " (a name, or h/T,Fn as printed)\n");
+	return PMM_EXIT_USAGE;
+}
 
 static int same_condition(const pmm_run_result *r, const struct condition *c)
 {
@@ -374,7 +470,7 @@ static int same_condition(const pmm_run_result *r, const struct condition *c)
  * columns (names and values) of both. */
 static int select_and_report(const pmm_design *d, const pmm_run_result *res, const char *title,
 			     const char *note_rows, const char *key_names, const char *key_values,
-			     const struct opts *o)
+			     const char *lacks, const struct opts *o)
 {
 	unsigned char fin[MAXTERMS] = {0}, fout[MAXTERMS] = {0};
 	for (int pass = 0; pass < 2; pass++)
@@ -388,10 +484,14 @@ static int select_and_report(const pmm_design *d, const pmm_run_result *res, con
 	so.force_in = fin;
 	so.force_out = fout;
 	so.intercept_col = pmm_design_intercept(d);
-	if (d->n <= d->p && so.method == PMM_SELECT_NONE) {
+	size_t neligible = 0;
+	for (size_t j = 0; j < d->p; j++)
+		neligible += !fout[j];
+	if (d->n <= neligible && neligible > 0) {
 		fprintf(stderr, "pmm fit: %s: %zu observation rows for %zu terms: too few %s for the model "
-				"(need more rows than terms)\n", title, d->n, d->p, d->named ? "rows" : "runs");
-		return PMM_EXIT_USAGE;
+				"(need more rows than terms)%s%s\n", title, d->n, neligible, d->named ? "rows" : "runs",
+			lacks ? "; " : "", lacks ? lacks : "");
+		return d->named ? PMM_EXIT_USAGE : LEFT_OUT;
 	}
 	char note[400];
 	snprintf(note, sizeof note, "pmm %s fit; %s; rows: %s; alpha %g; R^2 %s", pmm_version(),
@@ -455,17 +555,23 @@ static int fit_condition(const pmm_campaign *c, const pmm_run_result *res, size_
 		return pmm_cli_report("fit", st, &err);
 	}
 	if (K_used && K_used < o->K && o->rows != 's')
-		fprintf(stderr, "pmm fit: h/T %g Fn %.4f: runs analysed with %d harmonics: their rows use %d "
-				"(not -k %d)\n", cond->h_t, cond->fn, K_used, K_used, o->K);
-	char title[200], kn[100], kv[200], h[PMM_REAL_TEXT_MAX], f[PMM_REAL_TEXT_MAX];
-	snprintf(title, sizeof title, "Table 2: equation %c, mode %s, h/T %g, Fn %.4f: %zu runs, %zu rows",
-		 "XYN"[o->eq], o->modes, cond->h_t, cond->fn, nruns, d->n);
+		fprintf(stderr, "pmm fit: %s: runs analysed with %d harmonics: their rows use %d "
+				"(not -k %d)\n", cond->label, K_used, K_used, o->K);
+	const pmm_test_condition *tc = pmm_condition_find(cond->c, cond->h_t, cond->fn);
+	char title[400], kn[100], kv[200], h[PMM_REAL_TEXT_MAX], f[PMM_REAL_TEXT_MAX];
+	snprintf(title, sizeof title, "Table 2: equation %c, mode %s, %s%s%sh/T %g, Fn %.4f: %zu runs, %zu rows",
+		 "XYN"[o->eq], o->modes, tc && tc->name[0] ? "condition " : "", tc && tc->name[0] ? tc->name : "",
+		 tc && tc->name[0] ? ", " : "", cond->h_t, cond->fn, nruns, d->n);
+	pmm_condition_span span;
+	pmm_condition_span_of(res, nres, cond->h_t, cond->fn, &span);
+	char lacks[400];
+	pmm_condition_lacks(&span, o->eq, terms, p, 1, 1, lacks, sizeof lacks);
 	snprintf(kn, sizeof kn, "equation,modes,h_T,Fn");
 	snprintf(kv, sizeof kv, "%c,%s,%s,%s", "XYN"[o->eq], o->modes, pmm_report_real(h, sizeof h, cond->h_t),
 		 pmm_report_real(f, sizeof f, cond->fn));
 	const char *rows = o->rows == 'h' ? "steady means and harmonic components"
 			   : o->rows == 'r' ? "rebuilt time rows" : "logged samples";
-	int code = select_and_report(d, res, title, rows, kn, kv, o);
+	int code = select_and_report(d, res, title, rows, kn, kv, lacks, o);
 	pmm_design_free(d);
 	return code;
 }
@@ -484,7 +590,7 @@ static int fit_table(const struct opts *o)
 	/* a table's columns are its own numbers: no 1e5 factor */
 	struct opts to = *o;
 	to.rep.scale = 1;
-	int code = select_and_report(d, NULL, title, "the table's rows", NULL, NULL, &to);
+	int code = select_and_report(d, NULL, title, "the table's rows", NULL, NULL, NULL, &to);
 	pmm_design_free(d);
 	return code;
 }
@@ -502,13 +608,13 @@ static int fit_astern(const pmm_campaign *c, const pmm_run_result *res, size_t n
 			aterms[na++] = terms[j];
 	if (na == 0) {
 		if (o->eq == PMM_EQ_X)
-			fprintf(stderr, "pmm fit: condition h/T %g Fn %.4f left out: its runs have the propeller "
+			fprintf(stderr, "pmm fit: condition %s left out: its runs have the propeller "
 					"astern (eta < 0), which identify X in eta alone, and no candidate term is "
-					"(add 0 n nn to --terms to fit its astern block)\n", cond->h_t, cond->fn);
+					"(add 0 n nn to --terms to fit its astern block)\n", cond->label);
 		else
-			fprintf(stderr, "pmm fit: condition h/T %g Fn %.4f left out: its runs have the propeller "
+			fprintf(stderr, "pmm fit: condition %s left out: its runs have the propeller "
 					"astern (eta < 0), which identify X in eta alone (X'0, X'eta, X'eta eta) "
-					"and nothing of %c\n", cond->h_t, cond->fn, "XYN"[o->eq]);
+					"and nothing of %c\n", cond->label, "XYN"[o->eq]);
 		return PMM_EXIT_OK;
 	}
 	struct opts ao = *o;
@@ -527,9 +633,9 @@ static int fit_astern(const pmm_campaign *c, const pmm_run_result *res, size_t n
 			else if (found)
 				ao.force_in[ao.nin++] = list[i];
 			else
-				fprintf(stderr, "pmm fit: condition h/T %g Fn %.4f (propeller astern): --force-%s "
+				fprintf(stderr, "pmm fit: condition %s (propeller astern): --force-%s "
 						"'%s' does not apply (not a candidate in eta alone)\n",
-					cond->h_t, cond->fn, pass ? "out" : "in", list[i]);
+					cond->label, pass ? "out" : "in", list[i]);
 		}
 	}
 	return fit_condition(c, res, nres, cond, aterms, na, &ao);
@@ -689,6 +795,53 @@ static int write_all_dir(const pmm_campaign *c, const pmm_campaign_fit *f, const
 	return st;
 }
 
+/* "lo to hi UNIT" to the step q (0.01 deg, 1e-4 for r'), or one value
+ * when they agree there. */
+static void put_span(FILE *out, const char *what, double lo, double hi, double scale, double q, const char *unit)
+{
+	char a[32], b[32];
+	if (!(lo <= hi))
+		return;
+	snprintf(a, sizeof a, "%.4g", round(lo * scale / q) * q + 0.0);
+	snprintf(b, sizeof b, "%.4g", round(hi * scale / q) * q + 0.0);
+	if (!strcmp(a, b))
+		fprintf(out, "; %s %s%s", what, a, unit);
+	else
+		fprintf(out, "; %s %s to %s%s", what, a, b, unit);
+}
+
+/* The conditions pmm fit --all formed, before it fits them (stderr): runs
+ * per mode and the ranges of U, eta, drift, rudder and yaw rate. */
+static void print_conditions(void *user, const pmm_campaign_fit *f)
+{
+	const pmm_campaign *c = user;
+	fprintf(stderr, "pmm fit: %zu condition%s formed (by depth and nominal speed; docs/campaign-format.md):\n",
+		f->ncond, f->ncond == 1 ? "" : "s");
+	for (size_t k = 0; k < f->ncond; k++) {
+		const pmm_fit_condition *fc = &f->cond[k];
+		const pmm_condition_span *sp = &fc->span;
+		fprintf(stderr, "pmm fit:   %s: %zu runs (", fc->label, fc->nruns);
+		for (size_t g = 0, any = 0; g < PMM_MODE_COUNT; g++)
+			if (sp->nmode[g])
+				fprintf(stderr, "%s%c %zu", any++ ? ", " : "", pmm_mode_at(g)->letter, sp->nmode[g]);
+		fprintf(stderr, ")");
+		if (sp->nflagged)
+			fprintf(stderr, ", %zu flagged", sp->nflagged);
+		if (!isnan(fc->n0))
+			fprintf(stderr, "; U0 %.4g m/s, n0 %.4g rps", fc->U0, fc->n0);
+		put_span(stderr, "U", sp->lo[PMM_SPAN_U], sp->hi[PMM_SPAN_U], 1, 1e-4, " m/s");
+		put_span(stderr, "eta", sp->lo[PMM_SPAN_ETA], sp->hi[PMM_SPAN_ETA], 1, 1e-3, "");
+		put_span(stderr, "drift", sp->lo[PMM_SPAN_BETA], sp->hi[PMM_SPAN_BETA], 180 / M_PI, 0.01, " deg");
+		put_span(stderr, "rudder", sp->lo[PMM_SPAN_DELTA], sp->hi[PMM_SPAN_DELTA], 180 / M_PI, 0.01, " deg");
+		put_span(stderr, "r'", sp->lo[PMM_SPAN_R], sp->hi[PMM_SPAN_R], 1, 1e-4, "");
+		fprintf(stderr, "%s\n", fc->regime == PMM_REGIME_ASTERN ? "; propeller astern" : "");
+	}
+	for (size_t k = 0; k < c->ncond; k++)
+		if (c->cond[k].name[0] && !c->cond[k].nrun)
+			fprintf(stderr, "pmm fit:   condition %s (%s line %ld) has no runs\n", c->cond[k].name, c->path,
+				c->cond[k].line);
+}
+
 /* --all: the whole campaign, Tables 3-5 and the model file. */
 static int fit_all(const pmm_campaign *c, const struct opts *o)
 {
@@ -719,6 +872,14 @@ static int fit_all(const pmm_campaign *c, const struct opts *o)
 		fo.terms[eq] = terms[eq];
 		fo.nterms[eq] = n;
 	}
+	if (o->condition) {
+		int code = resolve_condition(c, o->condition, &fo.h_t, &fo.fn);
+		if (code)
+			return code;
+		fo.one = 1;
+	}
+	fo.formed = print_conditions;
+	fo.user = (void *)c;
 	pmm_error err = {0};
 	pmm_campaign_fit *f = NULL;
 	int st = pmm_campaign_fit_run(c, &fo, &f, &err);
@@ -746,9 +907,13 @@ static int fit_all(const pmm_campaign *c, const struct opts *o)
 		else
 			printf("\n");
 	}
-	for (size_t k = 0; k < f->ncond; k++)
+	for (size_t k = 0; k < f->ncond; k++) {
+		for (int eq = 0; eq < 3; eq++)
+			if (f->cond[k].eq_note[eq][0])
+				fprintf(stderr, "pmm fit: %s\n", f->cond[k].eq_note[eq]);
 		if (f->cond[k].note[0])
 			fprintf(stderr, "pmm fit: %s\n", f->cond[k].note);
+	}
 	if (f->nleft && !csv) {
 		printf("left out (flagged by the harmonic analysis):");
 		for (size_t i = 0; i < f->nleft; i++)
@@ -852,6 +1017,9 @@ static int fit_main(int argc, char **argv, struct opts *op)
 	struct condition cond[MAXCOND];
 	size_t nres = 0, ncond = 0;
 	int code = res && want ? PMM_EXIT_OK : PMM_EXIT_FAIL;
+	double h_one = NAN, fn_one = NAN;
+	if (code == PMM_EXIT_OK && o.condition)
+		code = resolve_condition(c, o.condition, &h_one, &fn_one);
 	for (size_t i = 0; code == PMM_EXIT_OK && i < c->nrun; i++) {
 		const pmm_run *r = &c->run[i];
 		want[i] = strchr(o.modes, r->mode) && (isnan(o.h_t) || fabs(r->h_t - o.h_t) <= 0.005);
@@ -874,8 +1042,11 @@ static int fit_main(int argc, char **argv, struct opts *op)
 			fprintf(stderr, "pmm fit: run '%s' left out: flagged %s by the harmonic analysis\n",
 				r->id, pmm_flags_text(res[nres].flags, f, sizeof f));
 		}
-		struct condition here = {0};
+		if (!isnan(h_one) && !pmm_run_in_condition(&res[nres], h_one, fn_one))
+			continue;
+		struct condition here = {.c = c};
 		pmm_run_condition(&res[nres], &here.h_t, &here.fn);
+		pmm_condition_label(c, here.h_t, here.fn, here.label, sizeof here.label);
 		size_t k = 0;
 		while (k < ncond && !same_condition(&res[nres], &cond[k]))
 			k++;
@@ -885,15 +1056,23 @@ static int fit_main(int argc, char **argv, struct opts *op)
 	}
 	if (code == PMM_EXIT_OK && ncond == 0) {
 		fprintf(stderr, "pmm fit: no runs of mode(s) %s%s in %s\n", o.modes,
-			isnan(o.h_t) ? "" : " at that h/T", c->path);
+			!isnan(o.h_t) ? " at that h/T" : o.condition ? " in that condition" : "", c->path);
 		code = PMM_EXIT_USAGE;
 	}
+	size_t nleft = 0;
 	for (size_t k = 0; k < ncond && code == PMM_EXIT_OK; k++) {
 		if (pmm_run_condition_regime(res, nres, cond[k].h_t, cond[k].fn) == PMM_REGIME_AHEAD)
 			code = fit_condition(c, res, nres, &cond[k], terms, p, &o);
 		else
 			code = fit_astern(c, res, nres, &cond[k], terms, p, &o);
+		if (code == LEFT_OUT) {
+			/* the note is written: the other conditions are fitted */
+			nleft++;
+			code = PMM_EXIT_OK;
+		}
 	}
+	if (code == PMM_EXIT_OK && nleft == ncond && ncond > 0)
+		code = PMM_EXIT_USAGE;  /* not one condition the data determine */
 	free(res);
 	free(want);
 	pmm_campaign_free(c);

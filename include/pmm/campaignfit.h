@@ -26,6 +26,8 @@ enum { PMM_FIT_SEQUENTIAL = 0, PMM_FIT_JOINT = 1 };
 
 #define PMM_FIT_MAX_TERMS 64
 
+struct pmm_campaign_fit;
+
 typedef struct pmm_campaign_fit_opts {
 	int procedure;              /* PMM_FIT_SEQUENTIAL (default) or PMM_FIT_JOINT */
 	pmm_select_opts sel;        /* selection, applied per equation and stage */
@@ -34,6 +36,13 @@ typedef struct pmm_campaign_fit_opts {
 	int K[3];                   /* harmonics of the dynamic rows per equation (2, 3, 3) */
 	int nthreads;               /* threads for the analysis of the runs, 1..PMM_MAX_THREADS
 				     * (default 1; the result does not depend on it) */
+	int one;                    /* fit only the condition keyed (h_t, fn) (pmm_condition_find
+				     * resolves a name) */
+	double h_t, fn;
+	/* called once the conditions are formed, before any fit (NULL: none);
+	 * f holds the runs and the conditions with their spans, no stage yet */
+	void (*formed)(void *user, const struct pmm_campaign_fit *f);
+	void *user;
 } pmm_campaign_fit_opts;
 
 void pmm_campaign_fit_defaults(pmm_campaign_fit_opts *o);
@@ -53,21 +62,52 @@ typedef struct pmm_fit_stage {
  * columns. Borrowed. */
 const pmm_regress_result *pmm_fit_stage_result(const pmm_fit_stage *s);
 
+/* What a condition holds, over its unflagged runs: the runs per mode and
+ * the range of the measured mean speed U (m/s), of eta, of the drift angle
+ * beta (rad), the rudder angle delta (rad) and the yaw rate r' (prime), the
+ * dynamic runs sampled over a cycle of their fitted motion (as the model's
+ * tested range). */
+enum { PMM_SPAN_U, PMM_SPAN_ETA, PMM_SPAN_BETA, PMM_SPAN_DELTA, PMM_SPAN_R, PMM_SPAN_COUNT };
+typedef struct pmm_condition_span {
+	size_t nmode[PMM_MODE_COUNT];   /* by pmm_mode_index */
+	size_t nflagged;                /* its runs left out by the analysis's flags */
+	double lo[PMM_SPAN_COUNT], hi[PMM_SPAN_COUNT];
+} pmm_condition_span;
+
 typedef struct pmm_fit_condition {
-	double h_t, fn, U;
+	double h_t, fn, U;          /* the key (pmm/condition.h) and the mean measured speed */
+	char name[PMM_NAME_MAX];    /* the [condition NAME], "" for a condition formed from runs */
+	char label[PMM_NAME_MAX + 40]; /* for messages (pmm_condition_label) */
+	double U0, n0;              /* its reference speed and propeller rate (NAN: none) */
+	pmm_condition_span span;
 	int regime;                 /* PMM_REGIME_AHEAD, or PMM_REGIME_ASTERN when every run of
 				     * the condition has eta < 0 (propeller reversed;
 				     * pmm_run_condition_regime): then only X is fitted, on its
 				     * terms in eta alone (X'0, X'eta, X'eta eta of eq. (5)), and
 				     * the model gets an astern overlay */
 	size_t nruns;
-	char note[240];             /* "" when fitted; else why the condition was left out (an
-				     * astern condition without candidates in eta or steady runs):
-				     * then it has no stage and no model condition */
+	char note[480];             /* "" when fitted; else why the condition was left out (an
+				     * astern condition without candidates in eta or steady runs,
+				     * no equation the data determine): then it has no model
+				     * condition */
+	char eq_note[3][800];       /* "" or why equation e was left out (a stage with no more
+				     * rows than candidate terms: the counts and the missing
+				     * modes); the other equations are fitted */
 	pmm_fit_stage stage[3][2];  /* per equation, up to two stages */
 	int nstage[3];
 	size_t model_index;         /* condition index in the model; (size_t)-1 when left out */
 } pmm_fit_condition;
+
+/* The span of condition (h_t, fn) over res[0..n) (its flagged runs only
+ * counted). */
+void pmm_condition_span_of(const pmm_run_result *res, size_t n, double h_t, double fn, pmm_condition_span *s);
+
+/* What a stage of equation eq over terms[0..p) lacks, for its note: the
+ * condition's runs per mode and the modes without runs that identify one of
+ * the terms (steady modes when steady, dynamic ones when dynamic):
+ * "runs: A 1; missing modes: B (static rudder)". Returns buf. */
+char *pmm_condition_lacks(const pmm_condition_span *s, int eq, const pmm_term *terms, size_t p, int steady,
+			  int dynamic, char *buf, size_t size);
 
 typedef struct pmm_left_out {
 	char id[PMM_NAME_MAX];
@@ -87,8 +127,11 @@ typedef struct pmm_campaign_fit {
 } pmm_campaign_fit;
 
 /* Fits campaign c. *out is owned by the caller (pmm_campaign_fit_free).
- * Errors: those of the run analysis (bad input), PMM_EDATA when a stage has
- * too few observations for its terms or the forces still include the inertia
+ * A condition or an equation the data cannot determine (a stage with no
+ * more rows than candidate terms) is left out with its note (eq_note, note)
+ * and the rest is fitted; PMM_EDATA when no condition remains.
+ * Errors: those of the run analysis (bad input), PMM_EDATA when o->one keys
+ * no condition or the forces still include the inertia
  * (a model file needs hydrodynamic coefficients), PMM_ESINGULAR for collinear
  * terms without selection; err says which condition, equation and stage. */
 int pmm_campaign_fit_run(const pmm_campaign *c, const pmm_campaign_fit_opts *o,
