@@ -901,11 +901,9 @@ static pmm_test_condition *new_condition(struct parse *p, const char *name)
 	pmm_campaign *c = p->c;
 	while (*name == ' ')
 		name++;
+	/* a section given twice is the INI reader's error */
 	const char *why = !*name ? "a [condition] section needs a name: [condition NAME]"
 			  : strlen(name) >= sizeof c->cond->name ? "a condition name is too long" : NULL;
-	for (size_t k = 0; !why && k < c->ncond; k++)
-		if (!strcmp(c->cond[k].name, name))
-			why = "this condition is defined twice";
 	if (why) {
 		pmm_error_set(p->err, PMM_EPARSE, p->path, p->section_line, 1, "[condition %s]: %s", name, why);
 		p->status = PMM_EPARSE;

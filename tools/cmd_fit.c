@@ -30,7 +30,16 @@ static const char usage_text[] =
 	"\n"
 	"With --all: fit X, Y and N for every condition from all modes (eq. (5)),\n"
 	"print the coefficient tables (the paper's Tables 3-5) and write the model\n"
-	"file for pmm sim (docs/campaign-fit.md).\n"
+	"file for pmm sim (docs/campaign-fit.md). The conditions it formed are\n"
+	"printed first on stderr (runs per mode; speed, eta, drift, rudder and r'\n"
+	"ranges).\n"
+	"\n"
+	"Conditions: the campaign's [condition NAME] sections, else the runs grouped\n"
+	"by depth and nominal speed ([conditions] group_tolerance, 1 %); a run whose\n"
+	"measured speed is off its nominal by more than speed_tolerance (2 %) is\n"
+	"refused (docs/campaign-format.md). A condition or equation with no more rows\n"
+	"than candidate terms is left out with a note saying what it lacks, and the\n"
+	"rest is fitted.\n"
 	"\n"
 	"With --table: the same fit, selection and reports on any CSV of named\n"
 	"columns (a steady-force table, a textbook data set, the rows written by\n"
@@ -66,7 +75,9 @@ static const char usage_text[] =
 	"      --no-parity       allow terms that break X even / Y, N odd\n"
 	"      --force-in TERM   keep TERM in every model (repeatable)\n"
 	"      --force-out TERM  never use TERM (repeatable)\n"
-	"      --h-t H           only the condition with this h/T\n"
+	"      --h-t H           only the conditions with this h/T\n"
+	"      --condition C     only one condition: a [condition NAME] of the campaign,\n"
+	"                        or its key h/T,Fn as printed (1.5,0.0655)\n"
 	"  -r, --rows KIND       dynamic modes: harmonic (default: mean, cos and sin\n"
 	"                        components), rebuilt (time rows of the force rebuilt\n"
 	"                        from its harmonics) or samples (every logged sample)\n"
@@ -92,7 +103,8 @@ static const char usage_text[] =
 	"term `0` among the terms (docs/statistics.md).\n"
 	"\n"
 	"Exit status: 0 ok, 1 a failed computation, 2 bad usage or bad input\n"
-	"(including too few runs for the model and collinear terms with --select none).\n";
+	"(collinear terms with --select none; no condition with enough runs for the\n"
+	"model).\n";
 
 #define MAXTERMS 64
 #define MAXCOND 64
@@ -528,7 +540,10 @@ static int select_and_report(const pmm_design *d, const pmm_run_result *res, con
 		fprintf(stderr, "pmm fit: %s: collinear terms: %s\n", title, buf);
 		code = PMM_EXIT_USAGE;
 	} else if (st != PMM_OK) {
-		code = pmm_cli_report("fit", st, &err);
+		/* the selection's message, with the condition's title before it */
+		pmm_error named = err;
+		snprintf(named.text, sizeof named.text, "%.200s: %.300s", title, err.text);
+		code = pmm_cli_report("fit", st, &named);
 	}
 	pmm_select_result_free(sel);
 	return code;

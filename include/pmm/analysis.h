@@ -169,7 +169,7 @@ int pmm_analyse_run_log(const pmm_campaign *c, const pmm_run *r, const pmm_run_l
 /* The test condition of a run and the runs of a condition: pmm/condition.h. */
 
 /* Linear derivatives from pure sway and pure yaw (the quick look): per
- * condition (h/T rounded to 0.01, Fn to 0.0001) the least-squares slope
+ * condition (its key (h/T, Fn), pmm/condition.h) the least-squares slope
  * through the origin of the components against the amplitudes:
  *   pure sway (C):  Y'v = out / v'a,   Y'v. = -in / v.'a   (N likewise)
  *   pure yaw (D, zero drift): Y'r = -out / r'a, Y'r. = -in / r.'a
