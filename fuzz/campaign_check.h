@@ -56,6 +56,20 @@ static inline void fuzz_check_campaign(const pmm_campaign *c)
 		FUZZ_ASSERT(!pmm_mode_is_dynamic(r->mode) || r->omega > 0, "omega %g", r->omega);
 		for (size_t k = 0; k < i; k++)
 			FUZZ_ASSERT(strcmp(c->run[k].id, r->id) != 0, "run id %s twice", r->id);
+		/* every run in one test condition (pmm/condition.h) */
+		FUZZ_ASSERT(r->cond < c->ncond, "run %s: condition %zu of %zu", r->id, r->cond, c->ncond);
+		FUZZ_ASSERT(!isinf(r->propeller_rate), "run %s: propeller_rate %g", r->id, r->propeller_rate);
+	}
+	FUZZ_ASSERT(c->conditions.speed_tolerance > 0 && c->conditions.speed_tolerance < 0.5 &&
+			    c->conditions.group_tolerance > 0 && c->conditions.group_tolerance < 0.5,
+		    "tolerances %g %g", c->conditions.speed_tolerance, c->conditions.group_tolerance);
+	for (size_t k = 0; k < c->ncond; k++) {
+		const pmm_test_condition *t = &c->cond[k];
+		FUZZ_ASSERT(isfinite(t->h_t) && t->h_t > 1 && fuzz_positive(t->speed) && isfinite(t->fn),
+			    "condition %zu: h_T %g speed %g Fn %g", k, t->h_t, t->speed, t->fn);
+		FUZZ_ASSERT(isnan(t->propeller_rate) || fuzz_positive(t->propeller_rate),
+			    "condition %zu: propeller_rate %g", k, t->propeller_rate);
+		FUZZ_ASSERT(!t->pool || !isnan(t->propeller_rate), "condition %zu pooled without n0", k);
 	}
 }
 

@@ -417,6 +417,18 @@ static int fit_stages(const struct ctx *x, pmm_fit_condition *fc, int eq, pmm_fi
 		if (st != PMM_OK)
 			return st;
 	}
+	if (nd > 0 && ndyn == 0 && ns > 0) {
+		char names[200] = "", lacks[320];
+		for (size_t j = 0, len = 0; j < nd && len < sizeof names - 1; j++) {
+			char t[PMM_TERM_TEXT_MAX];
+			pmm_term_string(&dterms[j], t, sizeof t);
+			len += (size_t)snprintf(names + len, sizeof names - len, "%s%s", j ? " " : "", t);
+		}
+		pmm_condition_lacks(&fc->span, eq, dterms, nd, 0, 1, lacks, sizeof lacks);
+		snprintf(fc->eq_partial[eq], sizeof fc->eq_partial[eq],
+			 "condition %s: equation %s fitted without its terms %s: no dynamic run identifies them "
+			 "(%s)", fc->label, eq_name(eq), names, lacks);
+	}
 	if (nd > 0 && ndyn > 0) {
 		pmm_fit_stage *ds = new_stage(fc, eq, "dynamic", NULL, 0);
 		*failed = ds;
@@ -447,6 +459,7 @@ static int fit_equation(const struct ctx *x, pmm_fit_condition *fc, int eq)
 	for (int s = 0; s < fc->nstage[eq]; s++)
 		stage_free(&fc->stage[eq][s]);
 	fc->nstage[eq] = 0;
+	fc->eq_partial[eq][0] = '\0';
 	return PMM_OK;
 }
 

@@ -70,6 +70,10 @@ paste -d, "$T/clean.csv" "$T/scatter.csv" | awk -F, 'NR > 1 { d = $6 - $14; if (
 	if (d > 1e-6 * s + 1e-12) { print $1 " " $5 ": " $6 " against " $14; bad = 1 } } END { exit bad }' >"$T/msg" &&
 	ok || fail "scatter against clean: $(cat "$T/msg")"
 
+# a condition without dynamic runs: fitted without the terms they identify, and said so
+expect 0 "condition h/T 10 Fn 0.2258: equation Y fitted without its terms v. r. r r|r| vvr vrr: no dynamic run identifies them (runs: A 7, B 6; missing modes: C (pure sway), D (yaw), E (combined sway and yaw))" \
+	"the dynamic terms' note" "$PMM" fit --all "$D/clean/campaign.ini"
+
 # 2. the tolerances: [conditions] speed_tolerance refuses the 0.4 % runs by name
 mkdir -p "$T/tol" && cp -r "$D/scatter/logs" "$D/scatter/runs.csv" "$T/tol/"
 { cat "$D/scatter/campaign.ini"; printf '[conditions]\nspeed_tolerance = 0.3 %%\n'; } >"$T/tol/campaign.ini"

@@ -132,3 +132,17 @@ void pmm_cli_run_notes(const char *cmd, const pmm_run_result *res, size_t n)
 			fprintf(stderr, "pmm %s: note: run '%s': %s\n", cmd, res[i].id, res[i].note);
 	}
 }
+
+void pmm_cli_fit_notes(const char *cmd, const pmm_campaign_fit *f)
+{
+	for (size_t k = 0; f && k < f->ncond; k++) {
+		for (int eq = 0; eq < 3; eq++) {
+			if (f->cond[k].eq_partial[eq][0])
+				fprintf(stderr, "pmm %s: %s\n", cmd, f->cond[k].eq_partial[eq]);
+			if (f->cond[k].eq_note[eq][0])
+				fprintf(stderr, "pmm %s: %s\n", cmd, f->cond[k].eq_note[eq]);
+		}
+		if (f->cond[k].note[0])
+			fprintf(stderr, "pmm %s: %s\n", cmd, f->cond[k].note);
+	}
+}

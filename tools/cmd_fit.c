@@ -922,13 +922,7 @@ static int fit_all(const pmm_campaign *c, const struct opts *o)
 		else
 			printf("\n");
 	}
-	for (size_t k = 0; k < f->ncond; k++) {
-		for (int eq = 0; eq < 3; eq++)
-			if (f->cond[k].eq_note[eq][0])
-				fprintf(stderr, "pmm fit: %s\n", f->cond[k].eq_note[eq]);
-		if (f->cond[k].note[0])
-			fprintf(stderr, "pmm fit: %s\n", f->cond[k].note);
-	}
+	pmm_cli_fit_notes("fit", f);
 	if (f->nleft && !csv) {
 		printf("left out (flagged by the harmonic analysis):");
 		for (size_t i = 0; i < f->nleft; i++)

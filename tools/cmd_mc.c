@@ -200,6 +200,7 @@ int pmm_cli_fit_campaign(const char *cmd, const char *path, int procedure, int n
 		return pmm_cli_report(cmd, st, &err);
 	}
 	pmm_cli_run_notes(cmd, (*f)->run, (*f)->nrun);
+	pmm_cli_fit_notes(cmd, *f);
 	return 0;
 }
 

@@ -463,8 +463,10 @@ int cmd_uncertainty(int argc, char **argv)
 		pmm_campaign_free(c);
 		return pmm_cli_report("uncertainty", st, &err);
 	}
-	if (r->fit)
+	if (r->fit) {
 		pmm_cli_run_notes("uncertainty", r->fit->run, r->fit->nrun);
+		pmm_cli_fit_notes("uncertainty", r->fit);
+	}
 	print_all(&o, c, &sp, r);
 	int rc = 0;
 	if (o.plot) {

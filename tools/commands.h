@@ -89,4 +89,9 @@ int pmm_cli_fit_campaign(const char *cmd, const char *path, int procedure, int n
 struct pmm_run_result;
 void pmm_cli_run_notes(const char *cmd, const struct pmm_run_result *res, size_t n);
 
+/* The campaign fit's notes on stderr: every condition or equation it left
+ * out and why ("pmm CMD: condition h/T 1.5 Fn 0.0655: equation Y left out:
+ * ..."), so that no command that fits a campaign drops one silently. */
+void pmm_cli_fit_notes(const char *cmd, const struct pmm_campaign_fit *f);
+
 #endif

@@ -93,6 +93,8 @@ typedef struct pmm_fit_condition {
 	char eq_note[3][800];       /* "" or why equation e was left out (a stage with no more
 				     * rows than candidate terms: the counts and the missing
 				     * modes); the other equations are fitted */
+	char eq_partial[3][800];    /* "" or which candidate terms of equation e no run of the
+				     * condition identifies (no dynamic runs): fitted without them */
 	pmm_fit_stage stage[3][2];  /* per equation, up to two stages */
 	int nstage[3];
 	size_t model_index;         /* condition index in the model; (size_t)-1 when left out */
