@@ -142,11 +142,13 @@ fi
 
 # ---- a write that fails half-way: a file-size limit (EFBIG, like ENOSPC) ----
 # SIGXFSZ is ignored so that the write fails instead of killing pmm. The
-# limit counts 512-byte blocks; stdout goes to /dev/null (no size limit).
+# limit counts 512-byte blocks; stdout goes to /dev/null (no size limit) and
+# stderr through a pipe (no limit either: its notes may pass 512 bytes).
 limited() {
 	blocks=$1
 	shift
-	(trap '' XFSZ; ulimit -f "$blocks"; exec "$@" >/dev/null 2>"$T/err")
+	{ (trap '' XFSZ; ulimit -f "$blocks"; exec "$@" 2>&1 >/dev/null); echo $? >"$T/rc"; } | cat >"$T/err"
+	return "$(cat "$T/rc")"
 }
 limited 1 "$PMM" fit --all -o "$T/full-model.csv" "$T/good/campaign.ini"
 got=$?
