@@ -27,7 +27,8 @@ static double key_h_t(double h_t)
 
 static double key_fn(double U, double lpp)
 {
-	return round(U / sqrt(G_ACCEL * lpp) * 1e4) / 1e4;
+	const double fn = U / sqrt(G_ACCEL * lpp);
+	return fn < 1e300 ? round(fn * 1e4) / 1e4 : fn;  /* a speed of 1e308 m/s stays finite */
 }
 
 static int same_depth(double a, double b)
@@ -161,16 +162,15 @@ static int group_runs(pmm_campaign *c, size_t nnamed, pmm_error *err)
 			cond[next] = (pmm_test_condition){.h_t = key_h_t(c->run[i].h_t), .propeller_rate = NAN};
 			next++;
 		}
+		/* the mean nominal speed, as a running mean (no sum to overflow) */
 		pmm_test_condition *t = &cond[order[group[i]]];
-		t->speed += c->run[i].speed;
 		t->nrun++;
+		t->speed += (c->run[i].speed - t->speed) / (double)t->nrun;
 		c->run[i].cond = order[group[i]];
 	}
 	c->ncond = next;
-	for (size_t k = nnamed; k < next; k++) {
-		cond[k].speed /= (double)cond[k].nrun;
+	for (size_t k = nnamed; k < next; k++)
 		cond[k].nrun = 0;  /* counted again below with the named ones */
-	}
 	free(order);
 	free(group);
 	return PMM_OK;
