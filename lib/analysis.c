@@ -773,6 +773,9 @@ static int analyse_series(const pmm_campaign *c, const pmm_run *r, pmm_series *s
 			res->inertia_removed = c->remove_inertia;
 			res->inertia_included = c->forces_include_inertia && !c->remove_inertia;
 		}
+		/* its test condition (pmm/condition.h); a perturbed analysis is not
+		 * judged against the nominal speed */
+		st = pmm_run_condition_apply(c, r, res, pert == NULL, err);
 	}
 	return st;
 }

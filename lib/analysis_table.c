@@ -9,6 +9,7 @@
  * known. */
 #include "runtable.h"
 
+#include <pmm/condition.h>
 #include <pmm/mode.h>
 
 #include <math.h>
@@ -52,7 +53,7 @@ int pmm_analyse_table_run(const pmm_campaign *c, const pmm_run *r, const pmm_run
 	res->beta = beta;
 	res->delta = delta;
 	res->eta = r->eta;
-	res->prop_rate = NAN;
+	res->prop_rate = r->propeller_rate; /* NAN when not given */
 	res->motion.speed_const = U;
 	res->motion.yaw_const = beta;
 	/* a steady turn (rotating arm): the table's yaw rate, as a log's mean */
@@ -113,5 +114,7 @@ int pmm_analyse_table_run(const pmm_campaign *c, const pmm_run *r, const pmm_run
 		snprintf(res->note, sizeof res->note,
 			 "means from a steady-force table without a sample count: the standard error of the "
 			 "mean is not known and taken as 0; the fit's residuals give their precision");
-	return PMM_OK;
+	/* its test condition (pmm/condition.h), as a log's; a perturbed
+	 * analysis is not judged against the nominal speed */
+	return pmm_run_condition_apply(c, r, res, p == NULL, err);
 }

@@ -139,3 +139,27 @@ void pmm_cli_run_notes(const char *cmd, const pmm_run_result *res, size_t n)
 			fprintf(stderr, "pmm %s: note: run '%s': %s\n", cmd, res[i].id, res[i].note);
 	}
 }
+
+void pmm_cli_fit_notes(const char *cmd, const pmm_campaign_fit *f)
+{
+	for (size_t k = 0; f && k < f->ncond; k++) {
+		for (int eq = 0; eq < 3; eq++) {
+			if (f->cond[k].eq_partial[eq][0])
+				fprintf(stderr, "pmm %s: %s\n", cmd, f->cond[k].eq_partial[eq]);
+			if (f->cond[k].eq_note[eq][0])
+				fprintf(stderr, "pmm %s: %s\n", cmd, f->cond[k].eq_note[eq]);
+		}
+		if (f->cond[k].note[0])
+			fprintf(stderr, "pmm %s: %s\n", cmd, f->cond[k].note);
+		for (int eq = 0; eq < 3; eq++) /* eta-children folded into their parents */
+			for (int s = 0; s < f->cond[k].nstage[eq]; s++) {
+				const pmm_select_result *sr = f->cond[k].stage[eq][s].sel;
+				for (size_t a = 0; sr && a < sr->n_eta_alias; a++) {
+					char text[4 * PMM_TERM_TEXT_MAX + 160];
+					pmm_select_eta_alias_text(&sr->eta_alias[a], eq, PMM_TERM_TEXT, text, sizeof text);
+					fprintf(stderr, "pmm %s: %s, equation %c, %s stage: %s\n", cmd, f->cond[k].label,
+						"XYN"[eq], f->cond[k].stage[eq][s].name, text);
+				}
+			}
+	}
+}

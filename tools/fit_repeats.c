@@ -21,8 +21,8 @@ static void state_text(const pmm_run_result *r, char *buf, size_t size)
 			 r->omega_prime, r->beta / DEG, r->eta);
 }
 
-int pmm_fit_print_repeats(FILE *f, const pmm_run_result *res, size_t n, const size_t *label, int md,
-			  const char *title)
+int pmm_fit_print_repeats(FILE *f, const pmm_campaign *c, const pmm_run_result *res, size_t n,
+			  const size_t *label, int md, const char *title)
 {
 	pmm_repeat_set *s = NULL;
 	int st = pmm_repeat_points(res, n, label, &s);
@@ -51,19 +51,24 @@ int pmm_fit_print_repeats(FILE *f, const pmm_run_result *res, size_t n, const si
 		state_text(r0, state, sizeof state);
 		size_t len = 0;
 		runs[0] = '\0';
+		const pmm_run *cr = c && p->run[0] < c->nrun ? &c->run[p->run[0]] : NULL;
+		if (cr && cr->repeat[0] && !strcmp(cr->id, r0->id)) { /* marked in the runs list */
+			int k = snprintf(runs, sizeof runs, "repeat '%s': ", cr->repeat);
+			len = k > 0 ? (size_t)k : 0;
+		}
 		for (size_t j = 0; j < p->nrun && len < sizeof runs; j++) {
 			int k = snprintf(runs + len, sizeof runs - len, "%s%s", j ? " " : "", res[p->run[j]].id);
 			len += k > 0 ? (size_t)k : 0;
 		}
-		for (int c = 0; c < p->ncomp; c++) {
-			const double *m = p->mean[c], *sd = p->sd[c];
+		for (int q = 0; q < p->ncomp; q++) {
+			const double *m = p->mean[q], *sd = p->sd[q];
 			if (md)
 				fprintf(f, "| %zu | %c | %s | %s | %s | %.5g | %.3g | %.5g | %.3g | %.5g | %.3g | %g |\n", i + 1,
-					r0->mode, state, runs, comp[c], 1e5 * m[0], 1e5 * sd[0], 1e5 * m[1], 1e5 * sd[1],
+					r0->mode, state, runs, comp[q], 1e5 * m[0], 1e5 * sd[0], 1e5 * m[1], 1e5 * sd[1],
 					1e5 * m[2], 1e5 * sd[2], p->dof);
 			else
 				fprintf(f, "%6zu %-5c %-10s %11.5g %9.3g %11.5g %9.3g %11.5g %9.3g %4g  %s; %s\n", i + 1,
-					r0->mode, comp[c], 1e5 * m[0], 1e5 * sd[0], 1e5 * m[1], 1e5 * sd[1], 1e5 * m[2],
+					r0->mode, comp[q], 1e5 * m[0], 1e5 * sd[0], 1e5 * m[1], 1e5 * sd[1], 1e5 * m[2],
 					1e5 * sd[2], p->dof, state, runs);
 		}
 	}
@@ -103,12 +108,11 @@ int pmm_fit_print_campaign_repeats(FILE *out, const pmm_campaign *c, const pmm_c
 			use[i] = !f->run[i].flags && pmm_run_in_condition(&f->run[i], fc->h_t, fc->fn);
 		if (pmm_repeat_labels(c, f->run, n, use, label) == 0)
 			continue;
-		char title[120];
-		snprintf(title, sizeof title, "h/T %g, Fn %.4f", fc->h_t, fc->fn);
-		st = pmm_fit_print_repeats(out, f->run, n, label, md, title);
+		const char *title = fc->label;
+		st = pmm_fit_print_repeats(out, c, f->run, n, label, md, title);
 		for (int e = 0; st == PMM_OK && e < 3; e++)
 			for (int s = 0; s < fc->nstage[e]; s++) {
-				char what[160];
+				char what[sizeof fc->label + 80];
 				snprintf(what, sizeof what, "%s, equation %c, %s stage", title, "XYN"[e], fc->stage[e][s].name);
 				pmm_fit_print_precision(out, what, &fc->stage[e][s].pe, md);
 			}

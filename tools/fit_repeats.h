@@ -11,10 +11,12 @@
 
 /* The repeated points among res[0..n) (labels of pmm_repeat_labels), one
  * line per point and response component: its mode and state, its runs, the
- * mean and sd of X', Y', N' (x 1e5) and its pure-error dof. Markdown with
- * md. Writes nothing when there are none. Returns PMM_OK or PMM_ENOMEM. */
-int pmm_fit_print_repeats(FILE *f, const pmm_run_result *res, size_t n, const size_t *label, int md,
-			  const char *title);
+ * mean and sd of X', Y', N' (x 1e5) and its pure-error dof; with the
+ * campaign c (whose run i res[i] is; may be NULL) the runs list's repeat
+ * mark of a marked point. Markdown with md. Writes nothing when there are
+ * none. Returns PMM_OK or PMM_ENOMEM. */
+int pmm_fit_print_repeats(FILE *f, const pmm_campaign *c, const pmm_run_result *res, size_t n,
+			  const size_t *label, int md, const char *title);
 
 /* One line on the precision estimate of a fit: the pure error against the
  * residual mean square and which one the statistics use. what names the

@@ -66,6 +66,8 @@ typedef struct pmm_run_result {
 	char id[PMM_NAME_MAX];
 	int mode;
 	double h_t;
+	size_t cond;         /* its test condition: an index into the campaign's cond */
+	double cond_h_t, cond_fn; /* the condition's key (pmm/condition.h); cond_fn = 0: none */
 	double U;            /* mean carriage speed, m/s */
 	double fn;           /* Froude number U / sqrt(g Lpp) */
 	size_t nsamples;     /* in the file */
@@ -76,8 +78,8 @@ typedef struct pmm_run_result {
 	double omega_prime;  /* omega L / U */
 	double beta;         /* mean drift angle, rad (from the yaw channel or nominal) */
 	double delta;        /* mean rudder angle, rad */
-	double eta;          /* mean propulsion ratio */
-	double prop_rate;    /* mean propeller rate, rps (NAN if no channel) */
+	double eta;          /* mean propulsion ratio; (n/n0)(U0/U) in a condition with n0 */
+	double prop_rate;    /* mean propeller rate, rps (the nominal without a channel; NAN: none) */
 	/* measured motion amplitudes */
 	double sway_amp;     /* m */
 	double yaw_amp;      /* rad */
@@ -175,7 +177,7 @@ int pmm_analyse_run_log(const pmm_campaign *c, const pmm_run *r, const pmm_run_l
 /* The test condition of a run and the runs of a condition: pmm/condition.h. */
 
 /* Linear derivatives from pure sway and pure yaw (the quick look): per
- * condition (h/T rounded to 0.01, Fn to 0.0001) the least-squares slope
+ * condition (its key (h/T, Fn), pmm/condition.h) the least-squares slope
  * through the origin of the components against the amplitudes:
  *   pure sway (C):  Y'v = out / v'a,   Y'v. = -in / v.'a   (N likewise)
  *   pure yaw (D, zero drift): Y'r = -out / r'a, Y'r. = -in / r.'a
