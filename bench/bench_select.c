@@ -139,6 +139,70 @@ static double median_subsets(const pmm_design *d, int mode, int rounds, size_t *
 	return t[rounds / 2];
 }
 
+/* Median time of `rounds` runs of a one-term-at-a-time search (stepwise
+ * or backward), each of its models refitted from the updated QR (as
+ * pmm_select does) or from scratch (the reference); *models is the
+ * number of models on the path. */
+static double median_path(const pmm_design *d, pmm_select_method method, int scratch,
+			  int rounds, size_t *models)
+{
+	pmm_select_opts o;
+	pmm_select_defaults(&o);
+	o.method = method;
+	o.intercept_col = 0;
+	double t[64];
+	for (int k = 0; k < rounds; k++) {
+		pmm_select_result *r = NULL;
+		pmm_error err;
+		double t0 = now();
+		int reps = 0;
+		do { /* at least 20 ms a round: one path takes about a millisecond */
+			pmm_select_result_free(r);
+			r = NULL;
+			int status = scratch ? pmm_select_run_scratch_(d, &o, &r, &err)
+					     : pmm_select(d, &o, &r, &err);
+			if (status != PMM_OK) {
+				fprintf(stderr, "bench_select: %s\n", err.text);
+				return NAN;
+			}
+			reps++;
+		} while (now() - t0 < 0.02);
+		t[k] = (now() - t0) / reps;
+		*models = r->nstep;
+		pmm_select_result_free(r);
+	}
+	qsort(t, (size_t)rounds, sizeof *t, cmp_double);
+	return t[rounds / 2];
+}
+
+/* Stepwise and backward, refitted from scratch and from the updated QR,
+ * at 20 and 30 candidates: paths per second and models refitted per
+ * second. */
+static int bench_paths(int rounds)
+{
+	static const size_t sizes[2] = {20, 30};
+	static const pmm_select_method methods[2] = {PMM_SELECT_STEPWISE, PMM_SELECT_BACKWARD};
+	static const char *const mname[2] = {"stepwise", "backward"};
+	int bad = 0;
+	for (int s = 0; s < 2; s++) {
+		pmm_design *d = make_design(200, sizes[s]);
+		if (!d)
+			return 1;
+		for (int m = 0; m < 2; m++) {
+			size_t k0 = 0, k1 = 0;
+			double t0 = median_path(d, methods[m], 1, rounds, &k0);
+			double t1 = median_path(d, methods[m], 0, rounds, &k1);
+			printf("%s %zu candidates, 200 rows: %8.1f paths/s from scratch, %8.1f updated "
+			       "(%.2fx; %zu models a path, %.0f -> %.0f models/s)\n", mname[m],
+			       sizes[s], 1.0 / t0, 1.0 / t1, t0 / t1, k1, (double)k0 / t0,
+			       (double)k1 / t1);
+			bad |= isnan(t0) || isnan(t1) || k0 != k1;
+		}
+		pmm_design_free(d);
+	}
+	return bad;
+}
+
 static int time_one(const pmm_design *d, const char *label, pmm_select_opts *o)
 {
 	pmm_select_result *r = NULL;
@@ -161,13 +225,14 @@ static int time_one(const pmm_design *d, const char *label, pmm_select_opts *o)
 	return 0;
 }
 
-/* Usage: bench_select [--csv DIR] [--only P] [--rounds R]. --csv writes the
- * designs of 20, 24 and 30 candidates to DIR/subsets_P.csv; --only times
- * the all-subsets search of P candidates alone (for bench-compare). */
+/* Usage: bench_select [--csv DIR] [--only P] [--rounds R] [--paths]. --csv
+ * writes the designs of 20, 24 and 30 candidates to DIR/subsets_P.csv;
+ * --only times the all-subsets search of P candidates alone (for
+ * bench-compare); --paths times stepwise and backward alone. */
 int main(int argc, char **argv)
 {
 	const char *csv = NULL;
-	int only = 0, rounds = 5;
+	int only = 0, rounds = 5, paths = 0;
 	for (int a = 1; a < argc; a++) {
 		if (strcmp(argv[a], "--csv") == 0 && a + 1 < argc)
 			csv = argv[++a];
@@ -175,8 +240,10 @@ int main(int argc, char **argv)
 			only = atoi(argv[++a]);
 		else if (strcmp(argv[a], "--rounds") == 0 && a + 1 < argc)
 			rounds = atoi(argv[++a]);
+		else if (strcmp(argv[a], "--paths") == 0)
+			paths = 1;
 		else {
-			fprintf(stderr, "usage: bench_select [--csv DIR] [--only 1..30] [--rounds 1..63]\n");
+			fprintf(stderr, "usage: bench_select [--csv DIR] [--only 1..30] [--rounds 1..63] [--paths]\n");
 			return 2;
 		}
 	}
@@ -184,6 +251,8 @@ int main(int argc, char **argv)
 		fprintf(stderr, "bench_select: --only 1..30, --rounds 1..63\n");
 		return 2;
 	}
+	if (paths)
+		return bench_paths(rounds);
 	static const size_t sizes[3] = {20, 24, 30};
 	int bad = 0;
 	for (int k = 0; k < 3; k++) {
@@ -241,5 +310,7 @@ int main(int argc, char **argv)
 	o.method = PMM_SELECT_BACKWARD;
 	bad |= time_one(d, "backward (t)", &o);
 	pmm_design_free(d);
+	if (!only)
+		bad |= bench_paths(rounds);
 	return bad;
 }

@@ -419,8 +419,11 @@ static int column_stats(const pmm_regress_input *in, double *scale, double *cols
 
 /* Residuals in double (the fit is well conditioned here), and the
  * leverages h_ii = ||u_i R11^-1||^2 where u_i is row i scaled and in pivot
- * order: a row times the upper triangle, axpy by axpy. */
-static int fast_rows(const pmm_regress_input *in, const dense_ws *w, pmm_regress_result *res)
+ * order: a row times the upper triangle, axpy by axpy. The rows are those
+ * of X (n x ld); map, when not NULL, says which of its columns the fit's
+ * columns are. */
+static int fast_rows(const pmm_regress_input *in, const double *X, size_t ld,
+		     const size_t *map, const dense_ws *w, pmm_regress_result *res)
 {
 	size_t n = in->n, p = in->p, r = w->rank;
 	double *b = malloc(p * sizeof *b);
@@ -434,15 +437,20 @@ static int fast_rows(const pmm_regress_input *in, const dense_ws *w, pmm_regress
 	for (size_t j = 0; j < p; j++)
 		b[j] = res->coef[j].value;
 	for (size_t k = 0; k < r; k++) {
-		col[k] = gsl_permutation_get(w->perm, k);
-		inv[k] = 1.0 / w->scale[col[k]];
+		size_t j = gsl_permutation_get(w->perm, k);
+		col[k] = map ? map[j] : j;
+		inv[k] = 1.0 / w->scale[j];
 	}
 	double rss = 0.0;
 	for (size_t i = 0; i < n; i++) {
-		const double *x = in->X + i * p;
+		const double *x = X + i * ld;
 		double f = 0.0;
-		for (size_t j = 0; j < p; j++)
-			f += x[j] * b[j];
+		if (map)
+			for (size_t j = 0; j < p; j++)
+				f += x[map[j]] * b[j];
+		else
+			for (size_t j = 0; j < p; j++)
+				f += x[j] * b[j];
 		double e = in->y[i] - f;
 		rss += e * e;
 		if (!res->resid)
@@ -483,8 +491,49 @@ static void fit_norms(const dense_ws *w, double rho, double *fit2, double *res2)
 	}
 }
 
-/* Fills res by the fast path, or sets *refine when the rule asks for the
- * full path (then res is left for it to overwrite). */
+/* The fast path from the triangle r of [X D^-1, y] ((p+1) x (p+1), the
+ * layout of pmm_tsqr_finish_; w->scale and w->colss filled): fills res, or
+ * sets *refine when the rule asks for the full path (then res is left for
+ * it to overwrite). The rows are those of X (n x ld), through map when not
+ * NULL (fast_rows). */
+static int fast_from_triangle(dense_ws *w, const pmm_regress_input *in, const double *X,
+			      size_t ld, const size_t *map, const double *r,
+			      const pmm_regress_opts_ *o, pmm_regress_result *res, int *refine)
+{
+	size_t p = in->p;
+	*refine = 0;
+	for (size_t i = 0; i < p; i++) {
+		for (size_t j = 0; j < p; j++)
+			gsl_matrix_set(w->qr, i, j, j >= i ? r[i * (p + 1) + j] : 0.0);
+		gsl_vector_set(w->qty, i, r[i * (p + 1) + p]);
+	}
+	double rho = fabs(r[p * (p + 1) + p]);
+	int status, signum;
+	if (gsl_linalg_QRPT_decomp(w->qr, w->tau, w->perm, &signum, w->norm) != GSL_SUCCESS ||
+	    gsl_linalg_QR_QTvec(w->qr, w->tau, w->qty) != GSL_SUCCESS)
+		return PMM_EFAILED;
+	w->rank = qr_rank(w->qr, p, o->rank_tol);
+	res->rank = w->rank;
+	status = condition(w, res);
+	if (status != PMM_OK)
+		return status;
+	double fit2, res2;
+	fit_norms(w, rho, &fit2, &res2);
+	if (pmm_regress_wants_refine_(o->flags, res->cond, fit2, res2)) {
+		*refine = 1;
+		return PMM_OK;
+	}
+	invert_r11(w);
+	coefficients(w, res);
+	covariance(w, res);
+	status = fast_rows(in, X, ld, map, w, res);
+	if (status == PMM_OK)
+		status = aliasing(w, res);
+	return status;
+}
+
+/* Fills res by the fast path: R from the row blocks, then
+ * fast_from_triangle. */
 static int dense_fast(dense_ws *w, const pmm_regress_input *in, const pmm_regress_opts_ *o,
 		      pmm_regress_result *res, int *refine)
 {
@@ -503,36 +552,9 @@ static int dense_fast(dense_ws *w, const pmm_regress_input *in, const pmm_regres
 	for (size_t j = 0; j < p; j++)
 		inv[j] = 1.0 / w->scale[j];
 	pmm_tsqr_dense_(t, in->X, in->y, in->n, inv);
-	const double *r = pmm_tsqr_finish_(t);
-	for (size_t i = 0; i < p; i++) {
-		for (size_t j = 0; j < p; j++)
-			gsl_matrix_set(w->qr, i, j, j >= i ? r[i * (p + 1) + j] : 0.0);
-		gsl_vector_set(w->qty, i, r[i * (p + 1) + p]);
-	}
-	double rho = fabs(r[p * (p + 1) + p]);
+	status = fast_from_triangle(w, in, in->X, p, NULL, pmm_tsqr_finish_(t), o, res, refine);
 	pmm_tsqr_free_(t);
 	free(inv);
-	int signum;
-	if (gsl_linalg_QRPT_decomp(w->qr, w->tau, w->perm, &signum, w->norm) != GSL_SUCCESS ||
-	    gsl_linalg_QR_QTvec(w->qr, w->tau, w->qty) != GSL_SUCCESS)
-		return PMM_EFAILED;
-	w->rank = qr_rank(w->qr, p, o->rank_tol);
-	res->rank = w->rank;
-	status = condition(w, res);
-	if (status != PMM_OK)
-		return status;
-	double fit2, res2;
-	fit_norms(w, rho, &fit2, &res2);
-	if (pmm_regress_wants_refine_(o->flags, res->cond, fit2, res2)) {
-		*refine = 1;
-		return PMM_OK;
-	}
-	invert_r11(w);
-	coefficients(w, res);
-	covariance(w, res);
-	status = fast_rows(in, w, res);
-	if (status == PMM_OK)
-		status = aliasing(w, res);
 	return status;
 }
 
@@ -618,6 +640,58 @@ int pmm_regress_dense(const pmm_regress_input *in, pmm_regress_result **out,
 		pmm_regress_result_free(res);
 		return pmm_error_set(err, status, NULL, 0, 0,
 				     "regress: %s in the dense QR",
+				     pmm_strerror(status));
+	}
+	if (status == PMM_ESINGULAR)
+		pmm_error_set(err, status, NULL, 0, 0,
+			      "regress: rank %zu < %zu columns (%zu aliased)",
+			      res->rank, res->ncol, res->n_aliased);
+	*out = res;
+	return status;
+}
+
+int pmm_regress_dense_from_r_(const pmm_regress_input *in, const double *X, size_t ld,
+			      const size_t *map, const double *r, const double *scale,
+			      const double *colss, pmm_regress_result **out,
+			      pmm_error *err)
+{
+	*out = NULL;
+	pmm_regress_opts_ o;
+	int status = pmm_regress_check_common_(in, &o, err);
+	if (status != PMM_OK)
+		return status;
+	if (in->has_intercept) { /* as check_design: a nonzero constant */
+		size_t c = map[in->intercept_col];
+		double v0 = X[c];
+		for (size_t i = 0; i < in->n; i++)
+			if (X[i * ld + c] != v0 || v0 == 0.0)
+				return pmm_error_set(err, PMM_EDATA, NULL, 0, 0,
+						     "regress: intercept column %zu is not a nonzero constant (row %zu)",
+						     in->intercept_col, i);
+	}
+	pmm_gsl_quiet();
+	dense_ws w;
+	pmm_regress_result *res = pmm_regress_result_alloc_(in, &o, PMM_REGRESS_DENSE);
+	if (!res || dense_ws_alloc(&w, in->p, in->p) != PMM_OK) {
+		pmm_regress_result_free(res);
+		return pmm_error_set(err, PMM_ENOMEM, NULL, 0, 0,
+				     "regress: out of memory for a %zu x %zu fit",
+				     in->n, in->p);
+	}
+	for (size_t j = 0; j < in->p; j++) {
+		w.scale[j] = scale[map[j]];
+		w.colss[j] = colss[map[j]];
+	}
+	int refine_it = 0;
+	status = fast_from_triangle(&w, in, X, ld, map, r, &o, res, &refine_it);
+	if (status == PMM_OK && !refine_it)
+		status = pmm_regress_finish_(res, in->y, w.colss);
+	dense_ws_free(&w);
+	if (refine_it || (status != PMM_OK && status != PMM_ESINGULAR)) {
+		pmm_regress_result_free(res);
+		if (refine_it && (status == PMM_OK || status == PMM_ESINGULAR))
+			return PMM_OK;
+		return pmm_error_set(err, status, NULL, 0, 0, "regress: %s in the dense QR",
 				     pmm_strerror(status));
 	}
 	if (status == PMM_ESINGULAR)

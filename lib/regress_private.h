@@ -90,6 +90,52 @@ const double *pmm_tsqr_finish_(pmm_tsqr_ *t);
 void pmm_tsqr_dense_(pmm_tsqr_ *t, const double *X, const double *y, size_t n,
 		     const double *inv_scale);
 
+/* ---- the workspace's insides, for the update below (regress_ws.c) ----
+ * The (p+1) x (p+1) row-major R of the column-scaled [X y] and the p + 1
+ * column norms behind it (1 for a zero column). */
+const double *pmm_regress_ws_triangle_(const pmm_regress_ws *ws);
+const double *pmm_regress_ws_scale_(const pmm_regress_ws *ws);
+
+/* ---- the QR of a column subset, updated a column at a time
+ * (regress_update.c) ----
+ * Starts as the empty model on the workspace's R (which it borrows: the
+ * workspace must outlive it). add and drop change the model by one column
+ * (PMM_EINVAL: out of range, already in, not in); move_to reaches model
+ * in[0..p-1] by the fewest updates, or from the empty model when that is
+ * shorter (and every 4 (p+1) updates, to bound the rounding). cols gives
+ * the k columns in increasing order. triangle writes the (k+1) x (k+1)
+ * row-major triangle of [X_S D^-1, y], D the workspace's column norms, in
+ * the layout of pmm_tsqr_finish_: R_S, Q'y in the last column and the
+ * residual norm in the corner. rss is the residual sum of squares. */
+typedef struct pmm_qrup_ pmm_qrup_;
+int pmm_qrup_alloc_(const pmm_regress_ws *ws, pmm_qrup_ **out);
+void pmm_qrup_free_(pmm_qrup_ *u);
+void pmm_qrup_reset_(pmm_qrup_ *u);
+int pmm_qrup_add_(pmm_qrup_ *u, size_t j);
+int pmm_qrup_drop_(pmm_qrup_ *u, size_t j);
+int pmm_qrup_move_to_(pmm_qrup_ *u, const unsigned char *in);
+size_t pmm_qrup_k_(const pmm_qrup_ *u);
+const size_t *pmm_qrup_cols_(const pmm_qrup_ *u);
+double pmm_qrup_rss_(const pmm_qrup_ *u);
+void pmm_qrup_triangle_(const pmm_qrup_ *u, double *r);
+
+/* The dense engine's fit of the in->p columns map[0..in->p-1] of the
+ * n x ld row-major design X, from a triangle r of [X_S D^-1, y] obtained
+ * by other means (an updated factorisation; layout of pmm_tsqr_finish_),
+ * scale[] the norms D and colss[] the columns' sums of squares for VIF
+ * (about the mean with an intercept, about zero without), both indexed by
+ * the design's columns. in->X is ignored; in->names, y, alpha, the
+ * intercept and the flags are as for pmm_regress_dense, and the result is
+ * that of pmm_regress_dense on the gathered columns to rounding: the same
+ * rank decision, condition number, statistics and, from one pass over the
+ * rows, residuals and leverages. X must be finite (not checked). When the
+ * refinement rule asks for the full path, *out is NULL and PMM_OK is
+ * returned: the caller then fits from scratch. */
+int pmm_regress_dense_from_r_(const pmm_regress_input *in, const double *X, size_t ld,
+			      const size_t *map, const double *r, const double *scale,
+			      const double *colss, pmm_regress_result **out,
+			      pmm_error *err);
+
 #pragma GCC visibility pop
 
 #endif

@@ -264,3 +264,13 @@ int pmm_regress_ws_rss(pmm_regress_ws *ws, const size_t *cols, size_t k,
 	return method == PMM_RSS_ACCURATE ? rss_accurate(ws, cols, k, rss)
 					  : rss_fast(ws, cols, k, rss);
 }
+
+const double *pmm_regress_ws_triangle_(const pmm_regress_ws *ws)
+{
+	return ws->r;
+}
+
+const double *pmm_regress_ws_scale_(const pmm_regress_ws *ws)
+{
+	return ws->scale;
+}

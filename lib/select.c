@@ -164,13 +164,9 @@ int pmm_select_fit_(pmm_select_ctx_ *c, const unsigned char *in, pmm_regress_res
 		*fit = empty_fit(c);
 		return *fit ? PMM_OK : PMM_ENOMEM;
 	}
-	for (size_t i = 0; i < n; i++)
-		for (size_t l = 0; l < k; l++)
-			c->xs[i * k + l] = d->X[i * p + c->cols[l]];
 	pmm_regress_input ri = {0};
 	ri.n = n;
 	ri.p = k;
-	ri.X = c->xs;
 	ri.y = d->y;
 	for (size_t l = 0; l < k; l++)
 		c->names[l] = d->name[c->cols[l]];
@@ -181,7 +177,14 @@ int pmm_select_fit_(pmm_select_ctx_ *c, const unsigned char *in, pmm_regress_res
 		ri.has_intercept = 1;
 		ri.intercept_col = pmm_select_coef_index_(in, (size_t)ic);
 	}
-	int status = pmm_regress_dense(&ri, fit, c->err);
+	int status = pmm_select_refit_(c, in, &ri, fit);
+	if (status != PMM_OK || *fit)
+		return status == PMM_ESINGULAR ? PMM_OK : status;
+	for (size_t i = 0; i < n; i++)
+		for (size_t l = 0; l < k; l++)
+			c->xs[i * k + l] = d->X[i * p + c->cols[l]];
+	ri.X = c->xs;
+	status = pmm_regress_dense(&ri, fit, c->err);
 	return status == PMM_ESINGULAR ? PMM_OK : status;
 }
 
@@ -432,6 +435,7 @@ static void free_ctx(pmm_select_ctx_ *c)
 	free(c->names);
 	free(c->cols);
 	free(c->tmp);
+	pmm_select_refit_free_(c);
 	pmm_regress_ws_free(c->ws);
 }
 
@@ -504,7 +508,7 @@ static int run_method(pmm_select_ctx_ *c)
 
 static int select_impl(const pmm_design *d, const pmm_select_opts *o,
 		       pmm_select_result **out, pmm_error *err, int refuse_cycling,
-		       int exhaustive, int rss_only)
+		       int exhaustive, int rss_only, int scratch)
 {
 	if (!out)
 		return pmm_error_set(err, PMM_EINVAL, NULL, 0, 0, "select: NULL result pointer");
@@ -522,6 +526,7 @@ static int select_impl(const pmm_design *d, const pmm_select_opts *o,
 	c.err = err;
 	c.exhaustive = exhaustive;
 	c.rss_only = rss_only;
+	c.scratch = scratch;
 	status = alloc_ctx(&c, d);
 	if (status == PMM_OK)
 		status = run_method(&c);
@@ -539,19 +544,25 @@ static int select_impl(const pmm_design *d, const pmm_select_opts *o,
 int pmm_select(const pmm_design *d, const pmm_select_opts *o, pmm_select_result **out,
 	       pmm_error *err)
 {
-	return select_impl(d, o, out, err, 1, 0, 0);
+	return select_impl(d, o, out, err, 1, 0, 0, 0);
 }
 
 int pmm_select_run_(const pmm_design *d, const pmm_select_opts *o,
 		    pmm_select_result **out, pmm_error *err)
 {
-	return select_impl(d, o, out, err, 0, 0, 0);
+	return select_impl(d, o, out, err, 0, 0, 0, 0);
 }
 
 int pmm_select_run_exhaustive_(const pmm_design *d, const pmm_select_opts *o,
 			       pmm_select_result **out, pmm_error *err)
 {
-	return select_impl(d, o, out, err, 1, 1, 0);
+	return select_impl(d, o, out, err, 1, 1, 0, 0);
+}
+
+int pmm_select_run_scratch_(const pmm_design *d, const pmm_select_opts *o,
+			    pmm_select_result **out, pmm_error *err)
+{
+	return select_impl(d, o, out, err, 1, 0, 0, 1);
 }
 
 int pmm_select_run_rss_only_(const pmm_design *d, const pmm_select_opts *o,
@@ -568,5 +579,5 @@ int pmm_select_run_rss_only_(const pmm_design *d, const pmm_select_opts *o,
 		return pmm_error_set(err, PMM_EINVAL, NULL, 0, 0,
 				     "select: the RSS-only search is all subsets by an RSS criterion");
 	}
-	return select_impl(d, &r, out, err, 1, 0, 1);
+	return select_impl(d, &r, out, err, 1, 0, 1, 0);
 }

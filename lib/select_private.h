@@ -33,6 +33,10 @@ typedef struct pmm_select_ctx_ {
 	size_t df_full;
 	int exhaustive;           /* subsets: enumerate every subset (no bounds) */
 	int rss_only;             /* subsets: record the kept models without refits */
+	int scratch;              /* refit every model from scratch (no updates) */
+	struct pmm_qrup_ *up;     /* the visited model's QR, updated (select_refit.c) */
+	double *css, *uss;        /* p: column SS about the mean and about zero */
+	double *tri;              /* (p+1)^2 scratch: a model's triangle */
 	char start_note[200];     /* aliased columns dropped, closures, etc. */
 	pmm_error *err;
 } pmm_select_ctx_;
@@ -53,6 +57,12 @@ int pmm_select_run_exhaustive_(const pmm_design *d, const pmm_select_opts *o,
  * recorded as steps without a fit (fit NULL), each with its BIC
  * (n ln(RSS/n) + k ln n) as criterion and its RSS in why; the chosen model
  * is the smallest BIC. */
+/* As pmm_select_run_, with every model refitted from scratch (no updated
+ * factorisation): the reference of the tests and the "before" of
+ * bench_select. */
+int pmm_select_run_scratch_(const pmm_design *d, const pmm_select_opts *o,
+			    pmm_select_result **out, pmm_error *err);
+
 int pmm_select_run_rss_only_(const pmm_design *d, const pmm_select_opts *o,
 			     pmm_select_result **out, pmm_error *err);
 
@@ -82,9 +92,19 @@ int pmm_select_push_(pmm_select_ctx_ *c, const unsigned char *in, int changed,
 		     int added, double stat, double p_value, const char *fmt, ...)
 	__attribute__((format(printf, 7, 8)));
 
-/* Fits model in into *fit (the caller owns it). */
+/* Fits model in into *fit (the caller owns it): from the updated
+ * factorisation (pmm_select_refit_) unless c->scratch or the refinement
+ * rule asks for the fit from scratch. */
 int pmm_select_fit_(pmm_select_ctx_ *c, const unsigned char *in,
 		    pmm_regress_result **fit);
+
+/* The fit of model in (ri: its input to the dense engine, X aside) from
+ * the factorisation of the last model refitted, updated to in. *fit is
+ * NULL (and PMM_OK returned) when the model must be fitted from scratch:
+ * c->scratch, or the refinement rule. Codes of pmm_regress_dense. */
+int pmm_select_refit_(pmm_select_ctx_ *c, const unsigned char *in,
+		      const pmm_regress_input *ri, pmm_regress_result **fit);
+void pmm_select_refit_free_(pmm_select_ctx_ *c);
 
 /* The position of column j among the coefficients of model in. */
 size_t pmm_select_coef_index_(const unsigned char *in, size_t j);

@@ -904,6 +904,166 @@ static void test_branch_and_bound(void)
 	pmm_design_free(d);
 }
 
+/* ---- refits from the updated QR against refits from scratch ---- */
+
+/* |a - b| within rel of the larger, or of floor (for values that are
+ * zero to rounding, such as a residual mean). NaN and inf must agree. */
+static int agrees(double a, double b, double rel, double floor)
+{
+	if (isnan(a) || isnan(b))
+		return isnan(a) && isnan(b);
+	if (isinf(a) || isinf(b))
+		return a == b;
+	return fabs(a - b) <= rel * fmax(fmax(fabs(a), fabs(b)), floor);
+}
+
+/* Every statistic of fit u (updated) against s (scratch), to 1e-10
+ * relative; the n-vectors relative to their largest entry. Returns the
+ * number of disagreements (each one reported). */
+static int fits_agree(const pmm_regress_result *u, const pmm_regress_result *s, const char *what)
+{
+	const double R = 1e-10;
+	int bad = 0;
+#define AGREE(field, fl)                                                              \
+	do {                                                                          \
+		if (!agrees(u->field, s->field, R, fl)) {                             \
+			bad++;                                                        \
+			CHECK(0, "%s: " #field " %.17g updated, %.17g scratch", what, \
+			      (double)u->field, (double)s->field);                    \
+		}                                                                     \
+	} while (0)
+	if (u->ncol != s->ncol || u->rank != s->rank || u->df_resid != s->df_resid ||
+	    u->status != s->status) {
+		CHECK(0, "%s: shapes differ", what);
+		return 1;
+	}
+	AGREE(rss, 0.0);
+	AGREE(tss, 0.0);
+	AGREE(s, 0.0);
+	AGREE(r2, 1.0); /* of 1: the constant alone has R^2 = 0 +- rounding */
+	AGREE(adj_r2, 1.0);
+	if (s->r2 > 1e-6)
+		AGREE(r, 0.0);
+	AGREE(f, 0.0);
+	AGREE(f_p, 1e-300);
+	AGREE(t_crit, 0.0);
+	AGREE(f_crit, 0.0);
+	AGREE(aic, 1.0);
+	AGREE(bic, 1.0);
+	AGREE(press, 0.0);
+	AGREE(cond, 0.0);
+	double emax = 0.0;
+	for (size_t c = 0; c < s->ncol; c++) {
+		AGREE(coef[c].value, s->coef[c].se * 1e-6); /* within 1e-16 SE when zero */
+		AGREE(coef[c].se, 0.0);
+		AGREE(coef[c].t, 1e-6);
+		AGREE(coef[c].p_value, 1e-300);
+		AGREE(coef[c].vif, 0.0);
+		AGREE(coef[c].ci_low, s->coef[c].se);
+		AGREE(coef[c].ci_high, s->coef[c].se);
+	}
+	for (size_t a = 0; a < s->ncol; a++) /* relative to sqrt(c_aa c_bb) */
+		for (size_t b = 0; b < s->ncol; b++)
+			AGREE(cov_unscaled[a * s->ncol + b],
+			      sqrt(fabs(s->cov_unscaled[a * s->ncol + a] *
+					s->cov_unscaled[b * s->ncol + b])));
+	for (size_t i = 0; s->resid && i < s->n; i++)
+		emax = fmax(emax, fabs(s->resid[i]));
+	for (size_t i = 0; s->resid && i < s->n; i++) {
+		AGREE(resid[i], emax);
+		AGREE(fitted[i], emax);
+		AGREE(leverage[i], 0.0);
+	}
+#undef AGREE
+	return bad;
+}
+
+/* pmm_select (models refitted from the updated QR where the refinement
+ * rule allows) against pmm_select_run_scratch_ (every model from scratch):
+ * the same path, the same texts, every statistic to 1e-10 relative.
+ * Returns the number of models the updated run took from the update
+ * (a fit with refined == 0 and k > 0), to show the test exercised it. */
+static size_t same_as_scratch(const pmm_design *d, const pmm_select_opts *o, const char *what)
+{
+	pmm_select_result *u = NULL, *s = NULL;
+	pmm_error e1, e2;
+	int st1 = pmm_select(d, o, &u, &e1), st2 = pmm_select_run_scratch_(d, o, &s, &e2);
+	size_t updated = 0;
+	CHECK(st1 == st2, "%s: status %d updated, %d scratch", what, st1, st2);
+	if (st1 != PMM_OK || st2 != PMM_OK)
+		goto out;
+	CHECK(u->nstep == s->nstep && u->chosen == s->chosen, "%s: %zu steps, chosen %zu; "
+	      "scratch %zu, %zu", what, u->nstep, u->chosen, s->nstep, s->chosen);
+	CHECK(strcmp(u->why, s->why) == 0, "%s: why\n  %s\n  %s", what, u->why, s->why);
+	for (size_t i = 0; i < u->nstep && i < s->nstep; i++) {
+		const pmm_select_step *a = &u->step[i], *b = &s->step[i];
+		char label[160];
+		snprintf(label, sizeof label, "%s, step %zu (%zu terms)", what, i, a->k);
+		CHECK(memcmp(a->in, b->in, d->p) == 0, "%s: same model", label);
+		CHECK(strcmp(a->why, b->why) == 0, "%s: why\n  %s\n  %s", label, a->why, b->why);
+		CHECK(agrees(a->stat, b->stat, 1e-10, 0.0) && agrees(a->p_value, b->p_value, 1e-10, 1e-300),
+		      "%s: stat %.17g / %.17g", label, a->stat, b->stat);
+		if (memcmp(a->in, b->in, d->p) != 0)
+			break;
+		fits_agree(a->fit, b->fit, label);
+		updated += a->k > 0 && !a->fit->refined;
+	}
+out:
+	pmm_select_result_free(u);
+	pmm_select_result_free(s);
+	return updated;
+}
+
+/* Random designs (an intercept and correlated columns), every method;
+ * near-collinear ones (the refinement rule sends those models to the
+ * full path, and everything else must still agree); the Table-2 design
+ * of mode A; a design with a moderately collinear pair whose fits stay on
+ * the fast path (cond in the hundreds). */
+static void test_updated_refits(void)
+{
+	static const pmm_select_method m[4] = {PMM_SELECT_BACKWARD, PMM_SELECT_FORWARD,
+					       PMM_SELECT_STEPWISE, PMM_SELECT_SUBSETS};
+	static const char *const mname[4] = {"backward", "forward", "stepwise", "subsets"};
+	size_t updated = 0;
+	for (int collinear = 0; collinear <= 1; collinear++)
+		for (uint64_t seed = 1; seed <= 4; seed++) {
+			pmm_design *d = random_design(100 + seed, 40 + 20 * seed, collinear);
+			if (!d)
+				continue;
+			if (seed == 4 && !collinear) /* moderately collinear: cond ~ 100 */
+				for (size_t i = 0; i < d->n; i++)
+					d->X[i * NBB + 6] = d->X[i * NBB + 4] + 0.05 * d->X[i * NBB + 6];
+			for (int k = 0; k < 4; k++) {
+				pmm_select_opts o;
+				pmm_select_defaults(&o);
+				o.method = m[k];
+				o.parity = 0;
+				o.intercept_col = 0;
+				o.best_per_size = 2;
+				o.p_enter = 0.2; /* long paths */
+				o.p_remove = 0.25;
+				o.alpha = 0.01;
+				char what[96];
+				snprintf(what, sizeof what, "%s, seed %llu%s", mname[k],
+					 (unsigned long long)seed, collinear ? ", collinear" : "");
+				updated += same_as_scratch(d, &o, what);
+			}
+			pmm_design_free(d);
+		}
+	CHECK(updated > 100, "%zu models refitted from the update", updated);
+	pmm_design *d = mode_a(SIX, 6, SIGMA, SEED, 0.0);
+	pmm_select_opts o;
+	pmm_select_defaults(&o);
+	for (int k = 0; d && k < 4; k++) {
+		o.method = m[k];
+		size_t n = same_as_scratch(d, &o, mname[k]);
+		printf("  Table 2 design, %s: %zu of its models from the updated QR\n", mname[k], n);
+		if (k == 0)
+			CHECK(n >= 1, "backward's model 4 from the update");
+	}
+	pmm_design_free(d);
+}
+
 int main(void)
 {
 	test_table2_model1();
@@ -920,5 +1080,6 @@ int main(void)
 	test_bounds_and_cp();
 	test_subsets_brute_force();
 	test_branch_and_bound();
+	test_updated_refits();
 	return CHECK_DONE();
 }

@@ -1,0 +1,78 @@
+/* Refitting the models of a search from an updated factorisation. The
+ * searches visit models that differ from the last by one term (backward,
+ * forward, stepwise) or, for the kept models of all subsets, by a few. A
+ * from-scratch fit of each would gather its columns, factor all n rows
+ * again and compute every statistic; here the QR of the current model is
+ * carried along on the compressed (p+1) x (p+1) triangle of the design
+ * (regress_update.c: Givens insertion and deletion), and the dense
+ * engine's fast path takes the model's triangle from it
+ * (pmm_regress_dense_from_r_), so that only the residuals and leverages
+ * pass over the rows. The statistics are those of the from-scratch fit to
+ * rounding; where the conditioning asks for refinement (near-collinear
+ * columns, exact fits: the rule of docs/statistics.md), the model is
+ * refitted from scratch as before. */
+#include "select_private.h"
+
+#include "regress_private.h"
+
+#include <stdlib.h>
+
+void pmm_select_refit_free_(pmm_select_ctx_ *c)
+{
+	pmm_qrup_free_(c->up);
+	free(c->css);
+	free(c->uss);
+	free(c->tri);
+	c->up = NULL;
+	c->css = c->uss = c->tri = NULL;
+}
+
+/* The factorisation and the columns' sums of squares, on first use. */
+static int refit_setup(pmm_select_ctx_ *c)
+{
+	const pmm_design *d = c->d;
+	size_t n = c->n, p = c->p;
+	if (!c->ws) {
+		int status = pmm_regress_ws_alloc(d->X, d->y, n, p, &c->ws);
+		if (status != PMM_OK)
+			return status;
+	}
+	int status = pmm_qrup_alloc_(c->ws, &c->up);
+	if (status != PMM_OK)
+		return status;
+	c->css = malloc(p * sizeof *c->css);
+	c->uss = malloc(p * sizeof *c->uss);
+	c->tri = malloc((p + 1) * (p + 1) * sizeof *c->tri);
+	if (!c->css || !c->uss || !c->tri)
+		return PMM_ENOMEM;
+	for (size_t j = 0; j < p; j++) {
+		c->css[j] = pmm_regress_css_(d->X + j, n, p);
+		c->uss[j] = pmm_regress_uss_(d->X + j, n, p);
+	}
+	return PMM_OK;
+}
+
+int pmm_select_refit_(pmm_select_ctx_ *c, const unsigned char *in,
+		      const pmm_regress_input *ri, pmm_regress_result **fit)
+{
+	*fit = NULL;
+	if (c->scratch)
+		return PMM_OK;
+	if (!c->up) {
+		int status = refit_setup(c);
+		if (status == PMM_ENOMEM)
+			return status;
+		if (status != PMM_OK) { /* the fit from scratch says why */
+			pmm_select_refit_free_(c);
+			c->scratch = 1;
+			return PMM_OK;
+		}
+	}
+	int status = pmm_qrup_move_to_(c->up, in);
+	if (status != PMM_OK)
+		return status;
+	pmm_qrup_triangle_(c->up, c->tri);
+	return pmm_regress_dense_from_r_(ri, c->d->X, c->p, pmm_qrup_cols_(c->up), c->tri,
+					 pmm_regress_ws_scale_(c->ws),
+					 ri->has_intercept ? c->css : c->uss, fit, c->err);
+}
