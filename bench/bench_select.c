@@ -178,23 +178,23 @@ static double median_path(const pmm_design *d, pmm_select_method method, int scr
 /* Stepwise and backward, refitted from scratch and from the updated QR,
  * at 20 and 30 candidates: paths per second and models refitted per
  * second. */
-static int bench_paths(int rounds)
+static int bench_paths(int rounds, size_t rows)
 {
 	static const size_t sizes[2] = {20, 30};
 	static const pmm_select_method methods[2] = {PMM_SELECT_STEPWISE, PMM_SELECT_BACKWARD};
 	static const char *const mname[2] = {"stepwise", "backward"};
 	int bad = 0;
 	for (int s = 0; s < 2; s++) {
-		pmm_design *d = make_design(200, sizes[s]);
+		pmm_design *d = make_design(rows, sizes[s]);
 		if (!d)
 			return 1;
 		for (int m = 0; m < 2; m++) {
 			size_t k0 = 0, k1 = 0;
 			double t0 = median_path(d, methods[m], 1, rounds, &k0);
 			double t1 = median_path(d, methods[m], 0, rounds, &k1);
-			printf("%s %zu candidates, 200 rows: %8.1f paths/s from scratch, %8.1f updated "
+			printf("%s %zu candidates, %zu rows: %8.1f paths/s from scratch, %8.1f updated "
 			       "(%.2fx; %zu models a path, %.0f -> %.0f models/s)\n", mname[m],
-			       sizes[s], 1.0 / t0, 1.0 / t1, t0 / t1, k1, (double)k0 / t0,
+			       sizes[s], rows, 1.0 / t0, 1.0 / t1, t0 / t1, k1, (double)k0 / t0,
 			       (double)k1 / t1);
 			bad |= isnan(t0) || isnan(t1) || k0 != k1;
 		}
@@ -228,11 +228,12 @@ static int time_one(const pmm_design *d, const char *label, pmm_select_opts *o)
 /* Usage: bench_select [--csv DIR] [--only P] [--rounds R] [--paths]. --csv
  * writes the designs of 20, 24 and 30 candidates to DIR/subsets_P.csv;
  * --only times the all-subsets search of P candidates alone (for
- * bench-compare); --paths times stepwise and backward alone. */
+ * bench-compare); --paths times stepwise and backward alone, on designs
+ * of --rows rows (200). */
 int main(int argc, char **argv)
 {
 	const char *csv = NULL;
-	int only = 0, rounds = 5, paths = 0;
+	int only = 0, rounds = 5, paths = 0, rows = 200;
 	for (int a = 1; a < argc; a++) {
 		if (strcmp(argv[a], "--csv") == 0 && a + 1 < argc)
 			csv = argv[++a];
@@ -242,17 +243,19 @@ int main(int argc, char **argv)
 			rounds = atoi(argv[++a]);
 		else if (strcmp(argv[a], "--paths") == 0)
 			paths = 1;
+		else if (strcmp(argv[a], "--rows") == 0 && a + 1 < argc)
+			rows = atoi(argv[++a]);
 		else {
-			fprintf(stderr, "usage: bench_select [--csv DIR] [--only 1..30] [--rounds 1..63] [--paths]\n");
+			fprintf(stderr, "usage: bench_select [--csv DIR] [--only 1..30] [--rounds 1..63] [--paths [--rows N]]\n");
 			return 2;
 		}
 	}
-	if (only < 0 || only > PMAX || rounds < 1 || rounds > 63) {
-		fprintf(stderr, "bench_select: --only 1..30, --rounds 1..63\n");
+	if (only < 0 || only > PMAX || rounds < 1 || rounds > 63 || rows < 40) {
+		fprintf(stderr, "bench_select: --only 1..30, --rounds 1..63, --rows >= 40\n");
 		return 2;
 	}
 	if (paths)
-		return bench_paths(rounds);
+		return bench_paths(rounds, (size_t)rows);
 	static const size_t sizes[3] = {20, 24, 30};
 	int bad = 0;
 	for (int k = 0; k < 3; k++) {
@@ -311,6 +314,6 @@ int main(int argc, char **argv)
 	bad |= time_one(d, "backward (t)", &o);
 	pmm_design_free(d);
 	if (!only)
-		bad |= bench_paths(rounds);
+		bad |= bench_paths(rounds, 200);
 	return bad;
 }

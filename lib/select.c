@@ -213,7 +213,13 @@ int pmm_select_push_(pmm_select_ctx_ *c, const unsigned char *in, int changed,
 	if (!s->in)
 		return PMM_ENOMEM;
 	memcpy(s->in, in, c->p);
-	int status = c->rss_only ? PMM_OK : pmm_select_fit_(c, in, &s->fit);
+	int status = PMM_OK;
+	if (!c->rss_only && c->full && memcmp(in, c->elig, c->p) == 0) { /* drop_aliased fitted it */
+		s->fit = c->full;
+		c->full = NULL;
+	} else if (!c->rss_only) {
+		status = pmm_select_fit_(c, in, &s->fit);
+	}
 	if (status != PMM_OK) {
 		free(s->in);
 		return status;
@@ -390,7 +396,7 @@ static int drop_aliased(pmm_select_ctx_ *c)
 	}
 	c->rss_full = full->rss;
 	c->df_full = full->df_resid;
-	pmm_regress_result_free(full);
+	c->full = full; /* for the step that visits this model */
 	return PMM_OK;
 }
 
@@ -436,6 +442,7 @@ static void free_ctx(pmm_select_ctx_ *c)
 	free(c->cols);
 	free(c->tmp);
 	pmm_select_refit_free_(c);
+	pmm_regress_result_free(c->full);
 	pmm_regress_ws_free(c->ws);
 }
 
@@ -508,7 +515,7 @@ static int run_method(pmm_select_ctx_ *c)
 
 static int select_impl(const pmm_design *d, const pmm_select_opts *o,
 		       pmm_select_result **out, pmm_error *err, int refuse_cycling,
-		       int exhaustive, int rss_only, int scratch)
+		       int exhaustive, int rss_only, int refit)
 {
 	if (!out)
 		return pmm_error_set(err, PMM_EINVAL, NULL, 0, 0, "select: NULL result pointer");
@@ -526,7 +533,7 @@ static int select_impl(const pmm_design *d, const pmm_select_opts *o,
 	c.err = err;
 	c.exhaustive = exhaustive;
 	c.rss_only = rss_only;
-	c.scratch = scratch;
+	c.refit = refit;
 	status = alloc_ctx(&c, d);
 	if (status == PMM_OK)
 		status = run_method(&c);
@@ -562,7 +569,13 @@ int pmm_select_run_exhaustive_(const pmm_design *d, const pmm_select_opts *o,
 int pmm_select_run_scratch_(const pmm_design *d, const pmm_select_opts *o,
 			    pmm_select_result **out, pmm_error *err)
 {
-	return select_impl(d, o, out, err, 1, 0, 0, 1);
+	return select_impl(d, o, out, err, 1, 0, 0, PMM_REFIT_SCRATCH_);
+}
+
+int pmm_select_run_updated_(const pmm_design *d, const pmm_select_opts *o,
+			    pmm_select_result **out, pmm_error *err)
+{
+	return select_impl(d, o, out, err, 1, 0, 0, PMM_REFIT_UPDATED_);
 }
 
 int pmm_select_run_rss_only_(const pmm_design *d, const pmm_select_opts *o,

@@ -14,6 +14,12 @@
 /* private to libpmm: not exported from the shared library */
 #pragma GCC visibility push(hidden)
 
+/* How the models of a path are refitted (select_refit.c): from the updated
+ * QR where the rows make it pay (n (p+1)^2 >= PMM_SELECT_UPDATE_WORK_),
+ * always from scratch, or always from the update (the tests). */
+enum { PMM_REFIT_AUTO_ = 0, PMM_REFIT_SCRATCH_ = 1, PMM_REFIT_UPDATED_ = 2 };
+#define PMM_SELECT_UPDATE_WORK_ 65536.0
+
 typedef struct pmm_select_ctx_ {
 	const pmm_design *d;
 	pmm_select_opts o;        /* defaults resolved */
@@ -33,7 +39,8 @@ typedef struct pmm_select_ctx_ {
 	size_t df_full;
 	int exhaustive;           /* subsets: enumerate every subset (no bounds) */
 	int rss_only;             /* subsets: record the kept models without refits */
-	int scratch;              /* refit every model from scratch (no updates) */
+	int refit;                /* PMM_REFIT_AUTO_, _SCRATCH_ or _UPDATED_ */
+	pmm_regress_result *full; /* the fit of all eligible columns, until a step takes it */
 	struct pmm_qrup_ *up;     /* the visited model's QR, updated (select_refit.c) */
 	double *css, *uss;        /* p: column SS about the mean and about zero */
 	double *tri;              /* (p+1)^2 scratch: a model's triangle */
@@ -57,10 +64,15 @@ int pmm_select_run_exhaustive_(const pmm_design *d, const pmm_select_opts *o,
  * recorded as steps without a fit (fit NULL), each with its BIC
  * (n ln(RSS/n) + k ln n) as criterion and its RSS in why; the chosen model
  * is the smallest BIC. */
-/* As pmm_select_run_, with every model refitted from scratch (no updated
+/* As pmm_select, with every model refitted from scratch (no updated
  * factorisation): the reference of the tests and the "before" of
  * bench_select. */
 int pmm_select_run_scratch_(const pmm_design *d, const pmm_select_opts *o,
+			    pmm_select_result **out, pmm_error *err);
+
+/* As pmm_select, with every model the refinement rule allows refitted from
+ * the updated QR whatever the size of the design (the tests). */
+int pmm_select_run_updated_(const pmm_design *d, const pmm_select_opts *o,
 			    pmm_select_result **out, pmm_error *err);
 
 int pmm_select_run_rss_only_(const pmm_design *d, const pmm_select_opts *o,
@@ -93,15 +105,15 @@ int pmm_select_push_(pmm_select_ctx_ *c, const unsigned char *in, int changed,
 	__attribute__((format(printf, 7, 8)));
 
 /* Fits model in into *fit (the caller owns it): from the updated
- * factorisation (pmm_select_refit_) unless c->scratch or the refinement
- * rule asks for the fit from scratch. */
+ * factorisation (pmm_select_refit_) where c->refit allows and the
+ * refinement rule does not ask for the fit from scratch. */
 int pmm_select_fit_(pmm_select_ctx_ *c, const unsigned char *in,
 		    pmm_regress_result **fit);
 
 /* The fit of model in (ri: its input to the dense engine, X aside) from
  * the factorisation of the last model refitted, updated to in. *fit is
  * NULL (and PMM_OK returned) when the model must be fitted from scratch:
- * c->scratch, or the refinement rule. Codes of pmm_regress_dense. */
+ * by c->refit, or by the refinement rule. Codes of pmm_regress_dense. */
 int pmm_select_refit_(pmm_select_ctx_ *c, const unsigned char *in,
 		      const pmm_regress_input *ri, pmm_regress_result **fit);
 void pmm_select_refit_free_(pmm_select_ctx_ *c);

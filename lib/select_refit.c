@@ -56,7 +56,12 @@ int pmm_select_refit_(pmm_select_ctx_ *c, const unsigned char *in,
 		      const pmm_regress_input *ri, pmm_regress_result **fit)
 {
 	*fit = NULL;
-	if (c->scratch)
+	if (c->refit == PMM_REFIT_AUTO_) /* what a fit from scratch would cost */
+		c->refit = (double)c->n * (double)(c->p + 1) * (double)(c->p + 1) >=
+					   PMM_SELECT_UPDATE_WORK_
+				   ? PMM_REFIT_UPDATED_
+				   : PMM_REFIT_SCRATCH_;
+	if (c->refit == PMM_REFIT_SCRATCH_)
 		return PMM_OK;
 	if (!c->up) {
 		int status = refit_setup(c);
@@ -64,7 +69,7 @@ int pmm_select_refit_(pmm_select_ctx_ *c, const unsigned char *in,
 			return status;
 		if (status != PMM_OK) { /* the fit from scratch says why */
 			pmm_select_refit_free_(c);
-			c->scratch = 1;
+			c->refit = PMM_REFIT_SCRATCH_;
 			return PMM_OK;
 		}
 	}

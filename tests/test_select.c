@@ -978,8 +978,9 @@ static int fits_agree(const pmm_regress_result *u, const pmm_regress_result *s, 
 	return bad;
 }
 
-/* pmm_select (models refitted from the updated QR where the refinement
- * rule allows) against pmm_select_run_scratch_ (every model from scratch):
+/* pmm_select_run_updated_ (models refitted from the updated QR wherever
+ * the refinement rule allows, whatever the size of the design) against
+ * pmm_select_run_scratch_ (every model from scratch):
  * the same path, the same texts, every statistic to 1e-10 relative.
  * Returns the number of models the updated run took from the update
  * (a fit with refined == 0 and k > 0), to show the test exercised it. */
@@ -987,7 +988,7 @@ static size_t same_as_scratch(const pmm_design *d, const pmm_select_opts *o, con
 {
 	pmm_select_result *u = NULL, *s = NULL;
 	pmm_error e1, e2;
-	int st1 = pmm_select(d, o, &u, &e1), st2 = pmm_select_run_scratch_(d, o, &s, &e2);
+	int st1 = pmm_select_run_updated_(d, o, &u, &e1), st2 = pmm_select_run_scratch_(d, o, &s, &e2);
 	size_t updated = 0;
 	CHECK(st1 == st2, "%s: status %d updated, %d scratch", what, st1, st2);
 	if (st1 != PMM_OK || st2 != PMM_OK)
@@ -1062,6 +1063,29 @@ static void test_updated_refits(void)
 			CHECK(n >= 1, "backward's model 4 from the update");
 	}
 	pmm_design_free(d);
+	/* the rule: a small design is refitted from scratch bit for bit (the
+	 * Esso Osaka outputs stay as they were), a large one from the update */
+	for (int big = 0; big <= 1; big++) {
+		pmm_design *dd = random_design(7, big ? 400 : 150, 0); /* n (p+1)^2: 90 000, 33 750 */
+		pmm_select_opts ob;
+		pmm_select_defaults(&ob);
+		ob.parity = 0;
+		ob.intercept_col = 0;
+		for (int k = 0; dd && k < 4; k++) {
+			ob.method = m[k];
+			pmm_select_result *a = NULL, *b = NULL;
+			pmm_error e1, e2;
+			int s1 = pmm_select(dd, &ob, &a, &e1);
+			int s2 = big ? pmm_select_run_updated_(dd, &ob, &b, &e2)
+				     : pmm_select_run_scratch_(dd, &ob, &b, &e2);
+			CHECK(s1 == PMM_OK && s2 == PMM_OK && same_result(a, b),
+			      "%s, %zu rows: pmm_select refits %s", mname[k], dd->n,
+			      big ? "from the update" : "from scratch");
+			pmm_select_result_free(a);
+			pmm_select_result_free(b);
+		}
+		pmm_design_free(dd);
+	}
 }
 
 int main(void)
