@@ -491,6 +491,27 @@ static void fit_norms(const dense_ws *w, double rho, double *fit2, double *res2)
 	}
 }
 
+/* 1 when the refinement rule will refine whatever the singular values of
+ * r ((p+1) x (p+1), columns of unit length): a cheap test that saves the
+ * pivoted QR and the SVD of a fit that goes to the full path anyway. The
+ * triangle's columns have unit length, so sigma_max >= 1 (to rounding:
+ * 0.99 is the margin), and sigma_min <= min |r_ii| (an eigenvalue), so
+ * cond >= 0.99 / min |r_ii|; the rule's eta grows with cond. */
+static int surely_refined(const double *r, size_t p, double rho, unsigned flags)
+{
+	if (flags & PMM_REGRESS_NO_REFINE)
+		return 0;
+	double dmin = INFINITY, fit2 = 0.0;
+	for (size_t i = 0; i < p; i++) {
+		dmin = fmin(dmin, fabs(r[i * (p + 1) + i]));
+		fit2 += r[i * (p + 1) + p] * r[i * (p + 1) + p];
+	}
+	if (!(dmin > 0.0) || !(fit2 > 0.0))
+		return 0; /* the rule decides after the rank decision */
+	double c = 0.99 / dmin;
+	return DBL_EPSILON * (c + c * c * rho / sqrt(fit2)) > PMM_REGRESS_REFINE_ETA_;
+}
+
 /* The fast path from the triangle r of [X D^-1, y] ((p+1) x (p+1), the
  * layout of pmm_tsqr_finish_; w->scale and w->colss filled): fills res, or
  * sets *refine when the rule asks for the full path (then res is left for
@@ -508,6 +529,10 @@ static int fast_from_triangle(dense_ws *w, const pmm_regress_input *in, const do
 		gsl_vector_set(w->qty, i, r[i * (p + 1) + p]);
 	}
 	double rho = fabs(r[p * (p + 1) + p]);
+	if (surely_refined(r, p, rho, o->flags)) {
+		*refine = 1;
+		return PMM_OK;
+	}
 	int status, signum;
 	if (gsl_linalg_QRPT_decomp(w->qr, w->tau, w->perm, &signum, w->norm) != GSL_SUCCESS ||
 	    gsl_linalg_QR_QTvec(w->qr, w->tau, w->qty) != GSL_SUCCESS)
@@ -620,7 +645,10 @@ int pmm_regress_dense(const pmm_regress_input *in, pmm_regress_result **out,
 				     "regress: out of memory for a %zu x %zu fit",
 				     in->n, in->p);
 	}
-	status = dense_fast(&w, in, &o, res, &refine_it);
+	if ((o.flags & PMM_REGRESS_ALWAYS_REFINE) && !(o.flags & PMM_REGRESS_NO_REFINE))
+		refine_it = 1; /* the fast path would only find that out */
+	else
+		status = dense_fast(&w, in, &o, res, &refine_it);
 	if (status == PMM_OK && refine_it) { /* the full path: QR of X itself */
 		dense_ws_free(&w);
 		pmm_regress_result_free(res);
@@ -669,6 +697,8 @@ int pmm_regress_dense_from_r_(const pmm_regress_input *in, const double *X, size
 						     "regress: intercept column %zu is not a nonzero constant (row %zu)",
 						     in->intercept_col, i);
 	}
+	if (surely_refined(r, in->p, fabs(r[in->p * (in->p + 1) + in->p]), o.flags))
+		return PMM_OK; /* before allocating anything: the caller refits */
 	pmm_gsl_quiet();
 	dense_ws w;
 	pmm_regress_result *res = pmm_regress_result_alloc_(in, &o, PMM_REGRESS_DENSE);

@@ -118,6 +118,15 @@ size_t pmm_qrup_k_(const pmm_qrup_ *u);
 const size_t *pmm_qrup_cols_(const pmm_qrup_ *u);
 double pmm_qrup_rss_(const pmm_qrup_ *u);
 void pmm_qrup_triangle_(const pmm_qrup_ *u, double *r);
+/* The p flags of the current model. */
+const unsigned char *pmm_qrup_in_(const pmm_qrup_ *u);
+/* The RSS of the current model with column j (not in) added, O(p - k),
+ * NaN when the column's part orthogonal to the model has norm <= tol (of
+ * the unit-scaled column: collinear); with column j (in) dropped,
+ * O((k - position of j)^2), work holding (p+1)^2 values. Neither changes
+ * the factorisation: they score the moves of a stepwise search. */
+double pmm_qrup_rss_added_(const pmm_qrup_ *u, size_t j, double tol);
+double pmm_qrup_rss_dropped_(const pmm_qrup_ *u, size_t j, double *work);
 
 /* The dense engine's fit of the in->p columns map[0..in->p-1] of the
  * n x ld row-major design X, from a triangle r of [X_S D^-1, y] obtained

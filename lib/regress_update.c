@@ -183,3 +183,70 @@ void pmm_qrup_triangle_(const pmm_qrup_ *u, double *r)
 	}
 	r[k * q + k] = sqrt(pmm_qrup_rss_(u));
 }
+
+/* The RSS of the model with column j added, from the rows k.. of G alone:
+ * the reflection that takes column j there to a multiple of e_k takes y's
+ * rows k.. to its new residual. NaN when what is left of column j there
+ * has norm <= tol (collinear with the model). O(p - k). */
+double pmm_qrup_rss_added_(const pmm_qrup_ *u, size_t j, double tol)
+{
+	size_t m = u->m, k = u->k;
+	const double *g = u->g;
+	double nx = 0.0;
+	for (size_t i = k; i < m; i++)
+		nx = hypot(nx, g[i * m + j]);
+	if (!(nx > tol))
+		return NAN;
+	/* v = x - alpha e_k, alpha = -sign(x_k) ||x||; (H y)_k = y_k - 2 v_k (v'y)/(v'v) */
+	double xk = g[k * m + j], alpha = xk > 0.0 ? -nx : nx;
+	double vk = xk - alpha, vtv = vk * vk, vty = vk * g[k * m + u->p];
+	for (size_t i = k + 1; i < m; i++) {
+		vtv += g[i * m + j] * g[i * m + j];
+		vty += g[i * m + j] * g[i * m + u->p];
+	}
+	double s = 2.0 * vty / vtv, rss = 0.0;
+	for (size_t i = k + 1; i < m; i++) { /* rows k+1.. of H y */
+		double e = g[i * m + u->p] - s * g[i * m + j];
+		rss += e * e;
+	}
+	return rss * u->yscale * u->yscale;
+}
+
+/* The RSS of the model with column j dropped: the rotations of a drop
+ * applied to a copy of the part of the triangle they touch (rows and
+ * columns after j's position, and y), whose last row then holds what the
+ * residual gains. work holds (p+1)^2 values. O((k - pos)^2). */
+double pmm_qrup_rss_dropped_(const pmm_qrup_ *u, size_t j, double *work)
+{
+	size_t m = u->m, k = u->k, pos = 0;
+	while (pos < k && u->ord[pos] != j)
+		pos++;
+	if (pos == k)
+		return NAN;
+	size_t q = k - pos, w = q; /* rows pos..k-1; columns: the q - 1 after j, then y */
+	for (size_t a = 0; a < q; a++) {
+		const double *ga = u->g + (pos + a) * m;
+		for (size_t b = 0; b + 1 < q; b++)
+			work[a * w + b] = ga[u->ord[pos + 1 + b]];
+		work[a * w + q - 1] = ga[u->p];
+	}
+	for (size_t i = 0; i + 1 < q; i++) {
+		double *ra = work + i * w, *rb = work + (i + 1) * w;
+		double x = ra[i], z = rb[i];
+		if (z == 0.0)
+			continue;
+		double h = hypot(x, z), c = x / h, s = z / h;
+		for (size_t b = i; b < w; b++) {
+			double t = c * ra[b] + s * rb[b];
+			rb[b] = c * rb[b] - s * ra[b];
+			ra[b] = t;
+		}
+	}
+	double e = work[(q - 1) * w + q - 1] * u->yscale;
+	return pmm_qrup_rss_(u) + e * e;
+}
+
+const unsigned char *pmm_qrup_in_(const pmm_qrup_ *u)
+{
+	return u->in;
+}

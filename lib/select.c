@@ -177,9 +177,12 @@ int pmm_select_fit_(pmm_select_ctx_ *c, const unsigned char *in, pmm_regress_res
 		ri.has_intercept = 1;
 		ri.intercept_col = pmm_select_coef_index_(in, (size_t)ic);
 	}
-	int status = pmm_select_refit_(c, in, &ri, fit);
+	int refine = 0;
+	int status = pmm_select_refit_(c, in, &ri, fit, &refine);
 	if (status != PMM_OK || *fit)
 		return status == PMM_ESINGULAR ? PMM_OK : status;
+	if (refine) /* the rule has spoken: straight to the refined fit */
+		ri.flags |= PMM_REGRESS_ALWAYS_REFINE;
 	for (size_t i = 0; i < n; i++)
 		for (size_t l = 0; l < k; l++)
 			c->xs[i * k + l] = d->X[i * p + c->cols[l]];

@@ -113,10 +113,16 @@ int pmm_select_fit_(pmm_select_ctx_ *c, const unsigned char *in,
 /* The fit of model in (ri: its input to the dense engine, X aside) from
  * the factorisation of the last model refitted, updated to in. *fit is
  * NULL (and PMM_OK returned) when the model must be fitted from scratch:
- * by c->refit, or by the refinement rule. Codes of pmm_regress_dense. */
+ * by c->refit, or by the refinement rule (then *refine is 1).
+ * Codes of pmm_regress_dense. */
 int pmm_select_refit_(pmm_select_ctx_ *c, const unsigned char *in,
-		      const pmm_regress_input *ri, pmm_regress_result **fit);
+		      const pmm_regress_input *ri, pmm_regress_result **fit, int *refine);
 void pmm_select_refit_free_(pmm_select_ctx_ *c);
+
+/* When the models are refitted from the updated QR and its model is in:
+ * sets *rss to the RSS of in with column j toggled (j < 0: in itself; NaN
+ * when the column to add is collinear with in) and returns 1; else 0. */
+int pmm_select_refit_rss_(pmm_select_ctx_ *c, const unsigned char *in, long j, double *rss);
 
 /* The position of column j among the coefficients of model in. */
 size_t pmm_select_coef_index_(const unsigned char *in, size_t j);

@@ -16,6 +16,7 @@
 #include "regress_private.h"
 
 #include <stdlib.h>
+#include <string.h>
 
 void pmm_select_refit_free_(pmm_select_ctx_ *c)
 {
@@ -53,9 +54,10 @@ static int refit_setup(pmm_select_ctx_ *c)
 }
 
 int pmm_select_refit_(pmm_select_ctx_ *c, const unsigned char *in,
-		      const pmm_regress_input *ri, pmm_regress_result **fit)
+		      const pmm_regress_input *ri, pmm_regress_result **fit, int *refine)
 {
 	*fit = NULL;
+	*refine = 0;
 	if (c->refit == PMM_REFIT_AUTO_) /* what a fit from scratch would cost */
 		c->refit = (double)c->n * (double)(c->p + 1) * (double)(c->p + 1) >=
 					   PMM_SELECT_UPDATE_WORK_
@@ -77,7 +79,23 @@ int pmm_select_refit_(pmm_select_ctx_ *c, const unsigned char *in,
 	if (status != PMM_OK)
 		return status;
 	pmm_qrup_triangle_(c->up, c->tri);
-	return pmm_regress_dense_from_r_(ri, c->d->X, c->p, pmm_qrup_cols_(c->up), c->tri,
-					 pmm_regress_ws_scale_(c->ws),
-					 ri->has_intercept ? c->css : c->uss, fit, c->err);
+	status = pmm_regress_dense_from_r_(ri, c->d->X, c->p, pmm_qrup_cols_(c->up), c->tri,
+					   pmm_regress_ws_scale_(c->ws),
+					   ri->has_intercept ? c->css : c->uss, fit, c->err);
+	*refine = status == PMM_OK && !*fit;
+	return status;
+}
+
+int pmm_select_refit_rss_(pmm_select_ctx_ *c, const unsigned char *in, long j, double *rss)
+{
+	if (c->refit != PMM_REFIT_UPDATED_ || !c->up ||
+	    memcmp(pmm_qrup_in_(c->up), in, c->p) != 0)
+		return 0;
+	if (j < 0)
+		*rss = pmm_qrup_rss_(c->up);
+	else if (in[j])
+		*rss = pmm_qrup_rss_dropped_(c->up, (size_t)j, c->tri);
+	else
+		*rss = pmm_qrup_rss_added_(c->up, (size_t)j, pmm_regress_default_tol_(c->n, c->p));
+	return 1;
 }

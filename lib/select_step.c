@@ -123,7 +123,9 @@ int pmm_select_backward_(pmm_select_ctx_ *c)
 
 /* ---- forward and stepwise by partial F ---- */
 
-/* RSS of model in with column j toggled (j < 0: as it is). */
+/* RSS of model in with column j toggled (j < 0: as it is): from the
+ * updated QR of in where the models are refitted from it, else from the
+ * workspace (a QR of the compressed columns). NaN for a collinear model. */
 static int rss_toggled(pmm_select_ctx_ *c, const unsigned char *in, long j, double *rss)
 {
 	size_t k = 0;
@@ -131,6 +133,8 @@ static int rss_toggled(pmm_select_ctx_ *c, const unsigned char *in, long j, doub
 		if ((in[l] != 0) != ((long)l == j))
 			c->cols[k++] = l;
 	c->res->n_evaluated++;
+	if (pmm_select_refit_rss_(c, in, j, rss))
+		return PMM_OK; /* from the updated QR of model in */
 	int status = pmm_regress_ws_rss(c->ws, c->cols, k, PMM_RSS_ACCURATE, rss);
 	if (status == PMM_ESINGULAR)
 		*rss = NAN; /* numerically collinear: not a usable move */
