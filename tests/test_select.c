@@ -9,6 +9,7 @@
  * forced terms, option refusals, parity, the cycle guard, determinism, and
  * the all-subsets search against a brute-force search with dense refits. */
 #include "check.h"
+#include "regress_private.h"
 #include "select_private.h"
 
 #include <pmm/select.h>
@@ -906,6 +907,58 @@ static void test_branch_and_bound(void)
 
 /* ---- refits from the updated QR against refits from scratch ---- */
 
+/* The updated QR (regress_update.c) against the workspace's QR of each
+ * subset from the compressed columns: along a random walk of 300 adds and
+ * drops (past the resets of move_to), the RSS of the model, and of every
+ * model one column away, to 1e-11 relative. */
+static void test_qr_update(void)
+{
+	pmm_design *d = random_design(11, 90, 0);
+	pmm_regress_ws *ws = NULL;
+	pmm_qrup_ *u = NULL;
+	if (!d || pmm_regress_ws_alloc(d->X, d->y, d->n, d->p, &ws) != PMM_OK ||
+	    pmm_qrup_alloc_(ws, &u) != PMM_OK) {
+		CHECK(0, "qr update: setup");
+		goto out;
+	}
+	rng g = {5};
+	unsigned char in[NBB] = {0};
+	double work[(NBB + 1) * (NBB + 1)];
+	size_t cols[NBB], bad = 0, checked = 0;
+	for (int step = 0; step < 300; step++) {
+		size_t j = (size_t)(rng_u01(&g) * NBB) % NBB;
+		in[j] = !in[j];
+		int st = step % 3 == 0 ? pmm_qrup_move_to_(u, in)
+					: in[j] ? pmm_qrup_add_(u, j) : pmm_qrup_drop_(u, j);
+		CHECK(st == PMM_OK && pmm_qrup_k_(u) == pmm_select_count_(in, NBB),
+		      "qr update: step %d", step);
+		for (long t = -1; t < (long)NBB; t++) {
+			size_t k = 0;
+			for (size_t l = 0; l < NBB; l++)
+				if ((in[l] != 0) != ((long)l == t))
+					cols[k++] = l;
+			double ref, got = t < 0 ? pmm_qrup_rss_(u)
+					    : in[t] ? pmm_qrup_rss_dropped_(u, (size_t)t, work)
+						    : pmm_qrup_rss_added_(u, (size_t)t, 1e-12);
+			if (k == 0 || k >= NBB || pmm_regress_ws_rss(ws, cols, k, PMM_RSS_ACCURATE,
+								     &ref) != PMM_OK)
+				continue;
+			checked++;
+			if (!(fabs(got - ref) <= 1e-11 * ref)) {
+				bad++;
+				CHECK(0, "qr update: step %d, toggle %ld: %.17g against %.17g", step, t,
+				      got, ref);
+			}
+		}
+	}
+	CHECK(bad == 0 && checked > 3000, "qr update: %zu RSS checked", checked);
+	printf("qr update: %zu RSS of models on and next to a 300-step walk agree\n", checked);
+out:
+	pmm_qrup_free_(u);
+	pmm_regress_ws_free(ws);
+	pmm_design_free(d);
+}
+
 /* |a - b| within rel of the larger, or of floor (for values that are
  * zero to rounding, such as a residual mean). NaN and inf must agree. */
 static int agrees(double a, double b, double rel, double floor)
@@ -1104,6 +1157,7 @@ int main(void)
 	test_bounds_and_cp();
 	test_subsets_brute_force();
 	test_branch_and_bound();
+	test_qr_update();
 	test_updated_refits();
 	return CHECK_DONE();
 }
