@@ -98,8 +98,9 @@ const double *pmm_regress_ws_scale_(const pmm_regress_ws *ws);
 
 /* ---- the QR of a column subset, updated a column at a time
  * (regress_update.c) ----
- * Starts as the empty model on the workspace's R (which it borrows: the
- * workspace must outlive it). add and drop change the model by one column
+ * Starts as the empty model on r ((p+1) x (p+1) row-major: R of the QR of
+ * [X D^-1, y / yscale], the workspace's or the row blocks'; borrowed, it must
+ * outlive the object). add and drop change the model by one column
  * (PMM_EINVAL: out of range, already in, not in); move_to reaches model
  * in[0..p-1] by the fewest updates, or from the empty model when that is
  * shorter (and every 4 (p+1) updates, to bound the rounding). cols gives
@@ -108,7 +109,7 @@ const double *pmm_regress_ws_scale_(const pmm_regress_ws *ws);
  * the layout of pmm_tsqr_finish_: R_S, Q'y in the last column and the
  * residual norm in the corner. rss is the residual sum of squares. */
 typedef struct pmm_qrup_ pmm_qrup_;
-int pmm_qrup_alloc_(const pmm_regress_ws *ws, pmm_qrup_ **out);
+int pmm_qrup_alloc_(const double *r, size_t p, double yscale, pmm_qrup_ **out);
 void pmm_qrup_free_(pmm_qrup_ *u);
 void pmm_qrup_reset_(pmm_qrup_ *u);
 int pmm_qrup_add_(pmm_qrup_ *u, size_t j);

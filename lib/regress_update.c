@@ -1,7 +1,8 @@
 /* The QR of a column subset, updated one column at a time: what stepwise
  * and backward selection need when each model differs from the last by one
- * term. The object starts from the workspace's compressed triangle R of the
- * column-scaled [X y] ((p+1) x (p+1), regress_ws.c) and holds
+ * term. The object starts from a compressed triangle R of the column-scaled
+ * [X y] ((p+1) x (p+1): the RSS workspace's, regress_ws.c, or the row
+ * blocks', regress_tsqr.c) and holds
  * G = Q_S' R, every candidate column and y rotated by the orthogonal
  * transformations so far. The columns of the current model S, kept in
  * increasing index order (the order a from-scratch fit of S uses), form an
@@ -47,16 +48,16 @@ void pmm_qrup_reset_(pmm_qrup_ *u)
 	u->updates = 0;
 }
 
-int pmm_qrup_alloc_(const pmm_regress_ws *ws, pmm_qrup_ **out)
+int pmm_qrup_alloc_(const double *r, size_t p, double yscale, pmm_qrup_ **out)
 {
 	*out = NULL;
 	pmm_qrup_ *u = calloc(1, sizeof *u);
 	if (!u)
 		return PMM_ENOMEM;
-	u->p = pmm_regress_ws_p(ws);
-	u->m = u->p + 1;
-	u->r0 = pmm_regress_ws_triangle_(ws);
-	u->yscale = pmm_regress_ws_scale_(ws)[u->p];
+	u->p = p;
+	u->m = p + 1;
+	u->r0 = r;
+	u->yscale = yscale;
 	u->g = malloc(u->m * u->m * sizeof *u->g);
 	u->ord = malloc(u->p * sizeof *u->ord);
 	u->in = calloc(u->p, 1);

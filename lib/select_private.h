@@ -44,6 +44,7 @@ typedef struct pmm_select_ctx_ {
 	struct pmm_qrup_ *up;     /* the visited model's QR, updated (select_refit.c) */
 	double *css, *uss;        /* p: column SS about the mean and about zero */
 	double *tri;              /* (p+1)^2 scratch: a model's triangle */
+	double *r0, *scale;       /* R of [X D^-1 y] and D when there is no workspace */
 	char start_note[200];     /* aliased columns dropped, closures, etc. */
 	pmm_error *err;
 } pmm_select_ctx_;

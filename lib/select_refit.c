@@ -15,6 +15,7 @@
 
 #include "regress_private.h"
 
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -24,23 +25,44 @@ void pmm_select_refit_free_(pmm_select_ctx_ *c)
 	free(c->css);
 	free(c->uss);
 	free(c->tri);
+	free(c->r0);
+	free(c->scale);
 	c->up = NULL;
-	c->css = c->uss = c->tri = NULL;
+	c->css = c->uss = c->tri = c->r0 = c->scale = NULL;
 }
 
-/* The factorisation and the columns' sums of squares, on first use. */
+/* R of [X D^-1, y] by the row blocks (D: the column norms, 1 for a zero
+ * column), for the searches that have no RSS workspace. */
+static int own_triangle(pmm_select_ctx_ *c)
+{
+	size_t p = c->p, m = p + 1;
+	c->r0 = malloc(m * m * sizeof *c->r0);
+	c->scale = malloc(p * sizeof *c->scale);
+	double *inv = malloc(p * sizeof *inv);
+	pmm_tsqr_ *t = pmm_tsqr_alloc_(m);
+	int status = PMM_ENOMEM;
+	if (c->r0 && c->scale && inv && t) {
+		for (size_t j = 0; j < p; j++) {
+			c->scale[j] = c->uss[j] > 0.0 ? sqrt(c->uss[j]) : 1.0;
+			inv[j] = 1.0 / c->scale[j];
+		}
+		pmm_tsqr_dense_(t, c->d->X, c->d->y, c->n, inv);
+		memcpy(c->r0, pmm_tsqr_finish_(t), m * m * sizeof *c->r0);
+		status = PMM_OK;
+	}
+	free(inv);
+	pmm_tsqr_free_(t);
+	return status;
+}
+
+/* The factorisation and the columns' sums of squares, on first use: on
+ * the RSS workspace's R when the search has one (forward, stepwise), else
+ * on R from the row blocks. PMM_EDATA for a design with values that are
+ * not finite (or square to more than DBL_MAX): refitted from scratch. */
 static int refit_setup(pmm_select_ctx_ *c)
 {
 	const pmm_design *d = c->d;
 	size_t n = c->n, p = c->p;
-	if (!c->ws) {
-		int status = pmm_regress_ws_alloc(d->X, d->y, n, p, &c->ws);
-		if (status != PMM_OK)
-			return status;
-	}
-	int status = pmm_qrup_alloc_(c->ws, &c->up);
-	if (status != PMM_OK)
-		return status;
 	c->css = malloc(p * sizeof *c->css);
 	c->uss = malloc(p * sizeof *c->uss);
 	c->tri = malloc((p + 1) * (p + 1) * sizeof *c->tri);
@@ -49,8 +71,16 @@ static int refit_setup(pmm_select_ctx_ *c)
 	for (size_t j = 0; j < p; j++) {
 		c->css[j] = pmm_regress_css_(d->X + j, n, p);
 		c->uss[j] = pmm_regress_uss_(d->X + j, n, p);
+		if (!isfinite(c->uss[j]))
+			return PMM_EDATA; /* the fit from scratch names the value */
 	}
-	return PMM_OK;
+	if (!isfinite(pmm_regress_uss_(d->y, n, 1)))
+		return PMM_EDATA;
+	if (c->ws)
+		return pmm_qrup_alloc_(pmm_regress_ws_triangle_(c->ws), p,
+				       pmm_regress_ws_scale_(c->ws)[p], &c->up);
+	int status = own_triangle(c);
+	return status == PMM_OK ? pmm_qrup_alloc_(c->r0, p, 1.0, &c->up) : status;
 }
 
 int pmm_select_refit_(pmm_select_ctx_ *c, const unsigned char *in,
@@ -80,7 +110,7 @@ int pmm_select_refit_(pmm_select_ctx_ *c, const unsigned char *in,
 		return status;
 	pmm_qrup_triangle_(c->up, c->tri);
 	status = pmm_regress_dense_from_r_(ri, c->d->X, c->p, pmm_qrup_cols_(c->up), c->tri,
-					   pmm_regress_ws_scale_(c->ws),
+					   c->ws ? pmm_regress_ws_scale_(c->ws) : c->scale,
 					   ri->has_intercept ? c->css : c->uss, fit, c->err);
 	*refine = status == PMM_OK && !*fit;
 	return status;

@@ -917,7 +917,8 @@ static void test_qr_update(void)
 	pmm_regress_ws *ws = NULL;
 	pmm_qrup_ *u = NULL;
 	if (!d || pmm_regress_ws_alloc(d->X, d->y, d->n, d->p, &ws) != PMM_OK ||
-	    pmm_qrup_alloc_(ws, &u) != PMM_OK) {
+	    pmm_qrup_alloc_(pmm_regress_ws_triangle_(ws), NBB, pmm_regress_ws_scale_(ws)[NBB], &u) !=
+		    PMM_OK) {
 		CHECK(0, "qr update: setup");
 		goto out;
 	}
