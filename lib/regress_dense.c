@@ -617,6 +617,25 @@ static int dense_core(dense_ws *w, const pmm_regress_input *in,
 	return status;
 }
 
+/* Hands res out (PMM_OK, PMM_ESINGULAR with its message) or frees it and
+ * says why (any other code). */
+static int dense_done(pmm_regress_result *res, int status, pmm_regress_result **out,
+		      pmm_error *err)
+{
+	if (status != PMM_OK && status != PMM_ESINGULAR) {
+		pmm_regress_result_free(res);
+		return pmm_error_set(err, status, NULL, 0, 0,
+				     "regress: %s in the dense QR",
+				     pmm_strerror(status));
+	}
+	if (status == PMM_ESINGULAR)
+		pmm_error_set(err, status, NULL, 0, 0,
+			      "regress: rank %zu < %zu columns (%zu aliased)",
+			      res->rank, res->ncol, res->n_aliased);
+	*out = res;
+	return status;
+}
+
 int pmm_regress_dense(const pmm_regress_input *in, pmm_regress_result **out,
 		      pmm_error *err)
 {
@@ -664,18 +683,7 @@ int pmm_regress_dense(const pmm_regress_input *in, pmm_regress_result **out,
 	if (status == PMM_OK)
 		status = pmm_regress_finish_(res, in->y, w.colss);
 	dense_ws_free(&w);
-	if (status != PMM_OK && status != PMM_ESINGULAR) {
-		pmm_regress_result_free(res);
-		return pmm_error_set(err, status, NULL, 0, 0,
-				     "regress: %s in the dense QR",
-				     pmm_strerror(status));
-	}
-	if (status == PMM_ESINGULAR)
-		pmm_error_set(err, status, NULL, 0, 0,
-			      "regress: rank %zu < %zu columns (%zu aliased)",
-			      res->rank, res->ncol, res->n_aliased);
-	*out = res;
-	return status;
+	return dense_done(res, status, out, err);
 }
 
 int pmm_regress_dense_from_r_(const pmm_regress_input *in, const double *X, size_t ld,
@@ -717,17 +725,9 @@ int pmm_regress_dense_from_r_(const pmm_regress_input *in, const double *X, size
 	if (status == PMM_OK && !refine_it)
 		status = pmm_regress_finish_(res, in->y, w.colss);
 	dense_ws_free(&w);
-	if (refine_it || (status != PMM_OK && status != PMM_ESINGULAR)) {
+	if (refine_it && status == PMM_OK) { /* the caller refits */
 		pmm_regress_result_free(res);
-		if (refine_it && (status == PMM_OK || status == PMM_ESINGULAR))
-			return PMM_OK;
-		return pmm_error_set(err, status, NULL, 0, 0, "regress: %s in the dense QR",
-				     pmm_strerror(status));
+		return PMM_OK;
 	}
-	if (status == PMM_ESINGULAR)
-		pmm_error_set(err, status, NULL, 0, 0,
-			      "regress: rank %zu < %zu columns (%zu aliased)",
-			      res->rank, res->ncol, res->n_aliased);
-	*out = res;
-	return status;
+	return dense_done(res, status, out, err);
 }
