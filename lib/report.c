@@ -22,6 +22,14 @@ int pmm_report_format_parse(const char *s)
 	return -1;
 }
 
+const char *pmm_report_format_name(int format)
+{
+	static const char *const names[PMM_REPORT_FORMAT_COUNT] = {
+		[PMM_REPORT_TEXT] = "text", [PMM_REPORT_MARKDOWN] = "markdown",
+		[PMM_REPORT_CSV] = "csv", [PMM_REPORT_LATEX] = "latex"};
+	return format >= 0 && format < PMM_REPORT_FORMAT_COUNT ? names[format] : NULL;
+}
+
 void pmm_report_defaults(pmm_report_opts *o)
 {
 	memset(o, 0, sizeof *o);

@@ -89,17 +89,31 @@ int pmm_cli_parse_threads(const char *cmd, const char *s, int *n)
 	return 0;
 }
 
-int pmm_cli_parse_format(const char *cmd, const char *s, enum pmm_cli_fmt *fmt)
+int pmm_cli_parse_format(const char *cmd, const char *s, unsigned offered, pmm_report_format *fmt)
 {
-	if (!strcmp(s, "csv"))
-		*fmt = FMT_CSV;
-	else if (!strcmp(s, "text"))
-		*fmt = FMT_TEXT;
-	else if (!strcmp(s, "markdown") || !strcmp(s, "md"))
-		*fmt = FMT_MD;
-	else
-		return pmm_cli_usage_error(cmd, "unknown format '%s' (csv, text or markdown)", s);
-	return 0;
+	/* the offered names in the order of the messages: csv, text, markdown, latex */
+	static const pmm_report_format order[] = {PMM_REPORT_CSV, PMM_REPORT_TEXT, PMM_REPORT_MARKDOWN,
+						  PMM_REPORT_LATEX};
+	int f = pmm_report_format_parse(s);
+	if (f >= 0 && (offered & PMM_CLI_FORMAT(f))) {
+		*fmt = (pmm_report_format)f;
+		return 0;
+	}
+	char list[64] = "";
+	size_t n = 0, k = 0;
+	for (size_t i = 0; i < sizeof order / sizeof order[0]; i++)
+		n += (offered & PMM_CLI_FORMAT(order[i])) != 0;
+	for (size_t i = 0; i < sizeof order / sizeof order[0]; i++) {
+		if (!(offered & PMM_CLI_FORMAT(order[i])))
+			continue;
+		size_t len = strlen(list);
+		snprintf(list + len, sizeof list - len, "%s%s", k == 0 ? "" : k + 1 == n ? " or " : ", ",
+			 pmm_report_format_name(order[i]));
+		k++;
+	}
+	if (f < 0)
+		return pmm_cli_usage_error(cmd, "unknown format '%s' (%s)", s, list);
+	return pmm_cli_usage_error(cmd, "format '%s' is not offered here (%s)", s, list);
 }
 
 int pmm_cli_parse_procedure(const char *cmd, const char *s, int *procedure)

@@ -210,13 +210,13 @@ int cmd_check(int argc, char **argv)
 {
 	static const struct option longopts[] = {
 		{"format", required_argument, NULL, 'f'}, {"help", no_argument, NULL, 'h'}, {NULL, 0, NULL, 0}};
-	enum pmm_cli_fmt fmt = FMT_TEXT;
+	pmm_report_format fmt = PMM_REPORT_TEXT;
 	int ch;
 	optind = 1;
 	while ((ch = getopt_long(argc, argv, "f:h", longopts, NULL)) != -1) {
 		switch (ch) {
 		case 'f':
-			if (pmm_cli_parse_format("check", optarg, &fmt))
+			if (pmm_cli_parse_format("check", optarg, PMM_CLI_FORMATS_TABLE, &fmt))
 				return PMM_EXIT_USAGE;
 			break;
 		case 'h':
@@ -240,10 +240,10 @@ int cmd_check(int argc, char **argv)
 		pmm_campaign_free(c);
 		return pmm_cli_report("check", st, &err);
 	}
-	if (fmt == FMT_CSV)
+	if (fmt == PMM_REPORT_CSV)
 		csv_report(rep);
 	else
-		people_report(c, rep, fmt == FMT_MD);
+		people_report(c, rep, fmt == PMM_REPORT_MARKDOWN);
 	/* the problems on stderr too, where a script's log collects them */
 	for (size_t i = 0; i < rep->nrun; i++)
 		for (size_t k = 0; k < rep->run[i].nproblem; k++)

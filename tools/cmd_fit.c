@@ -261,8 +261,8 @@ static int parse_args(int argc, char **argv, struct opts *o)
 			o->K = (int)k;
 			break;
 		case 'f':
-			if ((int)(o->rep.format = (pmm_report_format)pmm_report_format_parse(optarg)) < 0)
-				return pmm_cli_usage_error("fit", "unknown format '%s' (text, markdown, csv, latex)", optarg);
+			if (pmm_cli_parse_format("fit", optarg, PMM_CLI_FORMATS_ALL, &o->rep.format))
+				return PMM_EXIT_USAGE;
 			break;
 		case OPT_VIF:
 			o->rep.show_vif = 1;

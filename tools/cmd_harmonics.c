@@ -52,7 +52,7 @@ static const char usage_text[] =
 
 
 struct opts {
-	enum pmm_cli_fmt fmt;
+	pmm_report_format fmt;
 	int linear, keep_going, nthreads, comments;
 	char **only;
 	int nonly;
@@ -200,41 +200,41 @@ static void people_table(const pmm_campaign *c, const pmm_run_result *res, size_
 	}
 }
 
-static void linear_table(const pmm_campaign *c, const pmm_linear *lin, size_t n, enum pmm_cli_fmt fmt,
+static void linear_table(const pmm_campaign *c, const pmm_linear *lin, size_t n, pmm_report_format fmt,
 			 int comments)
 {
 	int inertia = 0;
 	for (size_t i = 0; i < n; i++)
 		inertia |= lin[i].inertia_included;
-	const int md = fmt == FMT_MD;
+	const int md = fmt == PMM_REPORT_MARKDOWN;
 	const char *lead = md ? "" : "# ";
-	if (fmt != FMT_CSV || comments) {
+	if (fmt != PMM_REPORT_CSV || comments) {
 		preamble(c, lead);
 		printf("%slinear derivatives from unflagged pure-sway (C) and zero-drift yaw (D) runs%s\n%s", lead,
-		       fmt == FMT_CSV ? "" : ", x 1e5", md ? "\n" : "");
+		       fmt == PMM_REPORT_CSV ? "" : ", x 1e5", md ? "\n" : "");
 	}
 	/* a warning is not data: on stderr for CSV */
-	if (inertia && fmt == FMT_CSV)
+	if (inertia && fmt == PMM_REPORT_CSV)
 		fprintf(stderr, "pmm harmonics: warning: forces include the inertia: Y'v. is Y'v.-m', Y'r is "
 				"Y'r-m', N'r. is N'r.-I'z\n");
 	else if (inertia)
 		printf("%sWARNING: forces include the inertia: Y'v. is Y'v.-m', Y'r is Y'r-m', N'r. is N'r.-I'z\n%s",
 		       lead, md ? "\n" : "");
-	if (fmt == FMT_TEXT)
+	if (fmt == PMM_REPORT_TEXT)
 		printf("\n");
 	static const char *const cols[] = {"h_T", "Fn", "sway runs", "yaw runs", "Y'v", "Y'v.", "N'v",
 					   "N'v.", "Y'r", "Y'r.", "N'r", "N'r."};
 	const int ncol = 12;
 	for (int j = 0; j < ncol; j++) {
-		if (fmt == FMT_CSV)
+		if (fmt == PMM_REPORT_CSV)
 			printf("%s%s", j ? "," : "", cols[j]);
 		else if (md)
 			printf("| %s ", cols[j]);
 		else
 			printf("%10s", cols[j]);
 	}
-	printf(fmt == FMT_MD ? "|\n" : "\n");
-	if (fmt == FMT_MD) {
+	printf(fmt == PMM_REPORT_MARKDOWN ? "|\n" : "\n");
+	if (fmt == PMM_REPORT_MARKDOWN) {
 		for (int j = 0; j < ncol; j++)
 			printf("|---");
 		printf("|\n");
@@ -242,18 +242,18 @@ static void linear_table(const pmm_campaign *c, const pmm_linear *lin, size_t n,
 	for (size_t i = 0; i < n; i++) {
 		const pmm_linear *l = &lin[i];
 		double v[] = {l->yv, l->yvd, l->nv, l->nvd, l->yr, l->yrd, l->nr, l->nrd};
-		if (fmt == FMT_CSV) {
+		if (fmt == PMM_REPORT_CSV) {
 			pmm_report_put_real(stdout, l->h_t);
 			real(l->fn);
 			printf(",%d,%d", l->nsway, l->nyaw);
 			for (int j = 0; j < 8; j++)
 				real(v[j]);
 		} else {
-			printf(fmt == FMT_MD ? "| %g | %g | %d | %d " : "%10g%10g%10d%10d", l->h_t, l->fn,
+			printf(fmt == PMM_REPORT_MARKDOWN ? "| %g | %g | %d | %d " : "%10g%10g%10d%10d", l->h_t, l->fn,
 			       l->nsway, l->nyaw);
 			for (int j = 0; j < 8; j++)
-				printf(fmt == FMT_MD ? "| %.5g " : "%10.5g", 1e5 * v[j]);
-			if (fmt == FMT_MD)
+				printf(fmt == PMM_REPORT_MARKDOWN ? "| %.5g " : "%10.5g", 1e5 * v[j]);
+			if (fmt == PMM_REPORT_MARKDOWN)
 				printf("|");
 		}
 		printf("\n");
@@ -272,7 +272,7 @@ static int parse_args(int argc, char **argv, struct opts *o)
 	while ((ch = getopt_long(argc, argv, "f:lr:kj:h", longopts, NULL)) != -1) {
 		switch (ch) {
 		case 'f':
-			if (pmm_cli_parse_format("harmonics", optarg, &o->fmt))
+			if (pmm_cli_parse_format("harmonics", optarg, PMM_CLI_FORMATS_TABLE, &o->fmt))
 				return PMM_EXIT_USAGE;
 			break;
 		case 'l':
@@ -306,7 +306,7 @@ static int parse_args(int argc, char **argv, struct opts *o)
 
 int cmd_harmonics(int argc, char **argv)
 {
-	struct opts o = {.fmt = FMT_CSV, .nthreads = pmm_online_cores()};
+	struct opts o = {.fmt = PMM_REPORT_CSV, .nthreads = pmm_online_cores()};
 	o.only = calloc((size_t)argc, sizeof *o.only);
 	if (!o.only)
 		return PMM_EXIT_FAIL;
@@ -374,15 +374,15 @@ int cmd_harmonics(int argc, char **argv)
 			} else {
 				linear_table(c, lin, nlin, o.fmt, o.comments);
 			}
-		} else if (o.fmt == FMT_CSV) {
+		} else if (o.fmt == PMM_REPORT_CSV) {
 			csv_table(c, res, n, o.comments);
 		} else {
-			people_table(c, res, n, o.fmt == FMT_MD);
+			people_table(c, res, n, o.fmt == PMM_REPORT_MARKDOWN);
 		}
 		/* CSV stays one table: the mark goes to stderr */
 		if (failed)
-			fprintf(o.fmt == FMT_CSV ? stderr : stdout, "%sINCOMPLETE: %zu run(s) failed, see the "
-				"messages on stderr\n", o.fmt == FMT_CSV ? "pmm harmonics: " : "# ", failed);
+			fprintf(o.fmt == PMM_REPORT_CSV ? stderr : stdout, "%sINCOMPLETE: %zu run(s) failed, see the "
+				"messages on stderr\n", o.fmt == PMM_REPORT_CSV ? "pmm harmonics: " : "# ", failed);
 	}
 	int wr = pmm_cli_flush_stdout();
 	free(res);

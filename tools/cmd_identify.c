@@ -57,7 +57,8 @@ static const char usage_text[] =
 	"Exit status: 0 ok, 1 the identification failed, 2 bad usage or input.\n";
 
 struct opts {
-	int have_depth, fmt;
+	pmm_report_format fmt;
+	int have_depth;
 	double depth;
 	const char *model, *trials, *output, *terms, *campaign;
 	int procedure, have_procedure;
@@ -104,7 +105,7 @@ static int parse_args(int argc, char **argv, struct opts *o)
 		{"help", no_argument, NULL, 'h'}, {NULL, 0, NULL, 0}};
 	int ch, code;
 	long n;
-	enum pmm_cli_fmt fmt;
+	pmm_report_format fmt;
 	optind = 1;
 	while ((ch = getopt_long(argc, argv, "d:o:f:h", longopts, NULL)) != -1) {
 		switch (ch) {
@@ -136,10 +137,9 @@ static int parse_args(int argc, char **argv, struct opts *o)
 			break;
 		case 'o': o->output = optarg; break;
 		case 'f':
-			if (pmm_cli_parse_format("identify", optarg, &fmt))
+			if (pmm_cli_parse_format("identify", optarg,
+						 PMM_CLI_FORMAT(PMM_REPORT_TEXT) | PMM_CLI_FORMAT(PMM_REPORT_MARKDOWN), &fmt))
 				return PMM_EXIT_USAGE;
-			if (fmt == FMT_CSV)
-				return pmm_cli_usage_error("identify", "the report is text or markdown");
 			o->fmt = fmt;
 			break;
 		case 'h':
@@ -199,7 +199,7 @@ static const char *const qname[PMM_RQ_COUNT] = {"heading [deg]", "yaw rate [deg/
 
 static void report(const struct opts *o, const pmm_identify_result *r, const pmm_identify_trial *tr)
 {
-	int md = o->fmt == FMT_MD;
+	int md = o->fmt == PMM_REPORT_MARKDOWN;
 	const char *lead = md ? "" : "# ";
 	printf("%sfit: %zu data residuals, chi^2 %.6g -> %.6g (%.3g per residual), %zu iterations%s; "
 	       "condition number of the information %.3g%s\n", lead, r->nresid, r->chi2_before, r->chi2_after,
@@ -292,7 +292,7 @@ int cmd_identify(int argc, char **argv)
 {
 	struct opts o;
 	memset(&o, 0, sizeof o);
-	o.fmt = FMT_TEXT;
+	o.fmt = PMM_REPORT_TEXT;
 	pmm_identify_opts_default(&o.id);
 	int st = parse_args(argc, argv, &o);
 	if (st)
@@ -366,7 +366,7 @@ int cmd_identify(int argc, char **argv)
 			code = pmm_cli_report("identify", st, &err);
 	}
 	if (!code) {
-		const char *lead = o.fmt == FMT_MD ? "" : "# ";
+		const char *lead = o.fmt == PMM_REPORT_MARKDOWN ? "" : "# ";
 		char prior_text[4200];
 		if (o.campaign)
 			snprintf(prior_text, sizeof prior_text, "prior: the %s fit of campaign %s, its coefficients with their "

@@ -66,7 +66,7 @@ struct opts {
 	const char *campaign, *values, *inputs;
 	int measurement;
 	int method, quiet, procedure, have_depth, comments;
-	enum pmm_cli_fmt fmt;
+	pmm_report_format fmt;
 	double depth, speed_kn;
 	pmm_mc_opts mc;
 };
@@ -138,7 +138,7 @@ static int option(struct opts *o, int ch, const char *arg, int *nman_default)
 	case 'R': return num("--rudder-rate", arg, &o->mc.cfg.rudder_rate);
 	case 't': return num("--rtol", arg, &o->mc.cfg.rtol);
 	case 'f':
-		return pmm_cli_parse_format("mc", arg, &o->fmt);
+		return pmm_cli_parse_format("mc", arg, PMM_CLI_FORMATS_TABLE, &o->fmt);
 	case 'v': o->values = arg; return 0;
 	case 'C': o->comments = 1; return 0;
 	case 'q': o->quiet = 1; return 0;
@@ -251,10 +251,10 @@ static const char *kind_label(const pmm_sim_manoeuvre *m, char *buf, size_t size
 
 static void header(const struct opts *o)
 {
-	if (o->fmt == FMT_CSV)
+	if (o->fmt == PMM_REPORT_CSV)
 		printf("h/T,manoeuvre,measure,unit,nominal,mean,sd,q2.5,q97.5,n,nominal [L],mean [L],sd [L],"
 		       "q2.5 [L],q97.5 [L]\n");
-	else if (o->fmt == FMT_MD)
+	else if (o->fmt == PMM_REPORT_MARKDOWN)
 		printf("\n| h/T | manoeuvre | measure | unit | nominal | mean | SD | 2.5 %% | 97.5 %% | n |\n"
 		       "|---|---|---|---|---|---|---|---|---|---|\n");
 	else
@@ -270,7 +270,7 @@ static void rows(const struct opts *o, double ht, const pmm_mc_result *r)
 		kind_label(&M->man, k, sizeof k);
 		for (size_t j = 0; j < M->nmeasure; j++) {
 			const pmm_mc_stat *s = &M->stat[j];
-			if (o->fmt == FMT_CSV) {
+			if (o->fmt == PMM_REPORT_CSV) {
 				pmm_report_put_real(stdout, ht);
 				printf(",%s,", k);
 				pmm_report_put_field(stdout, s->name);
@@ -289,7 +289,7 @@ static void rows(const struct opts *o, double ht, const pmm_mc_result *r)
 			} else {
 				double f = s->length ? 1.0 / r->L : 1.0;
 				const char *u = s->length ? "L" : s->unit;
-				const char *fm = o->fmt == FMT_MD ? "| %g | %s | %s | %s | %.5g | %.5g | %.3g | %.5g | %.5g | %zu |\n"
+				const char *fm = o->fmt == PMM_REPORT_MARKDOWN ? "| %g | %s | %s | %s | %.5g | %.5g | %.3g | %.5g | %.5g | %zu |\n"
 								  : "%-5g %-13s %-26s %-6s %12.6g %12.6g %10.3g %12.6g %12.6g %7zu\n";
 				printf(fm, ht, k, s->name, u, s->nominal * f, s->mean * f, s->sd * f, s->q025 * f,
 				       s->q975 * f, s->n);
@@ -304,13 +304,13 @@ static void note(const struct opts *o, const char *fmt, ...) __attribute__((form
 static void note(const struct opts *o, const char *fmt, ...)
 {
 	va_list ap;
-	if (o->fmt != FMT_CSV || o->comments) {
-		fputs(o->fmt == FMT_MD ? "\n" : "# ", stdout);
+	if (o->fmt != PMM_REPORT_CSV || o->comments) {
+		fputs(o->fmt == PMM_REPORT_MARKDOWN ? "\n" : "# ", stdout);
 		va_start(ap, fmt);
 		vprintf(fmt, ap);
 		va_end(ap);
 	}
-	if (o->fmt == FMT_CSV) {
+	if (o->fmt == PMM_REPORT_CSV) {
 		fputs("pmm mc: ", stderr);
 		va_start(ap, fmt);
 		vfprintf(stderr, fmt, ap);
@@ -419,9 +419,9 @@ static int one_condition(const struct opts *o, const pmm_campaign *c, const pmm_
 
 static void preamble(const struct opts *o, const pmm_campaign_fit *f)
 {
-	if (o->fmt == FMT_CSV && !o->comments)
+	if (o->fmt == PMM_REPORT_CSV && !o->comments)
 		return;
-	const char *lead = o->fmt == FMT_MD ? "- " : "# ";  /* Markdown: a list, one item a line */
+	const char *lead = o->fmt == PMM_REPORT_MARKDOWN ? "- " : "# ";  /* Markdown: a list, one item a line */
 	const pmm_condition *c = pmm_model_condition(f->model, 0);
 	printf("%spmm %s mc: campaign %s, %s procedure; %s draws: %zu, seed %llu, %d thread%s\n", lead,
 	       pmm_version(), o->campaign, o->procedure == PMM_FIT_JOINT ? "joint" : "sequential",
@@ -433,7 +433,7 @@ static void preamble(const struct opts *o, const pmm_campaign_fit *f)
 	       c->mass[PMM_MASS_IZ].source == PMM_SOURCE_ASSUMED ? "assumed" : "given",
 	       c->mass[PMM_MASS_XG].value);
 	printf("%sstatistics over the draws that completed each manoeuvre; lengths in ship lengths L%s\n", lead,
-	       o->fmt == FMT_CSV ? " in the [L] columns" : "");
+	       o->fmt == PMM_REPORT_CSV ? " in the [L] columns" : "");
 }
 
 /* The combined measurement covariance: pmm uncertainty's linear method. */
@@ -459,6 +459,7 @@ int cmd_mc(int argc, char **argv)
 {
 	struct opts o;
 	memset(&o, 0, sizeof o);
+	o.fmt = PMM_REPORT_CSV;
 	pmm_mc_defaults(&o.mc);
 	o.mc.nthreads = pmm_online_cores();
 	int st = parse_args(argc, argv, &o);

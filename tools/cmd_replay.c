@@ -42,7 +42,7 @@ enum out { OUT_SUMMARY, OUT_ERRORS, OUT_MEASURES, OUT_SERIES };
 struct opts {
 	int have_depth, out;
 	double depth;
-	enum pmm_cli_fmt fmt;
+	pmm_report_format fmt;
 	pmm_sim_config cfg;
 	const char *model, *record;
 };
@@ -76,7 +76,7 @@ static int parse_args(int argc, char **argv, struct opts *o)
 			break;
 		}
 		case 'f':
-			if (pmm_cli_parse_format("replay", optarg, &o->fmt))
+			if (pmm_cli_parse_format("replay", optarg, PMM_CLI_FORMATS_TABLE, &o->fmt))
 				return PMM_EXIT_USAGE;
 			break;
 		case 't':
@@ -95,7 +95,7 @@ static int parse_args(int argc, char **argv, struct opts *o)
 	}
 	if (argc - optind != 2)
 		return pmm_cli_usage_error("replay", "expected MODEL and RECORD");
-	if (o->out == OUT_SUMMARY && o->fmt == FMT_CSV)
+	if (o->out == OUT_SUMMARY && o->fmt == PMM_REPORT_CSV)
 		return pmm_cli_usage_error("replay", "the summary is text or markdown; -o errors, measures or "
 					   "series give CSV");
 	o->model = argv[optind];
@@ -201,7 +201,7 @@ static void series_csv(const pmm_record *rec, const pmm_replay *r)
 
 static void summary(const struct opts *o, const pmm_replay *r)
 {
-	int md = o->fmt == FMT_MD;
+	int md = o->fmt == PMM_REPORT_MARKDOWN;
 	printf(md ? "\n| scope | t [s] | quantity | unit | RMS | max | mean |\n|---|---|---|---|---|---|---|\n"
 		  : "\n%-12s %-17s %-12s %-5s %11s %11s %11s\n", "scope", "t [s]", "quantity", "unit", "RMS", "max",
 	       "mean");
@@ -238,7 +238,7 @@ int cmd_replay(int argc, char **argv)
 {
 	struct opts o;
 	memset(&o, 0, sizeof o);
-	o.fmt = FMT_TEXT;
+	o.fmt = PMM_REPORT_TEXT;
 	pmm_sim_config_default(&o.cfg);
 	int st = parse_args(argc, argv, &o);
 	if (st)
@@ -263,7 +263,7 @@ int cmd_replay(int argc, char **argv)
 		pmm_sim_ship_info in;
 		pmm_sim_ship_get_info(ship, &in);
 		st = pmm_replay_run(ship, &o.cfg, rec, &r);
-		const char *lead = o.fmt == FMT_MD && o.out == OUT_SUMMARY ? "" : "# ";
+		const char *lead = o.fmt == PMM_REPORT_MARKDOWN && o.out == OUT_SUMMARY ? "" : "# ";
 		header(&o, rec, &in, lead);
 		pmm_cli_range_warnings("replay", o.record, &r.sim);
 		if (st) {

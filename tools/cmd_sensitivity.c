@@ -42,7 +42,7 @@ static const char usage_text[] =
 
 struct opts {
 	const char *model;
-	enum pmm_cli_fmt fmt;
+	pmm_report_format fmt;
 	int have_depth, comments;
 	double depth, speed_kn;
 	double v[PMM_SENS_PARAMS][MAXV];
@@ -114,7 +114,7 @@ static int parse_args(int argc, char **argv, struct opts *o)
 				st = pmm_cli_usage_error("sensitivity", "--speed: a speed > 0 in kn");
 			break;
 		case 'f':
-			st = pmm_cli_parse_format("sensitivity", optarg, &o->fmt);
+			st = pmm_cli_parse_format("sensitivity", optarg, PMM_CLI_FORMATS_TABLE, &o->fmt);
 			break;
 		case 'q': break;
 		case 'C': o->comments = 1; break;
@@ -158,12 +158,12 @@ static void value_text(const pmm_sensitivity_point *p, char *buf, size_t size)
 
 static void header(const struct opts *o)
 {
-	if (o->fmt == FMT_CSV) {
+	if (o->fmt == PMM_REPORT_CSV) {
 		printf("h/T,parameter,value,I'z,x'G");
 		for (size_t c = 0; c < NCOL; c++)
 			printf(",%s", cols[c].label);
 		printf(",note\n");
-	} else if (o->fmt == FMT_MD) {
+	} else if (o->fmt == PMM_REPORT_MARKDOWN) {
 		printf("\n| h/T | parameter | value | I'z | x'G |");
 		for (size_t c = 0; c < NCOL; c++)
 			printf(" %s |", cols[c].label);
@@ -190,7 +190,7 @@ static void point_row(const struct opts *o, double ht, const pmm_sensitivity_poi
 				 p->message[k]);
 		}
 	const char *pn = pmm_sensitivity_param_name(p->param);
-	if (o->fmt == FMT_CSV) {
+	if (o->fmt == PMM_REPORT_CSV) {
 		pmm_report_put_real(stdout, ht);
 		printf(",%s,", pn);
 		pmm_report_put_field(stdout, v);
@@ -199,7 +199,7 @@ static void point_row(const struct opts *o, double ht, const pmm_sensitivity_poi
 		putchar(',');
 		pmm_report_put_real(stdout, p->xG);
 	}
-	else if (o->fmt == FMT_MD)
+	else if (o->fmt == PMM_REPORT_MARKDOWN)
 		printf("| %g | %s | %s | %.6g | %g |", ht, pn, v, p->Iz, p->xG);
 	else
 		printf("%-5g %-22s %-15s %10.4g %7g", ht, pn, v, p->Iz, p->xG);
@@ -209,21 +209,21 @@ static void point_row(const struct opts *o, double ht, const pmm_sensitivity_poi
 			x = pmm_sensitivity_get(p, (size_t)cols[c].man, "turning diameter at end");
 		if (cols[c].length && p->L > 0)
 			x /= p->L;
-		if (o->fmt == FMT_CSV) {
+		if (o->fmt == PMM_REPORT_CSV) {
 			putchar(',');
 			pmm_report_put_real(stdout, isfinite(x) ? x : NAN);
 		}
-		else if (o->fmt == FMT_MD)
+		else if (o->fmt == PMM_REPORT_MARKDOWN)
 			isfinite(x) ? printf(" %.4g |", x) : printf(" - |");
 		else
 			isfinite(x) ? printf(" %9.4f", x) : printf(" %9s", "-");
 	}
-	if (o->fmt == FMT_CSV) {
+	if (o->fmt == PMM_REPORT_CSV) {
 		putchar(',');
 		pmm_report_put_field(stdout, note);
 		putchar('\n');
 	}
-	else if (o->fmt == FMT_MD)
+	else if (o->fmt == PMM_REPORT_MARKDOWN)
 		printf("%s\n", note[0] ? "" : "");
 	else
 		printf("%s%s\n", note[0] ? "  " : "", note);
@@ -266,6 +266,7 @@ int cmd_sensitivity(int argc, char **argv)
 {
 	struct opts o;
 	memset(&o, 0, sizeof o);
+	o.fmt = PMM_REPORT_CSV;
 	defaults(&o);
 	int st = parse_args(argc, argv, &o);
 	if (st)
@@ -274,8 +275,8 @@ int cmd_sensitivity(int argc, char **argv)
 	pmm_error err = {0};
 	if ((st = pmm_model_read(o.model, &m, &err)))
 		return pmm_cli_report("sensitivity", st, &err);
-	const char *lead = o.fmt == FMT_MD ? "" : "# ";
-	if (o.fmt != FMT_CSV || o.comments)
+	const char *lead = o.fmt == PMM_REPORT_MARKDOWN ? "" : "# ";
+	if (o.fmt != PMM_REPORT_CSV || o.comments)
 		printf("%spmm %s sensitivity: model %s; full scale, rudder rate 2.33 deg/s, eta = (n/n0)(U0/u) and the "
 	       "model's I'z, x'G unless the row changes them; one parameter at a time; x'G rows hold I'z\n",
 	       lead, pmm_version(), o.model);

@@ -70,10 +70,8 @@ static int parse_args(int argc, char **argv, struct opts *o)
 				return PMM_EXIT_USAGE;
 			break;
 		case 'f': {
-			int f = pmm_report_format_parse(optarg);
-			if (f < 0 || f == PMM_REPORT_LATEX)
-				return pmm_cli_usage_error("remedies", "format '%s': text, markdown or csv", optarg);
-			o->ro.format = (pmm_report_format)f;
+			if (pmm_cli_parse_format("remedies", optarg, PMM_CLI_FORMATS_TABLE, &o->ro.format))
+				return PMM_EXIT_USAGE;
 			break;
 		}
 		case 'N': o->no_man = 1; break;
@@ -121,7 +119,7 @@ static void manoeuvres(struct opts *o, const pmm_shrink_condition *s, const pmm_
 					   "overshoot 1", "overshoot 2", "time to second execute"};
 	const pmm_model *model[NMODEL] = {sel, s->model[0], s->model[1], s->model[2]};
 	const size_t cond[NMODEL] = {sel_cond, 0, 0, 0};
-	int fmt = out != stdout ? PMM_REPORT_CSV : o->ro.format;
+	pmm_report_format fmt = out != stdout ? PMM_REPORT_CSV : o->ro.format;
 	if (fmt != PMM_REPORT_CSV)
 		printf("h/T %g: manoeuvres of each model (full scale, defaults of pmm sim); lengths in L\n", s->h_t);
 	if (fmt == PMM_REPORT_CSV && !o->man_started)

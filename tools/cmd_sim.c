@@ -73,7 +73,8 @@ enum out { OUT_MEASURES, OUT_HISTORY, OUT_TRACK, OUT_EVENTS, OUT_SPIRAL };
 
 struct opts {
 	double depth, speed_kn, speed_ratio, dt;
-	int have_depth, sides, fmt, out, have_dt, kind; /* sides: 1, -1 or 0 = both */
+	pmm_report_format fmt;
+	int have_depth, sides, out, have_dt, kind; /* sides: 1, -1 or 0 = both */
 	const char *model, *what;
 	pmm_sim_config cfg;
 	pmm_sim_manoeuvre m;
@@ -136,7 +137,6 @@ static const struct option longopts[] = {
 
 static int option(struct opts *o, int ch, const char *arg)
 {
-	static const char *const fmts[] = {"csv", "text", "markdown"};
 	static const char *const outs[] = {"measures", "history", "track", "events", "spiral"};
 	static const char *const steppers[] = {"rk8pd", "rkf45", "rkck"};
 	double v;
@@ -167,9 +167,7 @@ static int option(struct opts *o, int ch, const char *arg)
 	case O_STEPPER: return parse_choice(arg, steppers, 3, &o->cfg.stepper, "stepper");
 	case 'o': return parse_choice(arg, outs, 5, &o->out, "output");
 	case 'f':
-		if (!strcmp(arg, "md"))
-			arg = "markdown";
-		return parse_choice(arg, fmts, 3, &o->fmt, "format");
+		return pmm_cli_parse_format("sim", arg, PMM_CLI_FORMATS_TABLE, &o->fmt);
 	case O_COMMENTS: o->comments = 1; return 0;
 	case O_DT:
 		o->have_dt = 1;
@@ -293,11 +291,11 @@ static const char *side_name(int s)
 	return s > 0 ? "starboard" : "port";
 }
 
-static void measures_header(int fmt)
+static void measures_header(pmm_report_format fmt)
 {
-	if (fmt == FMT_CSV)
+	if (fmt == PMM_REPORT_CSV)
 		printf("manoeuvre,side,rudder [deg],psi [deg],measure,value,unit,value [L],tested range\n");
-	else if (fmt == FMT_MD)
+	else if (fmt == PMM_REPORT_MARKDOWN)
 		printf("\n| manoeuvre | side | measure | value | unit | ship lengths | tested range |\n"
 		       "|---|---|---|---|---|---|---|\n");
 	else
@@ -312,7 +310,7 @@ static void measures_rows(const struct opts *o, const pmm_sim_result *r, int sid
 		const pmm_sim_measure *m = &r->measure[i];
 		double L = m->length ? m->value / r->L : NAN;
 		const char *mark = pmm_cli_range_mark(r, m->outside);
-		if (o->fmt == FMT_CSV) {
+		if (o->fmt == PMM_REPORT_CSV) {
 			printf("%s,%s,", k, side_name(side));
 			pmm_report_put_real(stdout, o->m.rudder);
 			putchar(',');
@@ -326,7 +324,7 @@ static void measures_rows(const struct opts *o, const pmm_sim_result *r, int sid
 			putchar(',');
 			pmm_report_put_real(stdout, L);
 			printf(",%s\n", mark);
-		} else if (o->fmt == FMT_MD) {
+		} else if (o->fmt == PMM_REPORT_MARKDOWN) {
 			printf("| %s | %s | %s | %.5g | %s | ", k, side_name(side), m->name, m->value, m->unit);
 			if (m->length)
 				printf("%.4g | %s |\n", L, mark);
@@ -428,9 +426,9 @@ static int run_sides(struct opts *o, const pmm_sim_ship *ship, const char *lead)
 			series_out(o, &r, sides[i], i == 0);
 		/* a CSV stays one table: its notes go to stderr (with --comments
 		 * also as '#' lines) */
-		const int csv = o->out != OUT_MEASURES || o->fmt == FMT_CSV;
+		const int csv = o->out != OUT_MEASURES || o->fmt == PMM_REPORT_CSV;
 		if (r.message[0] && (!csv || o->comments))
-			printf("%s%s %s: %s\n", o->fmt == FMT_MD && o->out == OUT_MEASURES ? "\n" : "#",
+			printf("%s%s %s: %s\n", o->fmt == PMM_REPORT_MARKDOWN && o->out == OUT_MEASURES ? "\n" : "#",
 			       st ? " INCOMPLETE" : " note", side_name(sides[i]), r.message);
 		char what[64];
 		snprintf(what, sizeof what, "%s %s", pmm_sim_kind_name(o->m.kind), side_name(sides[i]));
@@ -453,16 +451,16 @@ static int imo_table(struct opts *o, const pmm_sim_ship *ship, const char *lead)
 	size_t n = 0;
 	char cond[600] = "";
 	int st = pmm_sim_imo(ship, &o->cfg, o->m.speed, rows, &n, cond, sizeof cond);
-	if (o->fmt != FMT_CSV || o->comments)
+	if (o->fmt != PMM_REPORT_CSV || o->comments)
 		printf("%sIMO MSC.137(76) criteria. %s\n", lead, cond);
-	if (o->fmt == FMT_CSV)
+	if (o->fmt == PMM_REPORT_CSV)
 		printf("criterion,value,limit,unit,verdict,note\n");
-	else if (o->fmt == FMT_MD)
+	else if (o->fmt == PMM_REPORT_MARKDOWN)
 		printf("\n| criterion | value | limit | unit | verdict | note |\n|---|---|---|---|---|---|\n");
 	for (size_t i = 0; i < n; i++) {
 		const pmm_sim_imo_row *r = &rows[i];
 		const char *v = r->pass < 0 ? "not evaluated" : r->pass ? "pass" : "FAIL";
-		if (o->fmt == FMT_CSV)
+		if (o->fmt == PMM_REPORT_CSV)
 		{
 			pmm_report_put_field(stdout, r->criterion);
 			putchar(',');
@@ -473,7 +471,7 @@ static int imo_table(struct opts *o, const pmm_sim_ship *ship, const char *lead)
 			pmm_report_put_field(stdout, r->note);
 			putchar('\n');
 		}
-		else if (o->fmt == FMT_MD)
+		else if (o->fmt == PMM_REPORT_MARKDOWN)
 			printf("| %s | %.4g | %.4g | %s | %s | %s |\n", r->criterion, r->value, r->limit, r->unit, v,
 			       r->note);
 		else
@@ -491,15 +489,15 @@ static int linear_out(const struct opts *o, const pmm_sim_ship *ship, const char
 {
 	pmm_sim_linear l;
 	pmm_sim_linearise(ship, &l);
-	const int csv = o->fmt == FMT_CSV;
+	const int csv = o->fmt == PMM_REPORT_CSV;
 	if (!csv || o->comments)
 		printf("%slinear derivatives at eta = 1, v' = r' = delta = 0 (central differences of the model); "
 		       "C = Y'v N'r - N'v (Y'r - m'), C > 0: straight running stable\n", lead);
 	const char *names[] = {"Y'v", "Y'r", "Y'delta", "N'v", "N'r", "N'delta", "m'", "C", "r'/delta"};
 	double v[] = {l.Yv, l.Yr, l.Yd, l.Nv, l.Nr, l.Nd, l.m, l.C, l.r_per_delta};
-	if (o->fmt == FMT_CSV)
+	if (o->fmt == PMM_REPORT_CSV)
 		printf("quantity,value\n");
-	else if (o->fmt == FMT_MD)
+	else if (o->fmt == PMM_REPORT_MARKDOWN)
 		printf("\n| quantity | value |\n|---|---|\n");
 	for (int i = 0; i < 9; i++) {
 		if (csv) {
@@ -507,7 +505,7 @@ static int linear_out(const struct opts *o, const pmm_sim_ship *ship, const char
 			pmm_report_put_real(stdout, v[i]);
 			putchar('\n');
 		} else {
-			printf(o->fmt == FMT_MD ? "| %s | %.6g |\n" : "%-10s %14.6g\n", names[i], v[i]);
+			printf(o->fmt == PMM_REPORT_MARKDOWN ? "| %s | %.6g |\n" : "%-10s %14.6g\n", names[i], v[i]);
 		}
 	}
 	if (!csv || o->comments)
@@ -534,6 +532,7 @@ int cmd_sim(int argc, char **argv)
 {
 	struct opts o;
 	memset(&o, 0, sizeof o);
+	o.fmt = PMM_REPORT_CSV;
 	o.sides = 1;
 	pmm_sim_config_default(&o.cfg);
 	pmm_sim_manoeuvre_default(&o.m, PMM_SIM_TURN);
@@ -554,8 +553,8 @@ int cmd_sim(int argc, char **argv)
 	set_speed(&o, ship);
 	/* Markdown: the assumptions as a list, one item each (plain lines would
 	 * run together into one paragraph) */
-	const char *lead = o.fmt == FMT_MD && o.out == OUT_MEASURES ? "- " : "# ";
-	const int csv = o.out != OUT_MEASURES || o.fmt == FMT_CSV;
+	const char *lead = o.fmt == PMM_REPORT_MARKDOWN && o.out == OUT_MEASURES ? "- " : "# ";
+	const int csv = o.out != OUT_MEASURES || o.fmt == PMM_REPORT_CSV;
 	pmm_sim_ship_info info;
 	pmm_sim_ship_get_info(ship, &info);
 	o.h_T = info.h_T;

@@ -61,8 +61,8 @@ int cmd_table(int argc, char **argv)
 				return pmm_cli_usage_error("table", "unknown --show '%s' (values, se, t)", optarg);
 			break;
 		case 'f':
-			if ((int)(ro.format = (pmm_report_format)pmm_report_format_parse(optarg)) < 0)
-				return pmm_cli_usage_error("table", "unknown format '%s'", optarg);
+			if (pmm_cli_parse_format("table", optarg, PMM_CLI_FORMATS_ALL, &ro.format))
+				return PMM_EXIT_USAGE;
 			break;
 		case 'H':
 			if (pmm_cli_parse_double(optarg, &h_t) || !(h_t > 1))

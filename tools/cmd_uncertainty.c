@@ -47,12 +47,12 @@ static const char usage_text[] =
 	"they are (%.17g), one row per derivative (or per run and component), a header\n"
 	"row first. Exit status: 0 ok, 1 a failed computation, 2 bad usage or bad input.\n";
 
-enum { FMT_LATEX = 10 };
 enum { TAB_DERIV = 1, TAB_RUNS = 2 };
 
 struct opts {
 	const char *campaign, *inputs, *plot;
-	int fmt, tables, tables_given, procedure, quiet;
+	pmm_report_format fmt;
+	int tables, tables_given, procedure, quiet;
 	pmm_unc_opts u;
 };
 
@@ -105,14 +105,8 @@ static int parse_args(int argc, char **argv, struct opts *o)
 				return pmm_cli_usage_error("uncertainty", "--table '%s': derivatives, runs or both", optarg);
 			break;
 		case 'f':
-			if (!strcmp(optarg, "latex")) {
-				o->fmt = FMT_LATEX;
-			} else {
-				enum pmm_cli_fmt f;
-				if (pmm_cli_parse_format("uncertainty", optarg, &f))
-					return PMM_EXIT_USAGE;
-				o->fmt = (int)f;
-			}
+			if (pmm_cli_parse_format("uncertainty", optarg, PMM_CLI_FORMATS_ALL, &o->fmt))
+				return PMM_EXIT_USAGE;
 			break;
 		case 'p': o->plot = optarg; break;
 		case 'q': o->quiet = 1; break;
@@ -124,8 +118,8 @@ static int parse_args(int argc, char **argv, struct opts *o)
 		return pmm_cli_usage_error("uncertainty", "expected one CAMPAIGN");
 	o->campaign = argv[optind];
 	if (!o->tables_given)
-		o->tables = o->fmt == FMT_CSV ? TAB_DERIV : TAB_DERIV | TAB_RUNS;
-	if (o->fmt == FMT_CSV && o->tables == (TAB_DERIV | TAB_RUNS))
+		o->tables = o->fmt == PMM_REPORT_CSV ? TAB_DERIV : TAB_DERIV | TAB_RUNS;
+	if (o->fmt == PMM_REPORT_CSV && o->tables == (TAB_DERIV | TAB_RUNS))
 		return pmm_cli_usage_error("uncertainty", "csv writes one tidy table: --table derivatives or runs");
 	return 0;
 }
@@ -365,13 +359,13 @@ static void table_runs(const struct style *st, const pmm_campaign *c, const pmm_
 
 static void preamble(const struct opts *o, const pmm_unc_spec *sp, const pmm_unc_result *r)
 {
-	const char *lead = o->fmt == FMT_MD ? "" : o->fmt == FMT_LATEX ? "% " : "# ";
+	const char *lead = o->fmt == PMM_REPORT_MARKDOWN ? "" : o->fmt == PMM_REPORT_LATEX ? "% " : "# ";
 	printf("%spmm %s uncertainty: campaign %s, %s procedure; linear propagation (+-u through the whole "
 	       "chain)%s", lead, pmm_version(), o->campaign, o->procedure == PMM_FIT_JOINT ? "joint" : "sequential",
 	       r->ndraws ? "" : "\n");
 	if (r->ndraws)
 		printf(" and Monte Carlo, %zu draws, seed %llu\n", r->ndraws, (unsigned long long)o->u.seed);
-	printf("%s%s", o->fmt == FMT_MD ? "\n" : "", lead);
+	printf("%s%s", o->fmt == PMM_REPORT_MARKDOWN ? "\n" : "", lead);
 	printf("inputs (standard uncertainties; * independent per run, shown in the scatter and not added to u):");
 	int any = 0;
 	for (int s = 0; s < PMM_UNC_COUNT; s++) {
@@ -388,32 +382,32 @@ static void preamble(const struct opts *o, const pmm_unc_spec *sp, const pmm_unc
 	printf("%s\n", any ? "" : " none stated: only the precision");
 	if (!isnan(r->rho_table))
 		printf("%s%swater %s at %g C: ITTC table rho %.4f kg/m^3, d rho/dT %.4f kg/m^3/K; the fit used rho "
-		       "%.4f%s\n", o->fmt == FMT_MD ? "\n" : "", lead, sp->water == PMM_WATER_SALT ? "salt" : "fresh",
+		       "%.4f%s\n", o->fmt == PMM_REPORT_MARKDOWN ? "\n" : "", lead, sp->water == PMM_WATER_SALT ? "salt" : "fresh",
 		       sp->temperature, r->rho_table, r->drho_dt, r->rho,
 		       fabs(r->rho_table - r->rho) > 0.5 ? " (differs from the table: check [ship] rho)" : "");
-	printf("%s%sprecision (type A) from the %s", o->fmt == FMT_MD ? "\n" : "", lead,
+	printf("%s%sprecision (type A) from the %s", o->fmt == PMM_REPORT_MARKDOWN ? "\n" : "", lead,
 	       r->precision_method == PMM_UNC_PREC_REPEATS ? "repeat runs" : "regression's scatter");
 	if (r->precision_method == PMM_UNC_PREC_REPEATS)
 		printf(" (%zu repeat groups; modes without repeats: the regression)", r->nrepeat_groups);
 	printf("; u = sqrt(bias^2 + precision^2), U = %g u\n", r->k);
 	if (r->n_failed)
-		printf("%s%s%zu of %zu draws failed; first: %s\n", o->fmt == FMT_MD ? "\n" : "", lead, r->n_failed,
+		printf("%s%s%zu of %zu draws failed; first: %s\n", o->fmt == PMM_REPORT_MARKDOWN ? "\n" : "", lead, r->n_failed,
 		       r->ndraws, r->first_failure);
 	if (r->note[0])
-		printf("%s%s%s\n", o->fmt == FMT_MD ? "\n" : "", lead, r->note);
+		printf("%s%s%s\n", o->fmt == PMM_REPORT_MARKDOWN ? "\n" : "", lead, r->note);
 }
 
 static void print_all(const struct opts *o, const pmm_campaign *c, const pmm_unc_spec *sp,
 		      const pmm_unc_result *r)
 {
-	if (o->fmt == FMT_CSV) {
+	if (o->fmt == PMM_REPORT_CSV) {
 		if (o->tables == TAB_DERIV)
 			csv_derivatives(r);
 		else
 			csv_runs(c, r);
 		return;
 	}
-	const struct style *st = o->fmt == FMT_MD ? &md_style : o->fmt == FMT_LATEX ? &tex_style : &text_style;
+	const struct style *st = o->fmt == PMM_REPORT_MARKDOWN ? &md_style : o->fmt == PMM_REPORT_LATEX ? &tex_style : &text_style;
 	preamble(o, sp, r);
 	if (o->tables & TAB_DERIV)
 		for (size_t k = 0; k < r->ncond; k++)
@@ -435,7 +429,7 @@ int cmd_uncertainty(int argc, char **argv)
 {
 	struct opts o;
 	memset(&o, 0, sizeof o);
-	o.fmt = FMT_TEXT;
+	o.fmt = PMM_REPORT_TEXT;
 	pmm_unc_opts_defaults(&o.u);
 	o.u.nthreads = pmm_online_cores();
 	int st = parse_args(argc, argv, &o);

@@ -41,7 +41,7 @@ static const char usage_text[] =
 
 
 struct opts {
-	enum pmm_cli_fmt fmt;
+	pmm_report_format fmt;
 	pmm_sim_config cfg;
 	const char *model, *trials;
 	int comments;
@@ -63,7 +63,7 @@ static int parse_args(int argc, char **argv, struct opts *o)
 			o->comments = 1;
 			break;
 		case 'f':
-			if (pmm_cli_parse_format("verify", optarg, &o->fmt))
+			if (pmm_cli_parse_format("verify", optarg, PMM_CLI_FORMATS_TABLE, &o->fmt))
 				return PMM_EXIT_USAGE;
 			break;
 		case 't':
@@ -94,8 +94,8 @@ static int parse_args(int argc, char **argv, struct opts *o)
 static void header(const struct opts *o, const pmm_model *m)
 {
 	/* Markdown: a list, or the lines run together into one paragraph */
-	const char *lead = o->fmt == FMT_MD ? "- " : "# ";
-	if (o->fmt != FMT_CSV || o->comments) {
+	const char *lead = o->fmt == PMM_REPORT_MARKDOWN ? "- " : "# ";
+	if (o->fmt != PMM_REPORT_CSV || o->comments) {
 		printf("%spmm %s verify: model %s, trials %s; full scale, rudder %.4g deg/s, rtol %g, %s\n", lead,
 		       pmm_version(), o->model, o->trials, o->cfg.rudder_rate, o->cfg.rtol,
 		       o->cfg.paper_rigid_body ? "centripetal m' r' (eq. 5)" : "centripetal m' (u/U) r' (exact)");
@@ -109,14 +109,14 @@ static void header(const struct opts *o, const pmm_model *m)
 		? "checked against the model file's; a prediction taken after its run left it is marked OUTSIDE"
 		: "not recorded in the model file: pmm cannot check whether the trials stay inside the data "
 		  "the model came from";
-	if (o->fmt != FMT_CSV || o->comments)
+	if (o->fmt != PMM_REPORT_CSV || o->comments)
 		printf("%stested range: %s\n", lead, range);
-	if (o->fmt == FMT_CSV)  /* the CSV stays one table: the note on stderr */
+	if (o->fmt == PMM_REPORT_CSV)  /* the CSV stays one table: the note on stderr */
 		fprintf(stderr, "pmm verify: tested range: %s\n", range);
-	if (o->fmt == FMT_CSV)
+	if (o->fmt == PMM_REPORT_CSV)
 		printf("line,manoeuvre,h/T,speed [kn],side,rudder [deg],psi [deg],measure,unit,predicted,trial,"
 		       "difference,paper,paper difference,status\n");
-	else if (o->fmt == FMT_MD)
+	else if (o->fmt == PMM_REPORT_MARKDOWN)
 		printf("\n| manoeuvre | h/T | speed [kn] | side | measure | unit | predicted | trial | difference "
 		       "| paper | status |\n|---|---|---|---|---|---|---|---|---|---|---|\n");
 	else
@@ -124,12 +124,12 @@ static void header(const struct opts *o, const pmm_model *m)
 		       "side", "measure", "unit", "predicted", "trial", "difference", "paper", "status");
 }
 
-static void cell(int fmt, double v, int width)
+static void cell(pmm_report_format fmt, double v, int width)
 {
-	if (fmt == FMT_CSV) {
+	if (fmt == PMM_REPORT_CSV) {
 		pmm_report_put_real(stdout, v);
 		printf(",");
-	} else if (fmt == FMT_MD) {
+	} else if (fmt == PMM_REPORT_MARKDOWN) {
 		printf(isnan(v) ? "| - " : "| %.4g ", v);
 	} else if (isnan(v)) {
 		printf(" %*s", width, "-");
@@ -147,7 +147,7 @@ static void row(const struct opts *o, const pmm_trial *t, int sailed, double pre
 		snprintf(man, sizeof man, "%s %g", pmm_sim_kind_name(t->kind), t->rudder);
 	const char *side = sailed > 0 ? "starboard" : "port"; /* the side sailed */
 	double diff = pred - t->trial;
-	if (o->fmt == FMT_CSV) {
+	if (o->fmt == PMM_REPORT_CSV) {
 		printf("%ld,%s,", t->line, pmm_sim_kind_name(t->kind));
 		cell(o->fmt, t->h_T, 0);
 		cell(o->fmt, t->speed_kn, 0);
@@ -163,7 +163,7 @@ static void row(const struct opts *o, const pmm_trial *t, int sailed, double pre
 		cell(o->fmt, t->paper - t->trial, 0);
 		pmm_report_put_field(stdout, status);
 		printf("\n");
-	} else if (o->fmt == FMT_MD) {
+	} else if (o->fmt == PMM_REPORT_MARKDOWN) {
 		printf("| %s | %g | %g | %s | %s | %s ", man, t->h_T, t->speed_kn, side, t->measure, t->unit);
 		cell(o->fmt, pred, 0);
 		cell(o->fmt, t->trial, 0);
@@ -286,7 +286,7 @@ int cmd_verify(int argc, char **argv)
 {
 	struct opts o;
 	memset(&o, 0, sizeof o);
-	o.fmt = FMT_TEXT;
+	o.fmt = PMM_REPORT_TEXT;
 	pmm_sim_config_default(&o.cfg);
 	int st = parse_args(argc, argv, &o);
 	if (st)

@@ -3,6 +3,7 @@
 #define PMM_TOOLS_COMMANDS_H
 
 #include <pmm/error.h>
+#include <pmm/report.h>
 #include <stdio.h>
 
 struct pmm_command {
@@ -26,12 +27,18 @@ int cmd_plot(int argc, char **argv);
 int cmd_check(int argc, char **argv);
 int cmd_uncertainty(int argc, char **argv);
 
-/* Output formats of the commands that write tables. */
-enum pmm_cli_fmt { FMT_CSV = 0, FMT_TEXT = 1, FMT_MD = 2 };
+/* Output formats: the library's one type, pmm_report_format (pmm/report.h).
+ * A command offers a set of them, a mask of PMM_CLI_FORMAT(f) bits. */
+#define PMM_CLI_FORMAT(f) (1u << (unsigned)(f))
+/* csv, text and markdown: the set of the commands that write tables */
+#define PMM_CLI_FORMATS_TABLE \
+	(PMM_CLI_FORMAT(PMM_REPORT_CSV) | PMM_CLI_FORMAT(PMM_REPORT_TEXT) | PMM_CLI_FORMAT(PMM_REPORT_MARKDOWN))
+#define PMM_CLI_FORMATS_ALL (PMM_CLI_FORMATS_TABLE | PMM_CLI_FORMAT(PMM_REPORT_LATEX))
 
-/* Parses "csv", "text", "markdown" (or "md") into *fmt and returns 0;
- * otherwise prints the usage error of command cmd and returns 2. */
-int pmm_cli_parse_format(const char *cmd, const char *s, enum pmm_cli_fmt *fmt);
+/* Parses a format name (pmm_report_format_parse) into *fmt and returns 0 when
+ * it is one of the set `offered`; otherwise prints the usage error of command
+ * cmd, naming the offered formats, and returns 2. */
+int pmm_cli_parse_format(const char *cmd, const char *s, unsigned offered, pmm_report_format *fmt);
 /* --procedure sequential|joint into *procedure (PMM_FIT_*); a usage error otherwise. */
 int pmm_cli_parse_procedure(const char *cmd, const char *s, int *procedure);
 

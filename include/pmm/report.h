@@ -17,7 +17,8 @@ typedef enum pmm_report_format {
 	PMM_REPORT_TEXT = 0,
 	PMM_REPORT_MARKDOWN,
 	PMM_REPORT_CSV,
-	PMM_REPORT_LATEX
+	PMM_REPORT_LATEX,
+	PMM_REPORT_FORMAT_COUNT
 } pmm_report_format;
 
 /* Longest text pmm_report_real writes, with its NUL. */
@@ -40,8 +41,12 @@ int pmm_report_put_real(FILE *f, double v);
  * quotes doubled. */
 int pmm_report_put_field(FILE *f, const char *s);
 
-/* Parses "text", "markdown" (or "md"), "csv", "latex"; -1 if unknown. */
+/* The output format of every report the library writes and of every table
+ * the pmm program prints (one type for both). _parse reads "text",
+ * "markdown" (or "md"), "csv", "latex" (or "tex"), -1 if unknown; _name gives
+ * "text", "markdown", "csv", "latex", NULL for a value out of range. */
 int pmm_report_format_parse(const char *s);
+const char *pmm_report_format_name(int format);
 
 typedef struct pmm_report_opts {
 	pmm_report_format format;
