@@ -4,6 +4,7 @@
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
 static const pmm_coef *find(const pmm_condition *c, int eq, const pmm_term *t)
 {
@@ -135,6 +136,45 @@ int pmm_model_interpolate(const pmm_model *m, double h_t, double fn, int regime,
 	if (st != PMM_OK) {
 		pmm_model_free(r);
 		return st;
+	}
+	*out = r;
+	return PMM_OK;
+}
+
+int pmm_model_interpolate_depth(const pmm_model *m, double h_t, double fn, pmm_model **out,
+				pmm_interp_depth *info, pmm_error *err)
+{
+	*out = NULL;
+	memset(info, 0, sizeof *info);
+	/* the first ahead condition's Fn (an astern block may come first) */
+	for (size_t k = 0; m && isnan(fn) && k < pmm_model_condition_count(m); k++)
+		if (pmm_model_condition(m, k)->regime == PMM_REGIME_AHEAD)
+			fn = pmm_model_condition(m, k)->Fn;
+	if (isnan(fn))
+		fn = 0;
+	info->fn = fn;
+	pmm_model *r;
+	int st = pmm_model_interpolate(m, h_t, fn, PMM_REGIME_AHEAD, &r, &info->outside, err);
+	if (st != PMM_OK)
+		return st;
+	for (size_t k = 0; k < pmm_model_condition_count(m); k++) {
+		const pmm_condition *ac = pmm_model_condition(m, k);
+		if (ac->regime != PMM_REGIME_ASTERN)
+			continue;
+		pmm_error aerr = {0};
+		st = pmm_model_interpolate_add(m, h_t, ac->Fn, PMM_REGIME_ASTERN, r, &info->astern_outside, &aerr);
+		if (st == PMM_ENOTFOUND || st == PMM_EDATA) {
+			/* nothing to interpolate from (r is unchanged) */
+			info->astern = PMM_INTERP_ASTERN_MISSING;
+			snprintf(info->astern_note, sizeof info->astern_note, "%s", aerr.text);
+		} else if (st != PMM_OK) {
+			pmm_model_free(r);
+			if (err)
+				*err = aerr;
+			return st;
+		} else
+			info->astern = PMM_INTERP_ASTERN_DONE;
+		break;
 	}
 	*out = r;
 	return PMM_OK;

@@ -13,6 +13,7 @@
  * stages' data are different runs, so z_S and z_D are independent). The
  * joint covariance is then Cov(b_D) = S_D + G S_S G', Cov(b_D, b_S) = -G S_S. */
 #include "mc_private.h"
+#include "namematch.h"
 
 #include <gsl/gsl_eigen.h>
 #include <gsl/gsl_linalg.h>
@@ -31,6 +32,19 @@ static void block_free(mc_block *b)
 	free(b->run);
 	free(b->H);
 	free(b->G);
+}
+
+static const char *const method_names[PMM_MC_METHOD_COUNT] = {
+	[PMM_MC_COVARIANCE] = "covariance", [PMM_MC_BOOTSTRAP] = "bootstrap"};
+
+int pmm_mc_method_parse(const char *s)
+{
+	return pmm_name_index(s, method_names, PMM_MC_METHOD_COUNT);
+}
+
+const char *pmm_mc_method_name(int method)
+{
+	return pmm_name_at(method_names, PMM_MC_METHOD_COUNT, method);
 }
 
 void pmm_mc_source_free(pmm_mc_source *s)

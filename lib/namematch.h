@@ -18,6 +18,12 @@ const char *pmm_name_closest(const char *want, const char *const *cand, size_t n
 /* "'a', 'b', '\xEF\xBB\xBFc'" into buf; after max fields "... (N fields)". */
 char *pmm_name_list(const char *const *field, size_t n, size_t max, char *buf, size_t size);
 
+/* The index of s among names[0..n) (exact match; NULL entries skipped), or
+ * -1: the one lookup behind every enum's _parse. */
+int pmm_name_index(const char *s, const char *const *names, size_t n);
+/* names[i], or NULL when i is out of [0, n): behind every enum's _name. */
+const char *pmm_name_at(const char *const *names, size_t n, int i);
+
 #pragma GCC visibility pop
 
 #endif

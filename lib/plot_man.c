@@ -6,6 +6,7 @@
  * (pmm/trials.h) that match a block's manoeuvre, depth and side are drawn as
  * thin reference lines: advance and tactical diameter on the track, the
  * first overshoot on the zig-zag heading. */
+#include "namematch.h"
 #include "plot_private.h"
 
 #include <pmm/trials.h>
@@ -24,10 +25,20 @@ const char *pmm_plot_man_kind_name(int kind)
 
 int pmm_plot_man_kind_parse(const char *name)
 {
-	for (int k = 0; name && k < PMM_PLOT_MAN_KIND_COUNT; k++)
-		if (!strcmp(name, man_names[k]))
-			return k;
-	return -1;
+	return pmm_name_index(name, man_names, PMM_PLOT_MAN_KIND_COUNT);
+}
+
+static const char *const unit_names[PMM_PLOT_UNIT_COUNT] = {
+	[PMM_PLOT_UNIT_M] = "m", [PMM_PLOT_UNIT_KM] = "km", [PMM_PLOT_UNIT_L] = "L"};
+
+int pmm_plot_length_unit_parse(const char *s)
+{
+	return pmm_name_index(s, unit_names, PMM_PLOT_UNIT_COUNT);
+}
+
+const char *pmm_plot_length_unit_name(int unit)
+{
+	return pmm_name_at(unit_names, PMM_PLOT_UNIT_COUNT, unit);
 }
 
 void pmm_plot_man_opts_default(pmm_plot_man_opts *o, int kind)

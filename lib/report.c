@@ -4,6 +4,8 @@
  * choice. Insignificant terms carry a '*' (Markdown and LaTeX: emphasis). */
 #include <pmm/report.h>
 
+#include "namematch.h"
+
 #include <math.h>
 #include <string.h>
 
@@ -27,7 +29,20 @@ const char *pmm_report_format_name(int format)
 	static const char *const names[PMM_REPORT_FORMAT_COUNT] = {
 		[PMM_REPORT_TEXT] = "text", [PMM_REPORT_MARKDOWN] = "markdown",
 		[PMM_REPORT_CSV] = "csv", [PMM_REPORT_LATEX] = "latex"};
-	return format >= 0 && format < PMM_REPORT_FORMAT_COUNT ? names[format] : NULL;
+	return pmm_name_at(names, PMM_REPORT_FORMAT_COUNT, format);
+}
+
+static const char *const show_names[PMM_TABLE_SHOW_COUNT] = {
+	[PMM_TABLE_VALUES] = "values", [PMM_TABLE_SE] = "se", [PMM_TABLE_T] = "t"};
+
+int pmm_report_show_parse(const char *s)
+{
+	return pmm_name_index(s, show_names, PMM_TABLE_SHOW_COUNT);
+}
+
+const char *pmm_report_show_name(int show)
+{
+	return pmm_name_at(show_names, PMM_TABLE_SHOW_COUNT, show);
 }
 
 void pmm_report_defaults(pmm_report_opts *o)

@@ -1,6 +1,7 @@
 /* Defaults of a run and of each manoeuvre, the manoeuvre names and the
  * result container (named measures, history, events, spiral points). The
  * entry point pmm_sim_run is lib/sim_manoeuvre.c's. */
+#include "namematch.h"
 #include "sim_private.h"
 
 #include <math.h>
@@ -54,10 +55,20 @@ const char *pmm_sim_kind_name(int kind)
 
 int pmm_sim_kind_parse(const char *name)
 {
-	for (int k = 0; name && k < PMM_SIM_KIND_COUNT; k++)
-		if (!strcmp(name, kind_names[k]))
-			return k;
-	return -1;
+	return pmm_name_index(name, kind_names, PMM_SIM_KIND_COUNT);
+}
+
+static const char *const stepper_names[PMM_SIM_STEPPER_COUNT] = {
+	[PMM_SIM_RK8PD] = "rk8pd", [PMM_SIM_RKF45] = "rkf45", [PMM_SIM_RKCK] = "rkck"};
+
+int pmm_sim_stepper_parse(const char *s)
+{
+	return pmm_name_index(s, stepper_names, PMM_SIM_STEPPER_COUNT);
+}
+
+const char *pmm_sim_stepper_name(int stepper)
+{
+	return pmm_name_at(stepper_names, PMM_SIM_STEPPER_COUNT, stepper);
 }
 
 void pmm_sim_result_init(pmm_sim_result *r)

@@ -118,12 +118,10 @@ int pmm_cli_parse_format(const char *cmd, const char *s, unsigned offered, pmm_r
 
 int pmm_cli_parse_procedure(const char *cmd, const char *s, int *procedure)
 {
-	if (!strcmp(s, "sequential"))
-		*procedure = PMM_FIT_SEQUENTIAL;
-	else if (!strcmp(s, "joint"))
-		*procedure = PMM_FIT_JOINT;
-	else
+	int p = pmm_campaign_fit_procedure_parse(s);
+	if (p < 0)
 		return pmm_cli_usage_error(cmd, "--procedure: unknown procedure '%s' (sequential or joint)", s);
+	*procedure = p;
 	return 0;
 }
 

@@ -106,11 +106,7 @@ static int option(struct opts *o, int ch, const char *arg, int *nman_default)
 	long n;
 	switch (ch) {
 	case 'M':
-		if (!strcmp(arg, "covariance"))
-			o->method = PMM_MC_COVARIANCE;
-		else if (!strcmp(arg, "bootstrap"))
-			o->method = PMM_MC_BOOTSTRAP;
-		else
+		if ((o->method = pmm_mc_method_parse(arg)) < 0)
 			return pmm_cli_usage_error("mc", "method '%s': covariance or bootstrap", arg);
 		return 0;
 	case 'n':

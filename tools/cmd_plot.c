@@ -257,9 +257,7 @@ static int man_option(int ch, const char *arg, pmm_plot_man_opts *mo, struct com
 {
 	switch (ch) {
 	case O_UNIT:
-		mo->unit = !strcmp(arg, "m") ? PMM_PLOT_UNIT_M : !strcmp(arg, "km") ? PMM_PLOT_UNIT_KM
-			   : !strcmp(arg, "L") ? PMM_PLOT_UNIT_L : -1;
-		if (mo->unit < 0)
+		if ((mo->unit = pmm_plot_length_unit_parse(arg)) < 0)
 			return pmm_cli_usage_error("plot", "--unit: m, km or L, found '%s'", arg);
 		return 0;
 	case O_TRIALS: mo->trials = arg; return 0;

@@ -138,7 +138,6 @@ static const struct option longopts[] = {
 static int option(struct opts *o, int ch, const char *arg)
 {
 	static const char *const outs[] = {"measures", "history", "track", "events", "spiral"};
-	static const char *const steppers[] = {"rk8pd", "rkf45", "rkck"};
 	double v;
 	long n;
 	switch (ch) {
@@ -164,7 +163,10 @@ static int option(struct opts *o, int ch, const char *arg)
 	case O_ETIME: return parse_num("--engine-time", arg, &o->cfg.engine_time);
 	case O_PAPER: o->cfg.paper_rigid_body = 1; return 0;
 	case 't': return parse_num("--rtol", arg, &o->cfg.rtol);
-	case O_STEPPER: return parse_choice(arg, steppers, 3, &o->cfg.stepper, "stepper");
+	case O_STEPPER:
+		if ((o->cfg.stepper = pmm_sim_stepper_parse(arg)) < 0)
+			return pmm_cli_usage_error("sim", "unknown stepper '%s' (rk8pd, rkf45 or rkck)", arg);
+		return 0;
 	case 'o': return parse_choice(arg, outs, 5, &o->out, "output");
 	case 'f':
 		return pmm_cli_parse_format("sim", arg, PMM_CLI_FORMATS_TABLE, &o->fmt);

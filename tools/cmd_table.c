@@ -34,139 +34,149 @@ static const char usage_text[] =
 	"\n"
 	"Exit status: 0 ok, 1 a failed computation or write, 2 bad usage or bad input.\n";
 
-int cmd_table(int argc, char **argv)
+struct opts {
+	const char *model, *output;
+	int eq, show; /* eq: -1 for all three */
+	double h_t, fn;
+	pmm_report_opts ro;
+};
+
+static int parse_args(int argc, char **argv, struct opts *o)
 {
 	static const struct option longopts[] = {
 		{"equation", required_argument, NULL, 'e'}, {"show", required_argument, NULL, 's'},
 		{"format", required_argument, NULL, 'f'},   {"h-t", required_argument, NULL, 'H'},
 		{"fn", required_argument, NULL, 'F'},       {"output", required_argument, NULL, 'o'},
 		{"help", no_argument, NULL, 'h'},           {NULL, 0, NULL, 0}};
-	int eq = -1, show = PMM_TABLE_VALUES, ch;
-	double h_t = NAN, fn = NAN;
-	const char *output = NULL;
-	pmm_report_opts ro;
-	pmm_report_defaults(&ro);
+	int ch;
 	optind = 1;
 	while ((ch = getopt_long(argc, argv, "e:f:o:h", longopts, NULL)) != -1) {
 		switch (ch) {
 		case 'e':
-			eq = !strcmp(optarg, "X") ? PMM_EQ_X : !strcmp(optarg, "Y") ? PMM_EQ_Y : !strcmp(optarg, "N") ? PMM_EQ_N : -2;
-			if (eq == -2)
+			if ((o->eq = pmm_eq_parse(optarg)) < 0)
 				return pmm_cli_usage_error("table", "unknown equation '%s' (X, Y or N)", optarg);
 			break;
 		case 's':
-			show = !strcmp(optarg, "values") ? PMM_TABLE_VALUES : !strcmp(optarg, "se") ? PMM_TABLE_SE
-			       : !strcmp(optarg, "t") ? PMM_TABLE_T : -1;
-			if (show < 0)
+			if ((o->show = pmm_report_show_parse(optarg)) < 0)
 				return pmm_cli_usage_error("table", "unknown --show '%s' (values, se, t)", optarg);
 			break;
 		case 'f':
-			if (pmm_cli_parse_format("table", optarg, PMM_CLI_FORMATS_ALL, &ro.format))
+			if (pmm_cli_parse_format("table", optarg, PMM_CLI_FORMATS_ALL, &o->ro.format))
 				return PMM_EXIT_USAGE;
 			break;
 		case 'H':
-			if (pmm_cli_parse_double(optarg, &h_t) || !(h_t > 1))
+			if (pmm_cli_parse_double(optarg, &o->h_t) || !(o->h_t > 1))
 				return pmm_cli_usage_error("table", "expected h/T > 1, found '%s'", optarg);
 			break;
 		case 'F':
-			if (pmm_cli_parse_double(optarg, &fn) || !(fn > 0))
+			if (pmm_cli_parse_double(optarg, &o->fn) || !(o->fn > 0))
 				return pmm_cli_usage_error("table", "expected a Froude number > 0, found '%s'", optarg);
 			break;
 		case 'o':
-			output = optarg;
+			o->output = optarg;
 			break;
 		case 'h':
 			fputs(usage_text, stdout);
-			return pmm_cli_flush_stdout();
+			return -1;
 		default:
 			return pmm_cli_usage_error("table", "bad option");
 		}
 	}
 	if (optind != argc - 1)
 		return pmm_cli_usage_error("table", "expected one MODEL file");
-	if (output && isnan(h_t))
+	if (o->output && isnan(o->h_t))
 		return pmm_cli_usage_error("table", "--output goes with --h-t");
+	o->model = argv[optind];
+	return 0;
+}
+
+/* --h-t: *m replaced by the model at that depth (the library's rule), its
+ * warnings on stderr and the report's note set. Returns an exit code. */
+static int interpolate(const struct opts *o, pmm_model **m, char *note, size_t size)
+{
 	pmm_error err = {0};
-	pmm_model *m;
-	int st = pmm_model_read(argv[optind], &m, &err);
+	pmm_interp_depth info;
+	pmm_model *r;
+	int st = pmm_model_interpolate_depth(*m, o->h_t, o->fn, &r, &info, &err);
 	if (st != PMM_OK)
 		return pmm_cli_report("table", st, &err);
-	char note[300];
-	snprintf(note, sizeof note, "pmm %s table of %s; prime system (SNAME)", pmm_version(), argv[optind]);
-	if (!isnan(h_t)) {
-		/* the first ahead condition's Fn (an astern block may come first) */
-		for (size_t k = 0; isnan(fn) && k < pmm_model_condition_count(m); k++)
-			if (pmm_model_condition(m, k)->regime == PMM_REGIME_AHEAD)
-				fn = pmm_model_condition(m, k)->Fn;
-		if (isnan(fn))
-			fn = 0;
-		pmm_model *r;
-		int outside;
-		st = pmm_model_interpolate(m, h_t, fn, PMM_REGIME_AHEAD, &r, &outside, &err);
-		if (st != PMM_OK) {
-			pmm_model_free(m);
-			return pmm_cli_report("table", st, &err);
-		}
-		/* the astern block too, when the model has one: the stopping
-		 * manoeuvres at the new depth need it */
-		for (size_t k = 0; k < pmm_model_condition_count(m); k++) {
-			const pmm_condition *ac = pmm_model_condition(m, k);
-			if (ac->regime != PMM_REGIME_ASTERN)
-				continue;
-			int aout = 0;
-			pmm_error aerr = {0};
-			int ast = pmm_model_interpolate_add(m, h_t, ac->Fn, PMM_REGIME_ASTERN, r, &aout, &aerr);
-			if (ast == PMM_ENOTFOUND || ast == PMM_EDATA) {
-				/* nothing to interpolate from (r is unchanged): the model stops without */
-				fprintf(stderr, "pmm table: warning: no astern block at h/T %g: %s\n", h_t, aerr.text);
-			} else if (ast != PMM_OK) {
-				pmm_model_free(r);
-				pmm_model_free(m);
-				return pmm_cli_report("table", ast, &aerr);
-			} else if (aout && !outside)
-				fprintf(stderr, "pmm table: warning: the astern block is extrapolated to h/T %g\n",
-					h_t);
-			break;
-		}
-		pmm_model_free(m);
-		if (outside)
-			fprintf(stderr, "pmm table: warning: h/T %g is outside the tested depths: the model is "
-					"extrapolated linearly in T/h\n", h_t);
-		m = r;
-		snprintf(note, sizeof note, "pmm %s table: %s interpolated to h/T %g (linear in T/h)%s",
-			 pmm_version(), argv[optind], h_t, outside ? ", EXTRAPOLATED" : "");
-		if (output) {
-			/* under a temporary name, renamed when complete (as pmm fit -o):
-			 * a failed write leaves no half-written model behind */
-			char tmp[4096];
-			if ((size_t)snprintf(tmp, sizeof tmp, "%s.tmp", output) >= sizeof tmp)
-				st = pmm_error_set(&err, PMM_EIO, output, 0, 0, "path too long");
-			else
-				st = pmm_model_write(m, tmp, &err);
-			if (st == PMM_OK && rename(tmp, output) != 0)
-				st = pmm_error_set(&err, PMM_EIO, output, 0, 0, "cannot rename %s into place", tmp);
-			if (st != PMM_OK) {
-				remove(tmp);
-				pmm_model_free(m);
-				int code = pmm_cli_report("table", st, &err);
-				return st == PMM_EIO ? PMM_EXIT_FAIL : code;  /* the input was good */
-			}
-		}
-	}
+	if (info.astern == PMM_INTERP_ASTERN_MISSING)
+		fprintf(stderr, "pmm table: warning: no astern block at h/T %g: %s\n", o->h_t, info.astern_note);
+	else if (info.astern == PMM_INTERP_ASTERN_DONE && info.astern_outside && !info.outside)
+		fprintf(stderr, "pmm table: warning: the astern block is extrapolated to h/T %g\n", o->h_t);
+	if (info.outside)
+		fprintf(stderr, "pmm table: warning: h/T %g is outside the tested depths: the model is "
+				"extrapolated linearly in T/h\n", o->h_t);
+	pmm_model_free(*m);
+	*m = r;
+	snprintf(note, size, "pmm %s table: %s interpolated to h/T %g (linear in T/h)%s", pmm_version(), o->model,
+		 o->h_t, info.outside ? ", EXTRAPOLATED" : "");
+	return PMM_EXIT_OK;
+}
+
+/* --output: the interpolated model under a temporary name, renamed when
+ * complete (as pmm fit -o): a failed write leaves no half-written model. */
+static int write_model(const pmm_model *m, const char *output)
+{
+	pmm_error err = {0};
+	char tmp[4096];
+	int st;
+	if ((size_t)snprintf(tmp, sizeof tmp, "%s.tmp", output) >= sizeof tmp)
+		st = pmm_error_set(&err, PMM_EIO, output, 0, 0, "path too long");
+	else
+		st = pmm_model_write(m, tmp, &err);
+	if (st == PMM_OK && rename(tmp, output) != 0)
+		st = pmm_error_set(&err, PMM_EIO, output, 0, 0, "cannot rename %s into place", tmp);
+	if (st == PMM_OK)
+		return PMM_EXIT_OK;
+	remove(tmp);
+	int code = pmm_cli_report("table", st, &err);
+	return st == PMM_EIO ? PMM_EXIT_FAIL : code; /* the input was good */
+}
+
+/* The tables of the equations asked for; CSV: in one table, one header
+ * (docs/outputs.md). */
+static int print_tables(const pmm_model *m, const struct opts *o, const char *note)
+{
+	pmm_report_opts ro = o->ro;
 	ro.note = note;
 	int code = PMM_EXIT_OK;
-	const int csv = ro.format == PMM_REPORT_CSV;
 	for (int e = 0; e < 3; e++) {
-		if (eq >= 0 && e != eq)
+		if (o->eq >= 0 && e != o->eq)
 			continue;
-		/* CSV: the equations in one table, one header (docs/outputs.md) */
-		if (pmm_report_coefficients(stdout, m, e, show, &ro) != PMM_OK)
+		if (pmm_report_coefficients(stdout, m, e, o->show, &ro) != PMM_OK)
 			code = PMM_EXIT_FAIL;
-		if (csv)
+		if (ro.format == PMM_REPORT_CSV)
 			ro.no_header = 1;
 		else
 			printf("\n");
 	}
+	return code;
+}
+
+int cmd_table(int argc, char **argv)
+{
+	struct opts o = {.eq = -1, .show = PMM_TABLE_VALUES, .h_t = NAN, .fn = NAN};
+	pmm_report_defaults(&o.ro);
+	int code = parse_args(argc, argv, &o);
+	if (code)
+		return code < 0 ? pmm_cli_flush_stdout() : code;
+	pmm_error err = {0};
+	pmm_model *m;
+	int st = pmm_model_read(o.model, &m, &err);
+	if (st != PMM_OK)
+		return pmm_cli_report("table", st, &err);
+	char note[300];
+	snprintf(note, sizeof note, "pmm %s table of %s; prime system (SNAME)", pmm_version(), o.model);
+	if (!isnan(o.h_t)) {
+		if ((code = interpolate(&o, &m, note, sizeof note)) == PMM_EXIT_OK && o.output)
+			code = write_model(m, o.output);
+		if (code != PMM_EXIT_OK) {
+			pmm_model_free(m);
+			return code;
+		}
+	}
+	code = print_tables(m, &o, note);
 	pmm_model_free(m);
 	int wr = pmm_cli_flush_stdout();
 	return code ? code : wr;

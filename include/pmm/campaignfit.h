@@ -22,7 +22,11 @@
 #include <pmm/model.h>
 #include <pmm/select.h>
 
-enum { PMM_FIT_SEQUENTIAL = 0, PMM_FIT_JOINT = 1 };
+enum pmm_fit_procedure { PMM_FIT_SEQUENTIAL = 0, PMM_FIT_JOINT = 1, PMM_FIT_PROCEDURE_COUNT };
+/* "sequential", "joint": _parse gives the procedure (-1 if unknown), _name
+ * the name (NULL out of range). */
+int pmm_campaign_fit_procedure_parse(const char *s);
+const char *pmm_campaign_fit_procedure_name(int procedure);
 
 #define PMM_FIT_MAX_TERMS 64
 

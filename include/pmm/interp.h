@@ -27,4 +27,29 @@ int pmm_model_interpolate(const pmm_model *m, double h_t, double fn, int regime,
 int pmm_model_interpolate_add(const pmm_model *m, double h_t, double fn, int regime, pmm_model *r,
 			      int *outside, pmm_error *err);
 
+/* What became of the astern block in pmm_model_interpolate_depth. */
+enum pmm_interp_astern {
+	PMM_INTERP_ASTERN_NONE = 0,     /* the model has no astern condition */
+	PMM_INTERP_ASTERN_DONE,         /* interpolated (or extrapolated: astern_outside) */
+	PMM_INTERP_ASTERN_MISSING       /* nothing to interpolate it from: astern_note says why */
+};
+
+typedef struct pmm_interp_depth {
+	double fn;                      /* the Froude number of the ahead condition used */
+	int outside;                    /* the ahead condition is extrapolated */
+	int astern;                     /* enum pmm_interp_astern */
+	int astern_outside;             /* the astern block is extrapolated */
+	char astern_note[PMM_ERROR_TEXT_MAX];
+} pmm_interp_depth;
+
+/* The whole model at another depth, as `pmm table --h-t` gives it: the ahead
+ * condition at Froude number fn (NaN: that of the first ahead condition, 0
+ * if there is none) interpolated to h/T = h_t, and the astern block of the
+ * model's first astern condition after it, so that the new model stops as
+ * the tested ones do. *info says what was extrapolated and whether the
+ * astern block is missing (not an error: the model then stops without).
+ * Returns the codes of pmm_model_interpolate; on failure *out is NULL. */
+int pmm_model_interpolate_depth(const pmm_model *m, double h_t, double fn, pmm_model **out,
+				pmm_interp_depth *info, pmm_error *err);
+
 #endif

@@ -35,8 +35,13 @@
 
 enum pmm_mc_method {
 	PMM_MC_COVARIANCE = 0, /* multivariate normal from estimates and covariance */
-	PMM_MC_BOOTSTRAP = 1   /* resampling runs within each mode, refitting */
+	PMM_MC_BOOTSTRAP = 1,  /* resampling runs within each mode, refitting */
+	PMM_MC_METHOD_COUNT
 };
+/* "covariance", "bootstrap": _parse gives the method (-1 if unknown), _name
+ * the name (NULL out of range). */
+int pmm_mc_method_parse(const char *s);
+const char *pmm_mc_method_name(int method);
 
 #define PMM_MC_DEFAULT_DRAWS 1000
 #define PMM_MC_MAX_THREADS PMM_MAX_THREADS

@@ -208,7 +208,11 @@ const char *pmm_plot_man_kind_name(int kind);
 int pmm_plot_man_kind_parse(const char *name);
 
 /* Units of the track axes. */
-enum pmm_plot_length_unit { PMM_PLOT_UNIT_M = 0, PMM_PLOT_UNIT_KM, PMM_PLOT_UNIT_L };
+enum pmm_plot_length_unit { PMM_PLOT_UNIT_M = 0, PMM_PLOT_UNIT_KM, PMM_PLOT_UNIT_L, PMM_PLOT_UNIT_COUNT };
+/* The track's length units "m", "km", "L" (ship lengths): _parse gives the
+ * unit (-1 if unknown), _name the name (NULL out of range). */
+int pmm_plot_length_unit_parse(const char *s);
+const char *pmm_plot_length_unit_name(int unit);
 
 typedef struct pmm_plot_man_opts {
 	int kind;           /* enum pmm_plot_man_kind */

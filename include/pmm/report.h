@@ -81,8 +81,11 @@ int pmm_report_table2(FILE *f, const pmm_design *d, const pmm_select_result *sel
  * string when the model is not in that state. Returns buf. */
 char *pmm_report_collinearity(const pmm_regress_result *fit, char *buf, size_t size);
 
-/* What a coefficient table shows under each value. */
-enum { PMM_TABLE_VALUES = 0, PMM_TABLE_SE = 1, PMM_TABLE_T = 2 };
+/* What a coefficient table shows under each value. _parse reads "values",
+ * "se", "t" (-1 if unknown); _name gives them back, NULL out of range. */
+enum pmm_table_show { PMM_TABLE_VALUES = 0, PMM_TABLE_SE = 1, PMM_TABLE_T = 2, PMM_TABLE_SHOW_COUNT };
+int pmm_report_show_parse(const char *s);
+const char *pmm_report_show_name(int show);
 
 /* Writes the coefficient table of equation eq of model m, like the paper's
  * Tables 3-5: one row per term in the paper's notation (in the order of

@@ -20,7 +20,8 @@ typedef enum pmm_select_method {
 	PMM_SELECT_BACKWARD,     /* drop the term with the smallest |t| while |t| < tT (the paper) */
 	PMM_SELECT_FORWARD,      /* add the term with the largest F-to-enter while p < p_enter */
 	PMM_SELECT_STEPWISE,     /* bidirectional (Efroymson): remove above p_remove, then add below p_enter */
-	PMM_SELECT_SUBSETS       /* all subsets: the best models of each size by a criterion */
+	PMM_SELECT_SUBSETS,      /* all subsets: the best models of each size by a criterion */
+	PMM_SELECT_METHOD_COUNT
 } pmm_select_method;
 
 typedef enum pmm_select_criterion {
@@ -28,8 +29,17 @@ typedef enum pmm_select_criterion {
 	PMM_CRIT_AIC,
 	PMM_CRIT_BIC,
 	PMM_CRIT_CP,             /* Mallows Cp with s^2 of the full candidate model */
-	PMM_CRIT_PRESS
+	PMM_CRIT_PRESS,
+	PMM_CRIT_COUNT
 } pmm_select_criterion;
+
+/* Names of the methods ("none", "backward", "forward", "stepwise",
+ * "subsets") and criteria ("adjr2", "aic", "bic", "cp", "press"): _parse
+ * gives the value (-1 if unknown), _name the name (NULL out of range). */
+int pmm_select_method_parse(const char *s);
+const char *pmm_select_method_name(int method);
+int pmm_select_criterion_parse(const char *s);
+const char *pmm_select_criterion_name(int criterion);
 
 typedef struct pmm_select_opts {
 	pmm_select_method method;

@@ -52,7 +52,12 @@ enum pmm_sim_kind {
 	PMM_SIM_KIND_COUNT
 };
 
-enum pmm_sim_stepper { PMM_SIM_RK8PD = 0, PMM_SIM_RKF45 = 1, PMM_SIM_RKCK = 2 };
+enum pmm_sim_stepper { PMM_SIM_RK8PD = 0, PMM_SIM_RKF45 = 1, PMM_SIM_RKCK = 2, PMM_SIM_STEPPER_COUNT };
+
+/* The steppers' names "rk8pd", "rkf45", "rkck" (GSL odeiv2's): _parse gives
+ * the stepper (-1 if unknown), _name the name (NULL out of range). */
+int pmm_sim_stepper_parse(const char *s);
+const char *pmm_sim_stepper_name(int stepper);
 
 /* How a run is integrated and what counts as divergence. */
 typedef struct pmm_sim_config {

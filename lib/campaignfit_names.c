@@ -1,0 +1,19 @@
+/* The names of the campaign fit's procedures (campaignfit.h), as the
+ * --procedure option of pmm fit, identify, mc, remedies and uncertainty
+ * spells them. */
+#include <pmm/campaignfit.h>
+
+#include "namematch.h"
+
+static const char *const procedure_names[PMM_FIT_PROCEDURE_COUNT] = {
+	[PMM_FIT_SEQUENTIAL] = "sequential", [PMM_FIT_JOINT] = "joint"};
+
+int pmm_campaign_fit_procedure_parse(const char *s)
+{
+	return pmm_name_index(s, procedure_names, PMM_FIT_PROCEDURE_COUNT);
+}
+
+const char *pmm_campaign_fit_procedure_name(int procedure)
+{
+	return pmm_name_at(procedure_names, PMM_FIT_PROCEDURE_COUNT, procedure);
+}
