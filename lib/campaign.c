@@ -17,6 +17,7 @@
 
 #include <ctype.h>
 #include <math.h>
+#include <stddef.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -245,88 +246,118 @@ static int channel_key(struct parse *p, const char *section, const char *name, c
 	return 1;
 }
 
+/* The keys of [analysis] (docs/campaign-format.md), in the order the
+ * unknown-key message lists them: each key's kind, its field in
+ * pmm_analysis_opts, its unit (the default unit of a quantity; what a bare
+ * number means otherwise) and the range a number must lie in. */
+enum analysis_kind {
+	AK_NUMBER,   /* a plain number in [lo, hi] (open ends as flagged) into a double */
+	AK_WHOLE,    /* a whole number in [lo, hi] into an int */
+	AK_FLAG,     /* yes/no into an int */
+	AK_QUANTITY, /* a number with an optional unit of dimension q into a double, in SI */
+	AK_SKIP      /* steady_skip: a duration ("5 s") or a share of the record ("10 %") */
+};
+
+struct analysis_keydef {
+	const char *name;
+	enum analysis_kind kind;
+	pmm_dimension q;
+	const char *unit;
+	size_t offset;
+	double lo, hi;
+	unsigned char lo_open, hi_open;
+	const char *expected; /* the message when the value is out of range */
+};
+
+#define AOFF(field) offsetof(pmm_analysis_opts, field)
+static const struct analysis_keydef analysis_keys[] = {
+	{"harmonics", AK_WHOLE, 0, "", AOFF(harmonics), 1, 8, 0, 0, "expected a whole number from 1 to 8"},
+	{"skip_periods", AK_NUMBER, 0, "periods", AOFF(skip_periods), 0, INFINITY, 0, 0, "expected a number >= 0"},
+	{"whole_periods", AK_FLAG, 0, "", AOFF(whole_periods), 0, 0, 0, 0, NULL},
+	{"frequency_search", AK_NUMBER, 0, "", AOFF(frequency_search), 0, 0.5, 1, 1,
+	 "expected a number in (0, 0.5)"},
+	{"max_frequency_error", AK_NUMBER, 0, "", AOFF(max_frequency_error), 0, INFINITY, 0, 0,
+	 "expected a number >= 0"},
+	{"min_snr", AK_NUMBER, 0, "", AOFF(min_snr), 0, INFINITY, 0, 0, "expected a number >= 0"},
+	{"max_higher_share", AK_NUMBER, 0, "", AOFF(max_higher_share), 0, INFINITY, 0, 0, "expected a number >= 0"},
+	{"max_step_ratio", AK_NUMBER, 0, "", AOFF(max_step_ratio), 1, INFINITY, 1, 0, "expected a number > 1"},
+	{"steady_skip", AK_SKIP, PMM_Q_TIME, "s", AOFF(steady_skip), 0, 0, 0, 0,
+	 "expected a duration ('5 s') or a share of the record ('10 %')"},
+	{"max_trend", AK_NUMBER, 0, "", AOFF(max_trend), 0, INFINITY, 0, 0, "expected a number >= 0"},
+	{"static_sway_tolerance", AK_QUANTITY, PMM_Q_LENGTH, "m", AOFF(static_sway_tol), 0, 0, 0, 0, NULL},
+	{"static_yaw_tolerance", AK_QUANTITY, PMM_Q_ANGLE, "deg", AOFF(static_yaw_tol), 0, 0, 0, 0, NULL},
+};
+#undef AOFF
+#define N_ANALYSIS_KEYS (sizeof analysis_keys / sizeof analysis_keys[0])
+
+static int in_range(const struct analysis_keydef *k, double v)
+{
+	return (k->lo_open ? v > k->lo : v >= k->lo) && (k->hi_open ? v < k->hi : v <= k->hi);
+}
+
+/* steady_skip: "10 %" is a fraction of the record, "5 s" (or a bare number) seconds */
+static int steady_skip_value(pmm_analysis_opts *a, const char *value)
+{
+	char buf[128], *tok[3], msg[256];
+	double v, f;
+	int n = pmm_cfg_tokens(value, tok, 2, buf, sizeof buf);
+	if (n < 1 || n > 2 || pmm_cfg_number(tok[0], &v, msg, sizeof msg) != 0 || v < 0)
+		return -1;
+	if (n == 2 && !strcmp(tok[1], "%") && v < 100) {
+		a->steady_skip = v / 100.0;
+		a->steady_skip_fraction = 1;
+		return 0;
+	}
+	if (pmm_unit_factor(PMM_Q_TIME, n == 2 ? tok[1] : "s", &f) != PMM_OK)
+		return -1;
+	a->steady_skip = v * f;
+	a->steady_skip_fraction = 0;
+	return 0;
+}
+
 static int analysis_key(struct parse *p, const char *section, const char *name, const char *value)
 {
+	const struct analysis_keydef *k = NULL;
+	for (size_t i = 0; i < N_ANALYSIS_KEYS && !k; i++)
+		if (!strcmp(name, analysis_keys[i].name))
+			k = &analysis_keys[i];
+	if (!k) {
+		char known[512] = "";
+		for (size_t i = 0; i < N_ANALYSIS_KEYS; i++) {
+			size_t len = strlen(known);
+			snprintf(known + len, sizeof known - len, "%s%s", i ? ", " : "", analysis_keys[i].name);
+		}
+		return bad_key(p, section, name, known);
+	}
 	char msg[256];
-	pmm_analysis_opts *a = &p->c->analysis;
+	char *field = (char *)&p->c->analysis + k->offset;
 	double v;
-	if (!strcmp(name, "whole_periods")) {
-		if (pmm_cfg_flag(value, &a->whole_periods, msg, sizeof msg))
+	switch (k->kind) {
+	case AK_FLAG:
+		if (pmm_cfg_flag(value, (int *)(void *)field, msg, sizeof msg))
 			return bad_value(p, section, name, value, msg);
 		return 1;
-	}
-	if (!strcmp(name, "steady_skip")) {
-		/* "10 %" is a fraction of the record, "5 s" (or a bare number) seconds */
-		char buf[128], *tok[3];
-		int n = pmm_cfg_tokens(value, tok, 2, buf, sizeof buf);
-		if (n >= 1 && n <= 2 && pmm_cfg_number(tok[0], &v, msg, sizeof msg) == 0 && v >= 0) {
-			if (n == 2 && !strcmp(tok[1], "%") && v < 100) {
-				a->steady_skip = v / 100.0;
-				a->steady_skip_fraction = 1;
-				return 1;
-			}
-			double f;
-			if (pmm_unit_factor(PMM_Q_TIME, n == 2 ? tok[1] : "s", &f) == PMM_OK) {
-				a->steady_skip = v * f;
-				a->steady_skip_fraction = 0;
-				return 1;
-			}
-		}
-		return bad_value(p, section, name, value,
-				 "expected a duration ('5 s') or a share of the record ('10 %')");
-	}
-	if (!strcmp(name, "static_yaw_tolerance")) {
-		QTY(PMM_Q_ANGLE, "deg", &a->static_yaw_tol);
+	case AK_SKIP:
+		if (steady_skip_value(&p->c->analysis, value))
+			return bad_value(p, section, name, value, k->expected);
 		return 1;
-	}
-	if (!strcmp(name, "static_sway_tolerance")) {
-		QTY(PMM_Q_LENGTH, "m", &a->static_sway_tol);
-		p->analysis_lpp_pending = 0;
+	case AK_QUANTITY:
+		if (pmm_cfg_quantity(value, k->q, k->unit, (double *)(void *)field, msg, sizeof msg) != 0)
+			return bad_value(p, section, name, value, msg);
+		if (k->offset == offsetof(pmm_analysis_opts, static_sway_tol))
+			p->analysis_lpp_pending = 0; /* given: not the default share of Lpp */
 		return 1;
-	}
-	static const char *const keys[] = {"harmonics", "skip_periods", "frequency_search",
-					   "max_frequency_error", "min_snr", "max_higher_share",
-					   "max_step_ratio", "max_trend"};
-	int k = -1;
-	for (int i = 0; i < 8; i++)
-		if (!strcmp(name, keys[i]))
-			k = i;
-	if (k < 0)
-		return bad_key(p, section, name,
-			       "harmonics, skip_periods, whole_periods, frequency_search, max_frequency_error, "
-			       "min_snr, max_higher_share, max_step_ratio, steady_skip, max_trend, "
-			       "static_sway_tolerance, static_yaw_tolerance");
-	if (pmm_cfg_number(value, &v, msg, sizeof msg) != 0)
-		return bad_value(p, section, name, value, msg);
-	switch (k) {
-	case 0:
-		if (v != floor(v) || v < 1 || v > 8)
-			return bad_value(p, section, name, value, "expected a whole number from 1 to 8");
-		a->harmonics = (int)v;
-		break;
-	case 1:
-		if (v < 0)
-			return bad_value(p, section, name, value, "expected a number >= 0");
-		a->skip_periods = v;
-		break;
-	case 2:
-		if (v <= 0 || v >= 0.5)
-			return bad_value(p, section, name, value, "expected a number in (0, 0.5)");
-		a->frequency_search = v;
-		break;
-	case 6:
-		if (v <= 1)
-			return bad_value(p, section, name, value, "expected a number > 1");
-		a->max_step_ratio = v;
-		break;
-	default:
-		if (v < 0)
-			return bad_value(p, section, name, value, "expected a number >= 0");
-		if (k == 3) a->max_frequency_error = v;
-		if (k == 4) a->min_snr = v;
-		if (k == 5) a->max_higher_share = v;
-		if (k == 7) a->max_trend = v;
-		break;
+	case AK_NUMBER:
+	case AK_WHOLE:
+		if (pmm_cfg_number(value, &v, msg, sizeof msg) != 0)
+			return bad_value(p, section, name, value, msg);
+		if ((k->kind == AK_WHOLE && v != floor(v)) || !in_range(k, v))
+			return bad_value(p, section, name, value, k->expected);
+		if (k->kind == AK_WHOLE)
+			*(int *)(void *)field = (int)v;
+		else
+			*(double *)(void *)field = v;
+		return 1;
 	}
 	return 1;
 }
