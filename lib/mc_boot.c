@@ -70,7 +70,7 @@ int pmm_mc_source_bootstrap(const pmm_campaign *c, const pmm_campaign_fit *fit,
 	if (st)
 		return st;
 	const pmm_fit_condition *fc = &fit->cond[cond];
-	const pmm_run_result *res = mc_fit_runs(c, fit, err);
+	const pmm_run_result *res = pmm_campaign_fit_runs(c, fit, err);
 	st = res ? PMM_OK : PMM_EINVAL;
 	size_t b = 0;
 	for (int e = 0; !st && e < 3; e++)

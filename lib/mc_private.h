@@ -1,8 +1,7 @@
-/* Private to lib/mc*.c, lib/shrink*.c and lib/sensitivity.c: the draw
- * source's insides (coefficient blocks with their Cholesky factors, the
+/* Private to lib/mc*.c: the draw source's insides (coefficient blocks with their Cholesky factors, the
  * bootstrap's per-run rows), the threaded engine with per-thread
- * workspaces, a per-condition copy of a model, and the static terms
- * rebuilt on the dynamic rows of a sequential fit. */
+ * workspaces, and the blocks of a sequential fit with their held static
+ * terms. */
 #ifndef PMM_MC_PRIVATE_H
 #define PMM_MC_PRIVATE_H
 
@@ -91,18 +90,6 @@ int mc_engine_run(const pmm_mc_source *src, const pmm_mc_opts *o,
 		  const mc_engine *e, double *values, int *status);
 
 /* ---- sequential fits: the static terms on the dynamic rows ---- */
-
-/* H (d->n x nterm, row-major) = the terms held[0..nterm) on the rows of
- * design d (its rows' run, kind and harmonic), from the run results res
- * (indexed like the rows' run). Codes: PMM_OK, PMM_ENOMEM, PMM_EDATA (a row
- * kind that cannot be rebuilt). */
-int mc_held_columns(const pmm_design *d, const pmm_run_result *res,
-		    const pmm_term *held, size_t nterm, double *H);
-
-/* The analysis of every run of c, as the campaign fit made it and keeps it
- * (fit->run, c->nrun results by run index); NULL, with err set, when fit is
- * not a fit of c. */
-const pmm_run_result *mc_fit_runs(const pmm_campaign *c, const pmm_campaign_fit *fit, pmm_error *err);
 
 /* B's rows on its chosen columns: B->n, X, y, run (from the stage's design). */
 int mc_block_rows(const pmm_fit_stage *st, mc_block *B);

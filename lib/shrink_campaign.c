@@ -4,9 +4,9 @@
  * responses hold the static terms at their selected values; a method that
  * gives the static terms other values must move the dynamic responses with
  * them, y' = y + H (b_selected - b_method), H the static terms on the
- * dynamic rows (lib/mc_held.c). Then one model per method, ready to sail. */
-#include "mc_private.h"
-
+ * dynamic rows (pmm_campaign_fit_held_columns). Then one model per method,
+ * ready to sail. */
+#include <pmm/campaignfit.h>
 #include <pmm/shrink.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -96,7 +96,7 @@ static int run_stage(pmm_shrink_condition *s, const pmm_fit_stage *st, const pmm
 		H = malloc((st->design->n * T->design->p + 1) * sizeof *H);
 		if (!H)
 			return PMM_ENOMEM;
-		int rc = mc_held_columns(st->design, res, T->design->term, T->design->p, H);
+		int rc = pmm_campaign_fit_held_columns(st->design, res, T->design->term, T->design->p, H);
 		if (rc) {
 			free(H);
 			return rc;
@@ -146,7 +146,7 @@ int pmm_shrink_condition_run(const pmm_campaign *c, const pmm_campaign_fit *fit,
 	const pmm_run_result *res = NULL;
 	int st = PMM_OK;
 	if (fit->cond[cond].nstage[0] > 1 || fit->cond[cond].nstage[1] > 1 || fit->cond[cond].nstage[2] > 1)
-		st = (res = mc_fit_runs(c, fit, err)) ? PMM_OK : PMM_EINVAL;
+		st = (res = pmm_campaign_fit_runs(c, fit, err)) ? PMM_OK : PMM_EINVAL;
 	for (int e = 0; !st && e < 3; e++) {
 		size_t first = s->nstage;
 		for (int g = 0; !st && g < fc->nstage[e]; g++) {

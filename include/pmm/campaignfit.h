@@ -132,4 +132,20 @@ int pmm_fit_rows_update(pmm_fit_rows *rw, const pmm_run_result *r, size_t run);
 void pmm_fit_rows_restore(pmm_fit_rows *rw, size_t run);
 int pmm_fit_rows_solve(const pmm_fit_rows *rw, const pmm_run_result *res, double *coef, pmm_error *err);
 
+/* The analysis of every run of c, as the campaign fit made it and keeps it
+ * (fit->run, c->nrun results by run index); NULL, with err set, when fit is
+ * not a fit of c (another number of runs, or another run at an index). */
+const pmm_run_result *pmm_campaign_fit_runs(const pmm_campaign *c, const pmm_campaign_fit *fit, pmm_error *err);
+
+/* The static terms of a sequential fit rebuilt on its dynamic rows: when
+ * the static coefficients change (a bootstrap resample, a ridge fit) the
+ * dynamic responses change with them, y_dyn' = y_dyn + H (b_static -
+ * b_static'). H (d->n x nterm, row-major) = the terms held[0..nterm) on the
+ * rows of design d (each row's run, kind and harmonic: the term's harmonic
+ * components over the run's measured cycle, as the design builds its
+ * columns), from the run results res (indexed like the rows' run). Codes:
+ * PMM_OK, PMM_ENOMEM, PMM_EDATA (a row kind that cannot be rebuilt). */
+int pmm_campaign_fit_held_columns(const pmm_design *d, const pmm_run_result *res, const pmm_term *held,
+				  size_t nterm, double *H);
+
 #endif
