@@ -8,7 +8,7 @@
  * measured frequency, and refer their phases to the measured motion. */
 #include <pmm/analysis.h>
 #include <pmm/mode.h>
-#include <pmm/design.h>
+#include <pmm/kinematics.h>
 #include <pmm/series.h>
 
 #include "runread.h"
@@ -183,7 +183,7 @@ static void emit_samples(const pmm_run_result *res, const double *t, const doubl
 	const double fs = 1.0 / (q * L * L), ms = fs / L;
 	for (size_t i = i0; i < i1; i++) {
 		pmm_state st;
-		pmm_design_state(res, t[i], &st);
+		pmm_kinematics_state(&res->motion, t[i], res->U, res->lpp, res->delta, res->eta, &st);
 		double f[3] = {X[i] * fs, Y[i] * fs, N[i] * ms};
 		fn(user, t[i], &st, f);
 	}

@@ -115,17 +115,7 @@ int pmm_design_add_row(pmm_design *d, const double *x, double y, pmm_row_info in
 
 void pmm_design_state(const pmm_run_result *r, double t, pmm_state *s)
 {
-	pmm_kin k;
-	pmm_kinematics_at(&r->motion, t, &k);
-	const double U = r->U, L = r->lpp;
-	s->u = k.u / U - 1.0;
-	s->v = k.v / U;
-	s->r = k.r * L / U;
-	s->ud = k.ud * L / (U * U);
-	s->vd = k.vd * L / (U * U);
-	s->rd = k.rd * L * L / (U * U);
-	s->d = r->delta;
-	s->n = r->eta;
+	pmm_kinematics_state(&r->motion, t, r->U, r->lpp, r->delta, r->eta, s);
 }
 
 static const pmm_fourier *force_fit(const pmm_run_result *r, int eq)

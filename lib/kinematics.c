@@ -34,6 +34,22 @@ static void series_at_phase(int has, const pmm_fourier *f, double cst, double c1
 static void ship_axes(double y, double yd, double ydd, double psi, double psid, double psidd, double U,
 		      double Ud, pmm_kin *k);
 
+void pmm_kinematics_state(const pmm_motion *m, double t, double U, double lpp, double delta, double eta,
+			  pmm_state *s)
+{
+	pmm_kin k;
+	pmm_kinematics_at(m, t, &k);
+	const double L = lpp;
+	s->u = k.u / U - 1.0;
+	s->v = k.v / U;
+	s->r = k.r * L / U;
+	s->ud = k.ud * L / (U * U);
+	s->vd = k.vd * L / (U * U);
+	s->rd = k.rd * L * L / (U * U);
+	s->d = delta;
+	s->n = eta;
+}
+
 void pmm_kinematics_at_phase(const pmm_motion *m, double c1, double s1, pmm_kin *k)
 {
 	double y, yd, ydd, psi, psid, psidd, U, Ud, Udd;

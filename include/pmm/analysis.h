@@ -127,7 +127,7 @@ typedef struct pmm_run_batch {
 int pmm_analyse_runs(const pmm_campaign *c, pmm_run_batch *b, pmm_error *err);
 
 /* Called for every sample of the analysis window with its time (s), its
- * prime-system state (pmm_design_state's convention; kinematics from the
+ * prime-system state (pmm_kinematics_state's convention; kinematics from the
  * fitted motion) and the logged X', Y', N' of that sample (inertia removed
  * when the campaign says so). */
 typedef void (*pmm_sample_fn)(void *user, double t, const pmm_state *s, const double f[3]);

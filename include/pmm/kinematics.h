@@ -20,6 +20,7 @@
 
 #include <pmm/campaign.h>
 #include <pmm/harmonics.h>
+#include <pmm/term.h>
 
 /* The fitted motion of one dynamic run: each signal is either a Fourier
  * series (has_* set) or a constant. Times in s, SI units. */
@@ -40,6 +41,15 @@ typedef struct pmm_kin {
 
 /* Evaluates the motion at time t. */
 void pmm_kinematics_at(const pmm_motion *m, double t, pmm_kin *k);
+
+/* The prime-system state (pmm/term.h) of motion m at time t, for a run of
+ * mean carriage speed U (m/s) and a model of length lpp (m) at rudder angle
+ * delta (rad) and propulsion ratio eta: u is the term algebra's surge
+ * perturbation u/U - 1, v' = v/U, r' = r L/U, u.' = u. L/U^2, v.' = v. L/U^2,
+ * r.' = r. L^2/U^2. The one state of an instant that the run analysis, the
+ * design rows and the campaign fit share. */
+void pmm_kinematics_state(const pmm_motion *m, double t, double U, double lpp, double delta, double eta,
+			  pmm_state *s);
 
 /* The same with the phase given: c1, s1 = cos, sin of omega (t - t0) for the
  * omega and t0 that every fitted signal of m shares (a caller stepping
