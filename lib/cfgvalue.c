@@ -4,7 +4,7 @@
 #include "cfgvalue.h"
 
 #include <pmm/error.h>
-#include <pmm/series.h>
+#include <pmm/number.h>
 #include <math.h>
 #include <stdio.h>
 #include <string.h>

@@ -8,7 +8,7 @@
  * to strtod on a NUL-terminated copy, so the result is always correctly
  * rounded. NaN, Inf and hexadecimal forms are refused: a log holding them is
  * damaged, and silently accepting them would poison every fit downstream. */
-#include <pmm/series.h>
+#include <pmm/number.h>
 
 #include <errno.h>
 #include <math.h>

@@ -16,6 +16,7 @@
 #include <pmm/sensitivity.h>
 #include <pmm/plot.h>
 #include <pmm/units.h>
+#include <pmm/number.h>
 #include <pmm/series.h>
 #include <pmm/mode.h>
 #include <pmm/campaign.h>
