@@ -8,12 +8,4 @@
 static const char *const procedure_names[PMM_FIT_PROCEDURE_COUNT] = {
 	[PMM_FIT_SEQUENTIAL] = "sequential", [PMM_FIT_JOINT] = "joint"};
 
-int pmm_campaign_fit_procedure_parse(const char *s)
-{
-	return pmm_name_index(s, procedure_names, PMM_FIT_PROCEDURE_COUNT);
-}
-
-const char *pmm_campaign_fit_procedure_name(int procedure)
-{
-	return pmm_name_at(procedure_names, PMM_FIT_PROCEDURE_COUNT, procedure);
-}
+PMM_NAME_PAIR(pmm_campaign_fit_procedure_parse, pmm_campaign_fit_procedure_name, procedure_names, PMM_FIT_PROCEDURE_COUNT)

@@ -37,15 +37,7 @@ static void block_free(mc_block *b)
 static const char *const method_names[PMM_MC_METHOD_COUNT] = {
 	[PMM_MC_COVARIANCE] = "covariance", [PMM_MC_BOOTSTRAP] = "bootstrap"};
 
-int pmm_mc_method_parse(const char *s)
-{
-	return pmm_name_index(s, method_names, PMM_MC_METHOD_COUNT);
-}
-
-const char *pmm_mc_method_name(int method)
-{
-	return pmm_name_at(method_names, PMM_MC_METHOD_COUNT, method);
-}
+PMM_NAME_PAIR(pmm_mc_method_parse, pmm_mc_method_name, method_names, PMM_MC_METHOD_COUNT)
 
 void pmm_mc_source_free(pmm_mc_source *s)
 {

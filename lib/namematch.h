@@ -24,6 +24,14 @@ int pmm_name_index(const char *s, const char *const *names, size_t n);
 /* names[i], or NULL when i is out of [0, n): behind every enum's _name. */
 const char *pmm_name_at(const char *const *names, size_t n, int i);
 
+/* Defines an enum's public pair over its table of names, indexed by value:
+ *   int PARSE(const char *s)    the value named s, or -1;
+ *   const char *NAME(int v)     v's name, or NULL out of [0, COUNT).
+ * (The declarations, with the names documented, are in include/pmm/.) */
+#define PMM_NAME_PAIR(PARSE, NAME, TABLE, COUNT)                          \
+	int PARSE(const char *s) { return pmm_name_index(s, TABLE, COUNT); } \
+	const char *NAME(int v) { return pmm_name_at(TABLE, COUNT, v); }
+
 #pragma GCC visibility pop
 
 #endif

@@ -31,15 +31,7 @@ int pmm_plot_man_kind_parse(const char *name)
 static const char *const unit_names[PMM_PLOT_UNIT_COUNT] = {
 	[PMM_PLOT_UNIT_M] = "m", [PMM_PLOT_UNIT_KM] = "km", [PMM_PLOT_UNIT_L] = "L"};
 
-int pmm_plot_length_unit_parse(const char *s)
-{
-	return pmm_name_index(s, unit_names, PMM_PLOT_UNIT_COUNT);
-}
-
-const char *pmm_plot_length_unit_name(int unit)
-{
-	return pmm_name_at(unit_names, PMM_PLOT_UNIT_COUNT, unit);
-}
+PMM_NAME_PAIR(pmm_plot_length_unit_parse, pmm_plot_length_unit_name, unit_names, PMM_PLOT_UNIT_COUNT)
 
 void pmm_plot_man_opts_default(pmm_plot_man_opts *o, int kind)
 {

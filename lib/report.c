@@ -35,15 +35,7 @@ const char *pmm_report_format_name(int format)
 static const char *const show_names[PMM_TABLE_SHOW_COUNT] = {
 	[PMM_TABLE_VALUES] = "values", [PMM_TABLE_SE] = "se", [PMM_TABLE_T] = "t"};
 
-int pmm_report_show_parse(const char *s)
-{
-	return pmm_name_index(s, show_names, PMM_TABLE_SHOW_COUNT);
-}
-
-const char *pmm_report_show_name(int show)
-{
-	return pmm_name_at(show_names, PMM_TABLE_SHOW_COUNT, show);
-}
+PMM_NAME_PAIR(pmm_report_show_parse, pmm_report_show_name, show_names, PMM_TABLE_SHOW_COUNT)
 
 void pmm_report_defaults(pmm_report_opts *o)
 {

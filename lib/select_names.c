@@ -12,22 +12,6 @@ static const char *const criterion_names[PMM_CRIT_COUNT] = {
 	[PMM_CRIT_ADJ_R2] = "adjr2", [PMM_CRIT_AIC] = "aic",     [PMM_CRIT_BIC] = "bic",
 	[PMM_CRIT_CP] = "cp",        [PMM_CRIT_PRESS] = "press"};
 
-int pmm_select_method_parse(const char *s)
-{
-	return pmm_name_index(s, method_names, PMM_SELECT_METHOD_COUNT);
-}
+PMM_NAME_PAIR(pmm_select_method_parse, pmm_select_method_name, method_names, PMM_SELECT_METHOD_COUNT)
 
-const char *pmm_select_method_name(int method)
-{
-	return pmm_name_at(method_names, PMM_SELECT_METHOD_COUNT, method);
-}
-
-int pmm_select_criterion_parse(const char *s)
-{
-	return pmm_name_index(s, criterion_names, PMM_CRIT_COUNT);
-}
-
-const char *pmm_select_criterion_name(int criterion)
-{
-	return pmm_name_at(criterion_names, PMM_CRIT_COUNT, criterion);
-}
+PMM_NAME_PAIR(pmm_select_criterion_parse, pmm_select_criterion_name, criterion_names, PMM_CRIT_COUNT)

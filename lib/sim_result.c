@@ -61,15 +61,7 @@ int pmm_sim_kind_parse(const char *name)
 static const char *const stepper_names[PMM_SIM_STEPPER_COUNT] = {
 	[PMM_SIM_RK8PD] = "rk8pd", [PMM_SIM_RKF45] = "rkf45", [PMM_SIM_RKCK] = "rkck"};
 
-int pmm_sim_stepper_parse(const char *s)
-{
-	return pmm_name_index(s, stepper_names, PMM_SIM_STEPPER_COUNT);
-}
-
-const char *pmm_sim_stepper_name(int stepper)
-{
-	return pmm_name_at(stepper_names, PMM_SIM_STEPPER_COUNT, stepper);
-}
+PMM_NAME_PAIR(pmm_sim_stepper_parse, pmm_sim_stepper_name, stepper_names, PMM_SIM_STEPPER_COUNT)
 
 void pmm_sim_result_init(pmm_sim_result *r)
 {

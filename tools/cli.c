@@ -6,6 +6,7 @@
 #include <pmm/analysis.h>
 #include <pmm/campaignfit.h>
 #include <pmm/parallel.h>
+#include <pmm/sim.h>
 
 #include <errno.h>
 #include <math.h>
@@ -78,6 +79,30 @@ int pmm_cli_parse_int(const char *s, long lo, long hi, long *out)
 		return -1;
 	*out = v;
 	return 0;
+}
+
+int pmm_cli_number(const char *cmd, const char *opt, const char *arg, double *v)
+{
+	if (pmm_cli_parse_double(arg, v))
+		return pmm_cli_usage_error(cmd, "%s: '%s' is not a number", opt, arg);
+	return 0;
+}
+
+int pmm_cli_sim_option(const char *cmd, int ch, const char *arg, pmm_sim_config *cfg)
+{
+	switch (ch) {
+	case PMM_CLI_SIM_RTOL: return pmm_cli_number(cmd, "--rtol", arg, &cfg->rtol);
+	case PMM_CLI_SIM_RUDDER_RATE: return pmm_cli_number(cmd, "--rudder-rate", arg, &cfg->rudder_rate);
+	case PMM_CLI_SIM_RUDDER_MAX: return pmm_cli_number(cmd, "--rudder-max", arg, &cfg->rudder_max);
+	case PMM_CLI_SIM_ENGINE_TIME: return pmm_cli_number(cmd, "--engine-time", arg, &cfg->engine_time);
+	case PMM_CLI_SIM_PAPER: cfg->paper_rigid_body = 1; return 0;
+	case PMM_CLI_SIM_MODEL_SCALE: cfg->full_scale = 0; return 0;
+	case PMM_CLI_SIM_STEPPER:
+		if ((cfg->stepper = pmm_sim_stepper_parse(arg)) < 0)
+			return pmm_cli_usage_error(cmd, "unknown stepper '%s' (rk8pd, rkf45 or rkck)", arg);
+		return 0;
+	default: return pmm_cli_usage_error(cmd, "bad option");
+	}
 }
 
 int pmm_cli_parse_threads(const char *cmd, const char *s, int *n)

@@ -97,8 +97,7 @@ static int parse_manoeuvre(const char *arg, pmm_mc_opts *o)
 
 static int num(const char *opt, const char *arg, double *v)
 {
-	return pmm_cli_parse_double(arg, v) ? pmm_cli_usage_error("mc", "%s: '%s' is not a number", opt, arg)
-					    : 0;
+	return pmm_cli_number("mc", opt, arg, v);
 }
 
 static int option(struct opts *o, int ch, const char *arg, int *nman_default)
@@ -131,8 +130,6 @@ static int option(struct opts *o, int ch, const char *arg, int *nman_default)
 	case 'V': return num("--speed", arg, &o->speed_kn);
 	case 'P':
 		return pmm_cli_parse_procedure("mc", arg, &o->procedure);
-	case 'R': return num("--rudder-rate", arg, &o->mc.cfg.rudder_rate);
-	case 't': return num("--rtol", arg, &o->mc.cfg.rtol);
 	case 'f':
 		return pmm_cli_parse_format("mc", arg, PMM_CLI_FORMATS_TABLE, &o->fmt);
 	case 'v': o->values = arg; return 0;
@@ -141,7 +138,7 @@ static int option(struct opts *o, int ch, const char *arg, int *nman_default)
 	case 'U': o->measurement = 1; return 0;
 	case 'I': o->inputs = arg; return 0;
 	case 'h': fputs(usage_text, stdout); return -1;
-	default: return pmm_cli_usage_error("mc", "bad option");
+	default: return pmm_cli_sim_option("mc", ch, arg, &o->mc.cfg);
 	}
 }
 
@@ -152,7 +149,7 @@ static int parse_args(int argc, char **argv, struct opts *o)
 		{"seed", required_argument, NULL, 'S'}, {"threads", required_argument, NULL, 'j'},
 		{"depth", required_argument, NULL, 'd'}, {"manoeuvre", required_argument, NULL, 'm'},
 		{"speed", required_argument, NULL, 'V'}, {"procedure", required_argument, NULL, 'P'},
-		{"rudder-rate", required_argument, NULL, 'R'}, {"rtol", required_argument, NULL, 't'},
+		{"rudder-rate", required_argument, NULL, PMM_CLI_SIM_RUDDER_RATE}, {"rtol", required_argument, NULL, 't'},
 		{"format", required_argument, NULL, 'f'}, {"values", required_argument, NULL, 'v'},
 		{"quiet", no_argument, NULL, 'q'}, {"help", no_argument, NULL, 'h'},
 		{"comments", no_argument, NULL, 'C'},

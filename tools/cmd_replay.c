@@ -52,7 +52,7 @@ static int parse_args(int argc, char **argv, struct opts *o)
 	static const struct option longopts[] = {
 		{"depth", required_argument, NULL, 'd'}, {"output", required_argument, NULL, 'o'},
 		{"format", required_argument, NULL, 'f'}, {"rtol", required_argument, NULL, 't'},
-		{"paper-rigid-body", no_argument, NULL, 'P'}, {"help", no_argument, NULL, 'h'},
+		{"paper-rigid-body", no_argument, NULL, PMM_CLI_SIM_PAPER}, {"help", no_argument, NULL, 'h'},
 		{NULL, 0, NULL, 0}};
 	static const char *const outs[] = {"summary", "errors", "measures", "series"};
 	int ch;
@@ -79,18 +79,12 @@ static int parse_args(int argc, char **argv, struct opts *o)
 			if (pmm_cli_parse_format("replay", optarg, PMM_CLI_FORMATS_TABLE, &o->fmt))
 				return PMM_EXIT_USAGE;
 			break;
-		case 't':
-			if (pmm_cli_parse_double(optarg, &o->cfg.rtol))
-				return pmm_cli_usage_error("replay", "--rtol: '%s' is not a number", optarg);
-			break;
-		case 'P':
-			o->cfg.paper_rigid_body = 1;
-			break;
 		case 'h':
 			fputs(usage_text, stdout);
 			return -1;
 		default:
-			return pmm_cli_usage_error("replay", "bad option");
+			if (pmm_cli_sim_option("replay", ch, optarg, &o->cfg))
+				return PMM_EXIT_USAGE;
 		}
 	}
 	if (argc - optind != 2)

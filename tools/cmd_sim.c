@@ -86,9 +86,7 @@ struct opts {
 
 static int parse_num(const char *opt, const char *arg, double *v)
 {
-	if (pmm_cli_parse_double(arg, v))
-		return pmm_cli_usage_error("sim", "%s: '%s' is not a number", opt, arg);
-	return 0;
+	return pmm_cli_number("sim", opt, arg, v);
 }
 
 static int parse_side(const char *arg, int *side)
@@ -115,23 +113,22 @@ static int parse_choice(const char *arg, const char *const *names, int n, int *o
 	return pmm_cli_usage_error("sim", "unknown %s '%s'", what, arg);
 }
 
-enum { O_RATIO = 256, O_MODEL_SCALE, O_OVERSHOOTS, O_HEADING, O_RATE, O_SPMAX, O_SPSTEP,
-       O_HOLD, O_RRATE, O_RMAX, O_ETIME, O_PAPER, O_STEPPER, O_DT, O_COMMENTS };
+enum { O_RATIO = 256, O_OVERSHOOTS, O_HEADING, O_RATE, O_SPMAX, O_SPSTEP, O_HOLD, O_DT, O_COMMENTS };
 
 static const struct option longopts[] = {
 	{"depth", required_argument, NULL, 'd'}, {"speed", required_argument, NULL, 'V'},
 	{"speed-ratio", required_argument, NULL, O_RATIO},
-	{"model-scale", no_argument, NULL, O_MODEL_SCALE}, {"side", required_argument, NULL, 's'},
+	{"model-scale", no_argument, NULL, PMM_CLI_SIM_MODEL_SCALE}, {"side", required_argument, NULL, 's'},
 	{"rudder", required_argument, NULL, 'r'}, {"psi", required_argument, NULL, 'p'},
 	{"overshoots", required_argument, NULL, O_OVERSHOOTS},
 	{"heading", required_argument, NULL, O_HEADING}, {"rate", required_argument, NULL, O_RATE},
 	{"spiral-max", required_argument, NULL, O_SPMAX},
 	{"spiral-step", required_argument, NULL, O_SPSTEP}, {"hold", required_argument, NULL, O_HOLD},
-	{"rudder-rate", required_argument, NULL, O_RRATE},
-	{"rudder-max", required_argument, NULL, O_RMAX},
-	{"engine-time", required_argument, NULL, O_ETIME},
-	{"paper-rigid-body", no_argument, NULL, O_PAPER}, {"rtol", required_argument, NULL, 't'},
-	{"stepper", required_argument, NULL, O_STEPPER}, {"output", required_argument, NULL, 'o'},
+	{"rudder-rate", required_argument, NULL, PMM_CLI_SIM_RUDDER_RATE},
+	{"rudder-max", required_argument, NULL, PMM_CLI_SIM_RUDDER_MAX},
+	{"engine-time", required_argument, NULL, PMM_CLI_SIM_ENGINE_TIME},
+	{"paper-rigid-body", no_argument, NULL, PMM_CLI_SIM_PAPER}, {"rtol", required_argument, NULL, 't'},
+	{"stepper", required_argument, NULL, PMM_CLI_SIM_STEPPER}, {"output", required_argument, NULL, 'o'},
 	{"format", required_argument, NULL, 'f'}, {"dt", required_argument, NULL, O_DT},
 	{"help", no_argument, NULL, 'h'}, {"comments", no_argument, NULL, O_COMMENTS}, {NULL, 0, NULL, 0}};
 
@@ -144,7 +141,6 @@ static int option(struct opts *o, int ch, const char *arg)
 	case 'd': o->have_depth = 1; return parse_num("--depth", arg, &o->depth);
 	case 'V': return parse_num("--speed", arg, &o->speed_kn);
 	case O_RATIO: return parse_num("--speed-ratio", arg, &o->speed_ratio);
-	case O_MODEL_SCALE: o->cfg.full_scale = 0; return 0;
 	case 's': return parse_side(arg, &o->sides);
 	case 'r': o->set_rudder = 1; return parse_num("--rudder", arg, &o->rudder);
 	case 'p': return parse_num("--psi", arg, &o->m.psi);
@@ -158,15 +154,6 @@ static int option(struct opts *o, int ch, const char *arg)
 	case O_SPMAX: o->set_spiral_max = 1; return parse_num("--spiral-max", arg, &o->spiral_max);
 	case O_SPSTEP: o->set_spiral_step = 1; return parse_num("--spiral-step", arg, &o->spiral_step);
 	case O_HOLD: o->set_hold = 1; return parse_num("--hold", arg, &o->hold);
-	case O_RRATE: return parse_num("--rudder-rate", arg, &o->cfg.rudder_rate);
-	case O_RMAX: return parse_num("--rudder-max", arg, &o->cfg.rudder_max);
-	case O_ETIME: return parse_num("--engine-time", arg, &o->cfg.engine_time);
-	case O_PAPER: o->cfg.paper_rigid_body = 1; return 0;
-	case 't': return parse_num("--rtol", arg, &o->cfg.rtol);
-	case O_STEPPER:
-		if ((o->cfg.stepper = pmm_sim_stepper_parse(arg)) < 0)
-			return pmm_cli_usage_error("sim", "unknown stepper '%s' (rk8pd, rkf45 or rkck)", arg);
-		return 0;
 	case 'o': return parse_choice(arg, outs, 5, &o->out, "output");
 	case 'f':
 		return pmm_cli_parse_format("sim", arg, PMM_CLI_FORMATS_TABLE, &o->fmt);
@@ -178,7 +165,7 @@ static int option(struct opts *o, int ch, const char *arg)
 		o->dt = v;
 		return 0;
 	case 'h': fputs(usage_text, stdout); return -1;
-	default: return pmm_cli_usage_error("sim", "bad option");
+	default: return pmm_cli_sim_option("sim", ch, arg, &o->cfg);
 	}
 }
 

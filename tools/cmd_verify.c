@@ -51,8 +51,8 @@ static int parse_args(int argc, char **argv, struct opts *o)
 {
 	static const struct option longopts[] = {
 		{"format", required_argument, NULL, 'f'}, {"rtol", required_argument, NULL, 't'},
-		{"rudder-rate", required_argument, NULL, 'R'},
-		{"paper-rigid-body", no_argument, NULL, 'P'}, {"help", no_argument, NULL, 'h'},
+		{"rudder-rate", required_argument, NULL, PMM_CLI_SIM_RUDDER_RATE},
+		{"paper-rigid-body", no_argument, NULL, PMM_CLI_SIM_PAPER}, {"help", no_argument, NULL, 'h'},
 		{"comments", no_argument, NULL, 'C'},
 		{NULL, 0, NULL, 0}};
 	int ch;
@@ -66,22 +66,12 @@ static int parse_args(int argc, char **argv, struct opts *o)
 			if (pmm_cli_parse_format("verify", optarg, PMM_CLI_FORMATS_TABLE, &o->fmt))
 				return PMM_EXIT_USAGE;
 			break;
-		case 't':
-			if (pmm_cli_parse_double(optarg, &o->cfg.rtol))
-				return pmm_cli_usage_error("verify", "--rtol: '%s' is not a number", optarg);
-			break;
-		case 'R':
-			if (pmm_cli_parse_double(optarg, &o->cfg.rudder_rate))
-				return pmm_cli_usage_error("verify", "--rudder-rate: '%s' is not a number", optarg);
-			break;
-		case 'P':
-			o->cfg.paper_rigid_body = 1;
-			break;
 		case 'h':
 			fputs(usage_text, stdout);
 			return -1;
 		default:
-			return pmm_cli_usage_error("verify", "bad option");
+			if (pmm_cli_sim_option("verify", ch, optarg, &o->cfg))
+				return PMM_EXIT_USAGE;
 		}
 	}
 	if (argc - optind != 2)

@@ -42,6 +42,28 @@ int pmm_cli_parse_format(const char *cmd, const char *s, unsigned offered, pmm_r
 /* --procedure sequential|joint into *procedure (PMM_FIT_*); a usage error otherwise. */
 int pmm_cli_parse_procedure(const char *cmd, const char *s, int *procedure);
 
+/* "OPT: 'ARG' is not a number" unless arg is a finite number, into *v:
+ * returns 0, or 2 after the usage error of command cmd. */
+int pmm_cli_number(const char *cmd, const char *opt, const char *arg, double *v);
+
+/* The simulator options shared by the commands that sail a model (sim,
+ * verify, replay, mc), as getopt codes for their option tables: -t/--rtol
+ * and the long options below, each into its field of pmm_sim_config. */
+enum {
+	PMM_CLI_SIM_RTOL = 't',         /* -t, --rtol TOL */
+	PMM_CLI_SIM_RUDDER_RATE = 0x300, /* --rudder-rate R, deg/s full scale */
+	PMM_CLI_SIM_RUDDER_MAX,         /* --rudder-max D, deg */
+	PMM_CLI_SIM_ENGINE_TIME,        /* --engine-time T, s full scale */
+	PMM_CLI_SIM_PAPER,              /* --paper-rigid-body */
+	PMM_CLI_SIM_STEPPER,            /* --stepper rk8pd|rkf45|rkck */
+	PMM_CLI_SIM_MODEL_SCALE         /* --model-scale */
+};
+/* Parses simulator option ch (with its argument) into cfg: returns 0, or 2
+ * after a usage error of command cmd; any other ch (getopt's '?' too) is
+ * the usage error "bad option". A command's default case. */
+struct pmm_sim_config;
+int pmm_cli_sim_option(const char *cmd, int ch, const char *arg, struct pmm_sim_config *cfg);
+
 /* Parses --threads N (1..PMM_MAX_THREADS) into *n and returns 0; otherwise
  * prints the usage error of command cmd and returns 2. */
 int pmm_cli_parse_threads(const char *cmd, const char *s, int *n);
