@@ -3,7 +3,7 @@
  * spells them. */
 #include <pmm/campaignfit.h>
 
-#include "namematch.h"
+#include "names.h"
 
 static const char *const procedure_names[PMM_FIT_PROCEDURE_COUNT] = {
 	[PMM_FIT_SEQUENTIAL] = "sequential", [PMM_FIT_JOINT] = "joint"};

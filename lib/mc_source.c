@@ -13,7 +13,7 @@
  * stages' data are different runs, so z_S and z_D are independent). The
  * joint covariance is then Cov(b_D) = S_D + G S_S G', Cov(b_D, b_S) = -G S_S. */
 #include "mc_private.h"
-#include "namematch.h"
+#include "names.h"
 
 #include <gsl/gsl_eigen.h>
 #include <gsl/gsl_linalg.h>

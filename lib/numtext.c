@@ -1,7 +1,7 @@
 /* Numbers and text fields for data files: the shortest decimal text that
  * reads back to the same double, and CSV quoting. One home for how every CSV
  * that pmm writes spells a number (docs/outputs.md). */
-#include <pmm/report.h>
+#include <pmm/number.h>
 
 #include <math.h>
 #include <stdlib.h>

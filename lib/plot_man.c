@@ -6,7 +6,7 @@
  * (pmm/trials.h) that match a block's manoeuvre, depth and side are drawn as
  * thin reference lines: advance and tactical diameter on the track, the
  * first overshoot on the zig-zag heading. */
-#include "namematch.h"
+#include "names.h"
 #include "plot_private.h"
 
 #include <pmm/trials.h>

@@ -4,7 +4,7 @@
  * choice. Insignificant terms carry a '*' (Markdown and LaTeX: emphasis). */
 #include <pmm/report.h>
 
-#include "namematch.h"
+#include "names.h"
 
 #include <math.h>
 #include <string.h>

@@ -2,7 +2,7 @@
  * options of `pmm fit` spell them. */
 #include <pmm/select.h>
 
-#include "namematch.h"
+#include "names.h"
 
 static const char *const method_names[PMM_SELECT_METHOD_COUNT] = {
 	[PMM_SELECT_NONE] = "none",         [PMM_SELECT_BACKWARD] = "backward", [PMM_SELECT_FORWARD] = "forward",

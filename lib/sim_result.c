@@ -1,7 +1,7 @@
 /* Defaults of a run and of each manoeuvre, the manoeuvre names and the
  * result container (named measures, history, events, spiral points). The
  * entry point pmm_sim_run is lib/sim_manoeuvre.c's. */
-#include "namematch.h"
+#include "names.h"
 #include "sim_private.h"
 
 #include <math.h>

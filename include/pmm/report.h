@@ -10,6 +10,7 @@
 
 #include <pmm/design.h>
 #include <pmm/model.h>
+#include <pmm/number.h>
 #include <pmm/select.h>
 #include <stdio.h>
 
@@ -20,26 +21,6 @@ typedef enum pmm_report_format {
 	PMM_REPORT_LATEX,
 	PMM_REPORT_FORMAT_COUNT
 } pmm_report_format;
-
-/* Longest text pmm_report_real writes, with its NUL. */
-#define PMM_REAL_TEXT_MAX 32
-
-/* Writes v into buf as the shortest text that strtod reads back to the same
- * double ("%.Ng" with the smallest N from 1 to 17 that round-trips), the way
- * numbers go into every data file pmm writes (docs/outputs.md): 25 as "25",
- * 0.1 as "0.1", 1/3 as "0.33333333333333331". NaN is written as the empty
- * string (a missing value, NA to pandas and R), infinities as "Inf" and
- * "-Inf" (what pandas and R read as infinities). Returns buf; size is at
- * least PMM_REAL_TEXT_MAX. */
-char *pmm_report_real(char *buf, size_t size, double v);
-
-/* Writes pmm_report_real's text of v to f. Returns what fputs returns. */
-int pmm_report_put_real(FILE *f, double v);
-
-/* Writes s to f as one CSV field (RFC 4180): as it is when it holds no comma,
- * quote, newline or leading/trailing space, else in double quotes with its
- * quotes doubled. */
-int pmm_report_put_field(FILE *f, const char *s);
 
 /* The output format of every report the library writes and of every table
  * the pmm program prints (one type for both). _parse reads "text",
