@@ -9,27 +9,22 @@
 #include <math.h>
 #include <string.h>
 
+static const char *const format_names[PMM_REPORT_FORMAT_COUNT] = {
+	[PMM_REPORT_TEXT] = "text", [PMM_REPORT_MARKDOWN] = "markdown", [PMM_REPORT_CSV] = "csv",
+	[PMM_REPORT_LATEX] = "latex"};
+/* the short spellings a command line also takes */
+static const char *const format_aliases[PMM_REPORT_FORMAT_COUNT] = {[PMM_REPORT_MARKDOWN] = "md",
+								    [PMM_REPORT_LATEX] = "tex"};
+
 int pmm_report_format_parse(const char *s)
 {
-	if (!s)
-		return -1;
-	if (!strcmp(s, "text"))
-		return PMM_REPORT_TEXT;
-	if (!strcmp(s, "markdown") || !strcmp(s, "md"))
-		return PMM_REPORT_MARKDOWN;
-	if (!strcmp(s, "csv"))
-		return PMM_REPORT_CSV;
-	if (!strcmp(s, "latex") || !strcmp(s, "tex"))
-		return PMM_REPORT_LATEX;
-	return -1;
+	int f = pmm_name_index(s, format_names, PMM_REPORT_FORMAT_COUNT);
+	return f >= 0 ? f : pmm_name_index(s, format_aliases, PMM_REPORT_FORMAT_COUNT);
 }
 
 const char *pmm_report_format_name(int format)
 {
-	static const char *const names[PMM_REPORT_FORMAT_COUNT] = {
-		[PMM_REPORT_TEXT] = "text", [PMM_REPORT_MARKDOWN] = "markdown",
-		[PMM_REPORT_CSV] = "csv", [PMM_REPORT_LATEX] = "latex"};
-	return pmm_name_at(names, PMM_REPORT_FORMAT_COUNT, format);
+	return pmm_name_at(format_names, PMM_REPORT_FORMAT_COUNT, format);
 }
 
 static const char *const show_names[PMM_TABLE_SHOW_COUNT] = {

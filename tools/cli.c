@@ -88,9 +88,12 @@ int pmm_cli_number(const char *cmd, const char *opt, const char *arg, double *v)
 	return 0;
 }
 
-int pmm_cli_sim_option(const char *cmd, int ch, const char *arg, pmm_sim_config *cfg)
+int pmm_cli_sail_option(const char *cmd, int ch, const char *arg, const char *usage, pmm_report_format *fmt,
+			pmm_sim_config *cfg)
 {
 	switch (ch) {
+	case 'f': return pmm_cli_parse_format(cmd, arg, PMM_CLI_FORMATS_TABLE, fmt);
+	case 'h': fputs(usage, stdout); return -1;
 	case PMM_CLI_SIM_RTOL: return pmm_cli_number(cmd, "--rtol", arg, &cfg->rtol);
 	case PMM_CLI_SIM_RUDDER_RATE: return pmm_cli_number(cmd, "--rudder-rate", arg, &cfg->rudder_rate);
 	case PMM_CLI_SIM_RUDDER_MAX: return pmm_cli_number(cmd, "--rudder-max", arg, &cfg->rudder_max);

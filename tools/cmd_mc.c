@@ -130,15 +130,12 @@ static int option(struct opts *o, int ch, const char *arg, int *nman_default)
 	case 'V': return num("--speed", arg, &o->speed_kn);
 	case 'P':
 		return pmm_cli_parse_procedure("mc", arg, &o->procedure);
-	case 'f':
-		return pmm_cli_parse_format("mc", arg, PMM_CLI_FORMATS_TABLE, &o->fmt);
 	case 'v': o->values = arg; return 0;
 	case 'C': o->comments = 1; return 0;
 	case 'q': o->quiet = 1; return 0;
 	case 'U': o->measurement = 1; return 0;
 	case 'I': o->inputs = arg; return 0;
-	case 'h': fputs(usage_text, stdout); return -1;
-	default: return pmm_cli_sim_option("mc", ch, arg, &o->mc.cfg);
+	default: return pmm_cli_sail_option("mc", ch, arg, usage_text, &o->fmt, &o->mc.cfg);
 	}
 }
 

@@ -75,16 +75,11 @@ static int parse_args(int argc, char **argv, struct opts *o)
 			o->out = k;
 			break;
 		}
-		case 'f':
-			if (pmm_cli_parse_format("replay", optarg, PMM_CLI_FORMATS_TABLE, &o->fmt))
-				return PMM_EXIT_USAGE;
-			break;
-		case 'h':
-			fputs(usage_text, stdout);
-			return -1;
-		default:
-			if (pmm_cli_sim_option("replay", ch, optarg, &o->cfg))
-				return PMM_EXIT_USAGE;
+		default: {
+			int st = pmm_cli_sail_option("replay", ch, optarg, usage_text, &o->fmt, &o->cfg);
+			if (st)
+				return st;
+		}
 		}
 	}
 	if (argc - optind != 2)

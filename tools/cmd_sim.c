@@ -155,8 +155,6 @@ static int option(struct opts *o, int ch, const char *arg)
 	case O_SPSTEP: o->set_spiral_step = 1; return parse_num("--spiral-step", arg, &o->spiral_step);
 	case O_HOLD: o->set_hold = 1; return parse_num("--hold", arg, &o->hold);
 	case 'o': return parse_choice(arg, outs, 5, &o->out, "output");
-	case 'f':
-		return pmm_cli_parse_format("sim", arg, PMM_CLI_FORMATS_TABLE, &o->fmt);
 	case O_COMMENTS: o->comments = 1; return 0;
 	case O_DT:
 		o->have_dt = 1;
@@ -164,8 +162,7 @@ static int option(struct opts *o, int ch, const char *arg)
 			return 2;
 		o->dt = v;
 		return 0;
-	case 'h': fputs(usage_text, stdout); return -1;
-	default: return pmm_cli_sim_option("sim", ch, arg, &o->cfg);
+	default: return pmm_cli_sail_option("sim", ch, arg, usage_text, &o->fmt, &o->cfg);
 	}
 }
 

@@ -62,16 +62,11 @@ static int parse_args(int argc, char **argv, struct opts *o)
 		case 'C':
 			o->comments = 1;
 			break;
-		case 'f':
-			if (pmm_cli_parse_format("verify", optarg, PMM_CLI_FORMATS_TABLE, &o->fmt))
-				return PMM_EXIT_USAGE;
-			break;
-		case 'h':
-			fputs(usage_text, stdout);
-			return -1;
-		default:
-			if (pmm_cli_sim_option("verify", ch, optarg, &o->cfg))
-				return PMM_EXIT_USAGE;
+		default: {
+			int st = pmm_cli_sail_option("verify", ch, optarg, usage_text, &o->fmt, &o->cfg);
+			if (st)
+				return st;
+		}
 		}
 	}
 	if (argc - optind != 2)

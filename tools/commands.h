@@ -58,11 +58,14 @@ enum {
 	PMM_CLI_SIM_STEPPER,            /* --stepper rk8pd|rkf45|rkck */
 	PMM_CLI_SIM_MODEL_SCALE         /* --model-scale */
 };
-/* Parses simulator option ch (with its argument) into cfg: returns 0, or 2
- * after a usage error of command cmd; any other ch (getopt's '?' too) is
- * the usage error "bad option". A command's default case. */
+/* The options every command that sails a model shares, its default case:
+ * -f/--format FMT (csv, text or markdown) into *fmt, -h/--help (prints
+ * usage, returns -1) and the simulator options above into cfg. Returns 0,
+ * -1 after the help, or 2 after a usage error of command cmd; any other ch
+ * (getopt's '?' too) is the usage error "bad option". */
 struct pmm_sim_config;
-int pmm_cli_sim_option(const char *cmd, int ch, const char *arg, struct pmm_sim_config *cfg);
+int pmm_cli_sail_option(const char *cmd, int ch, const char *arg, const char *usage, pmm_report_format *fmt,
+			struct pmm_sim_config *cfg);
 
 /* Parses --threads N (1..PMM_MAX_THREADS) into *n and returns 0; otherwise
  * prints the usage error of command cmd and returns 2. */
