@@ -13,6 +13,7 @@
  * stages' data are different runs, so z_S and z_D are independent). The
  * joint covariance is then Cov(b_D) = S_D + G S_S G', Cov(b_D, b_S) = -G S_S. */
 #include "mc_private.h"
+#include "names.h"
 
 #include <gsl/gsl_eigen.h>
 #include <gsl/gsl_linalg.h>
@@ -32,6 +33,11 @@ static void block_free(mc_block *b)
 	free(b->H);
 	free(b->G);
 }
+
+static const char *const method_names[PMM_MC_METHOD_COUNT] = {
+	[PMM_MC_COVARIANCE] = "covariance", [PMM_MC_BOOTSTRAP] = "bootstrap"};
+
+PMM_NAME_PAIR(pmm_mc_method_parse, pmm_mc_method_name, method_names, PMM_MC_METHOD_COUNT)
 
 void pmm_mc_source_free(pmm_mc_source *s)
 {

@@ -4,23 +4,33 @@
  * choice. Insignificant terms carry a '*' (Markdown and LaTeX: emphasis). */
 #include <pmm/report.h>
 
+#include "names.h"
+
 #include <math.h>
 #include <string.h>
 
+static const char *const format_names[PMM_REPORT_FORMAT_COUNT] = {
+	[PMM_REPORT_TEXT] = "text", [PMM_REPORT_MARKDOWN] = "markdown", [PMM_REPORT_CSV] = "csv",
+	[PMM_REPORT_LATEX] = "latex"};
+/* the short spellings a command line also takes */
+static const char *const format_aliases[PMM_REPORT_FORMAT_COUNT] = {[PMM_REPORT_MARKDOWN] = "md",
+								    [PMM_REPORT_LATEX] = "tex"};
+
 int pmm_report_format_parse(const char *s)
 {
-	if (!s)
-		return -1;
-	if (!strcmp(s, "text"))
-		return PMM_REPORT_TEXT;
-	if (!strcmp(s, "markdown") || !strcmp(s, "md"))
-		return PMM_REPORT_MARKDOWN;
-	if (!strcmp(s, "csv"))
-		return PMM_REPORT_CSV;
-	if (!strcmp(s, "latex") || !strcmp(s, "tex"))
-		return PMM_REPORT_LATEX;
-	return -1;
+	int f = pmm_name_index(s, format_names, PMM_REPORT_FORMAT_COUNT);
+	return f >= 0 ? f : pmm_name_index(s, format_aliases, PMM_REPORT_FORMAT_COUNT);
 }
+
+const char *pmm_report_format_name(int format)
+{
+	return pmm_name_at(format_names, PMM_REPORT_FORMAT_COUNT, format);
+}
+
+static const char *const show_names[PMM_TABLE_SHOW_COUNT] = {
+	[PMM_TABLE_VALUES] = "values", [PMM_TABLE_SE] = "se", [PMM_TABLE_T] = "t"};
+
+PMM_NAME_PAIR(pmm_report_show_parse, pmm_report_show_name, show_names, PMM_TABLE_SHOW_COUNT)
 
 void pmm_report_defaults(pmm_report_opts *o)
 {

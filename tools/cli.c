@@ -6,6 +6,7 @@
 #include <pmm/analysis.h>
 #include <pmm/campaignfit.h>
 #include <pmm/parallel.h>
+#include <pmm/sim.h>
 
 #include <errno.h>
 #include <math.h>
@@ -80,6 +81,33 @@ int pmm_cli_parse_int(const char *s, long lo, long hi, long *out)
 	return 0;
 }
 
+int pmm_cli_number(const char *cmd, const char *opt, const char *arg, double *v)
+{
+	if (pmm_cli_parse_double(arg, v))
+		return pmm_cli_usage_error(cmd, "%s: '%s' is not a number", opt, arg);
+	return 0;
+}
+
+int pmm_cli_sail_option(const char *cmd, int ch, const char *arg, const char *usage, pmm_report_format *fmt,
+			pmm_sim_config *cfg)
+{
+	switch (ch) {
+	case 'f': return pmm_cli_parse_format(cmd, arg, PMM_CLI_FORMATS_TABLE, fmt);
+	case 'h': fputs(usage, stdout); return -1;
+	case PMM_CLI_SIM_RTOL: return pmm_cli_number(cmd, "--rtol", arg, &cfg->rtol);
+	case PMM_CLI_SIM_RUDDER_RATE: return pmm_cli_number(cmd, "--rudder-rate", arg, &cfg->rudder_rate);
+	case PMM_CLI_SIM_RUDDER_MAX: return pmm_cli_number(cmd, "--rudder-max", arg, &cfg->rudder_max);
+	case PMM_CLI_SIM_ENGINE_TIME: return pmm_cli_number(cmd, "--engine-time", arg, &cfg->engine_time);
+	case PMM_CLI_SIM_PAPER: cfg->paper_rigid_body = 1; return 0;
+	case PMM_CLI_SIM_MODEL_SCALE: cfg->full_scale = 0; return 0;
+	case PMM_CLI_SIM_STEPPER:
+		if ((cfg->stepper = pmm_sim_stepper_parse(arg)) < 0)
+			return pmm_cli_usage_error(cmd, "unknown stepper '%s' (rk8pd, rkf45 or rkck)", arg);
+		return 0;
+	default: return pmm_cli_usage_error(cmd, "bad option");
+	}
+}
+
 int pmm_cli_parse_threads(const char *cmd, const char *s, int *n)
 {
 	long v;
@@ -89,27 +117,39 @@ int pmm_cli_parse_threads(const char *cmd, const char *s, int *n)
 	return 0;
 }
 
-int pmm_cli_parse_format(const char *cmd, const char *s, enum pmm_cli_fmt *fmt)
+int pmm_cli_parse_format(const char *cmd, const char *s, unsigned offered, pmm_report_format *fmt)
 {
-	if (!strcmp(s, "csv"))
-		*fmt = FMT_CSV;
-	else if (!strcmp(s, "text"))
-		*fmt = FMT_TEXT;
-	else if (!strcmp(s, "markdown") || !strcmp(s, "md"))
-		*fmt = FMT_MD;
-	else
-		return pmm_cli_usage_error(cmd, "unknown format '%s' (csv, text or markdown)", s);
-	return 0;
+	/* the offered names in the order of the messages: csv, text, markdown, latex */
+	static const pmm_report_format order[] = {PMM_REPORT_CSV, PMM_REPORT_TEXT, PMM_REPORT_MARKDOWN,
+						  PMM_REPORT_LATEX};
+	int f = pmm_report_format_parse(s);
+	if (f >= 0 && (offered & PMM_CLI_FORMAT(f))) {
+		*fmt = (pmm_report_format)f;
+		return 0;
+	}
+	char list[64] = "";
+	size_t n = 0, k = 0;
+	for (size_t i = 0; i < sizeof order / sizeof order[0]; i++)
+		n += (offered & PMM_CLI_FORMAT(order[i])) != 0;
+	for (size_t i = 0; i < sizeof order / sizeof order[0]; i++) {
+		if (!(offered & PMM_CLI_FORMAT(order[i])))
+			continue;
+		size_t len = strlen(list);
+		snprintf(list + len, sizeof list - len, "%s%s", k == 0 ? "" : k + 1 == n ? " or " : ", ",
+			 pmm_report_format_name(order[i]));
+		k++;
+	}
+	if (f < 0)
+		return pmm_cli_usage_error(cmd, "unknown format '%s' (%s)", s, list);
+	return pmm_cli_usage_error(cmd, "format '%s' is not offered here (%s)", s, list);
 }
 
 int pmm_cli_parse_procedure(const char *cmd, const char *s, int *procedure)
 {
-	if (!strcmp(s, "sequential"))
-		*procedure = PMM_FIT_SEQUENTIAL;
-	else if (!strcmp(s, "joint"))
-		*procedure = PMM_FIT_JOINT;
-	else
+	int p = pmm_campaign_fit_procedure_parse(s);
+	if (p < 0)
 		return pmm_cli_usage_error(cmd, "--procedure: unknown procedure '%s' (sequential or joint)", s);
+	*procedure = p;
 	return 0;
 }
 

@@ -150,17 +150,11 @@ enum { OPT_PENTER = 256, OPT_PREMOVE, OPT_HIER, OPT_NOPARITY, OPT_FIN, OPT_FOUT,
  * --hierarchy, --no-parity, --force-in, --force-out. */
 static int selection_option(int ch, struct opts *o)
 {
-	static const char *const methods[] = {"none", "backward", "forward", "stepwise", "subsets"};
-	static const char *const crits[] = {"adjr2", "aic", "bic", "cp", "press"};
 	double v;
 	switch (ch) {
 	case 's':
 	case 'c': {
-		const char *const *names = ch == 's' ? methods : crits;
-		int found = -1;
-		for (int i = 0; i < 5; i++)
-			if (!strcmp(optarg, names[i]))
-				found = i;
+		int found = ch == 's' ? pmm_select_method_parse(optarg) : pmm_select_criterion_parse(optarg);
 		if (found < 0)
 			return pmm_cli_usage_error("fit", "unknown %s '%s'", ch == 's' ? "selection method" : "criterion", optarg);
 		if (ch == 's')
@@ -211,13 +205,7 @@ static int all_option(int ch, struct opts *o)
 		o->output = optarg;
 		return 0;
 	case OPT_SHOW:
-		if (!strcmp(optarg, "values"))
-			o->show = PMM_TABLE_VALUES;
-		else if (!strcmp(optarg, "se"))
-			o->show = PMM_TABLE_SE;
-		else if (!strcmp(optarg, "t"))
-			o->show = PMM_TABLE_T;
-		else
+		if ((o->show = pmm_report_show_parse(optarg)) < 0)
 			return pmm_cli_usage_error("fit", "unknown --show '%s' (values, se, t)", optarg);
 		return 0;
 	case OPT_REPORTS:
@@ -289,8 +277,8 @@ static int io_option(int ch, struct opts *o)
 		o->response = optarg;
 		return 0;
 	case 'f':
-		if ((int)(o->rep.format = (pmm_report_format)pmm_report_format_parse(optarg)) < 0)
-			return pmm_cli_usage_error("fit", "unknown format '%s' (text, markdown, csv, latex)", optarg);
+		if (pmm_cli_parse_format("fit", optarg, PMM_CLI_FORMATS_ALL, &o->rep.format))
+			return PMM_EXIT_USAGE;
 		return 0;
 	case OPT_VIF:
 		o->rep.show_vif = 1;

@@ -3,6 +3,7 @@
 #define PMM_TOOLS_COMMANDS_H
 
 #include <pmm/error.h>
+#include <pmm/report.h>
 #include <stdio.h>
 
 struct pmm_command {
@@ -26,14 +27,45 @@ int cmd_plot(int argc, char **argv);
 int cmd_check(int argc, char **argv);
 int cmd_uncertainty(int argc, char **argv);
 
-/* Output formats of the commands that write tables. */
-enum pmm_cli_fmt { FMT_CSV = 0, FMT_TEXT = 1, FMT_MD = 2 };
+/* Output formats: the library's one type, pmm_report_format (pmm/report.h).
+ * A command offers a set of them, a mask of PMM_CLI_FORMAT(f) bits. */
+#define PMM_CLI_FORMAT(f) (1u << (unsigned)(f))
+/* csv, text and markdown: the set of the commands that write tables */
+#define PMM_CLI_FORMATS_TABLE \
+	(PMM_CLI_FORMAT(PMM_REPORT_CSV) | PMM_CLI_FORMAT(PMM_REPORT_TEXT) | PMM_CLI_FORMAT(PMM_REPORT_MARKDOWN))
+#define PMM_CLI_FORMATS_ALL (PMM_CLI_FORMATS_TABLE | PMM_CLI_FORMAT(PMM_REPORT_LATEX))
 
-/* Parses "csv", "text", "markdown" (or "md") into *fmt and returns 0;
- * otherwise prints the usage error of command cmd and returns 2. */
-int pmm_cli_parse_format(const char *cmd, const char *s, enum pmm_cli_fmt *fmt);
+/* Parses a format name (pmm_report_format_parse) into *fmt and returns 0 when
+ * it is one of the set `offered`; otherwise prints the usage error of command
+ * cmd, naming the offered formats, and returns 2. */
+int pmm_cli_parse_format(const char *cmd, const char *s, unsigned offered, pmm_report_format *fmt);
 /* --procedure sequential|joint into *procedure (PMM_FIT_*); a usage error otherwise. */
 int pmm_cli_parse_procedure(const char *cmd, const char *s, int *procedure);
+
+/* "OPT: 'ARG' is not a number" unless arg is a finite number, into *v:
+ * returns 0, or 2 after the usage error of command cmd. */
+int pmm_cli_number(const char *cmd, const char *opt, const char *arg, double *v);
+
+/* The simulator options shared by the commands that sail a model (sim,
+ * verify, replay, mc), as getopt codes for their option tables: -t/--rtol
+ * and the long options below, each into its field of pmm_sim_config. */
+enum {
+	PMM_CLI_SIM_RTOL = 't',         /* -t, --rtol TOL */
+	PMM_CLI_SIM_RUDDER_RATE = 0x300, /* --rudder-rate R, deg/s full scale */
+	PMM_CLI_SIM_RUDDER_MAX,         /* --rudder-max D, deg */
+	PMM_CLI_SIM_ENGINE_TIME,        /* --engine-time T, s full scale */
+	PMM_CLI_SIM_PAPER,              /* --paper-rigid-body */
+	PMM_CLI_SIM_STEPPER,            /* --stepper rk8pd|rkf45|rkck */
+	PMM_CLI_SIM_MODEL_SCALE         /* --model-scale */
+};
+/* The options every command that sails a model shares, its default case:
+ * -f/--format FMT (csv, text or markdown) into *fmt, -h/--help (prints
+ * usage, returns -1) and the simulator options above into cfg. Returns 0,
+ * -1 after the help, or 2 after a usage error of command cmd; any other ch
+ * (getopt's '?' too) is the usage error "bad option". */
+struct pmm_sim_config;
+int pmm_cli_sail_option(const char *cmd, int ch, const char *arg, const char *usage, pmm_report_format *fmt,
+			struct pmm_sim_config *cfg);
 
 /* Parses --threads N (1..PMM_MAX_THREADS) into *n and returns 0; otherwise
  * prints the usage error of command cmd and returns 2. */

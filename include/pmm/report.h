@@ -10,6 +10,7 @@
 
 #include <pmm/design.h>
 #include <pmm/model.h>
+#include <pmm/number.h>
 #include <pmm/select.h>
 #include <stdio.h>
 
@@ -17,31 +18,16 @@ typedef enum pmm_report_format {
 	PMM_REPORT_TEXT = 0,
 	PMM_REPORT_MARKDOWN,
 	PMM_REPORT_CSV,
-	PMM_REPORT_LATEX
+	PMM_REPORT_LATEX,
+	PMM_REPORT_FORMAT_COUNT
 } pmm_report_format;
 
-/* Longest text pmm_report_real writes, with its NUL. */
-#define PMM_REAL_TEXT_MAX 32
-
-/* Writes v into buf as the shortest text that strtod reads back to the same
- * double ("%.Ng" with the smallest N from 1 to 17 that round-trips), the way
- * numbers go into every data file pmm writes (docs/outputs.md): 25 as "25",
- * 0.1 as "0.1", 1/3 as "0.33333333333333331". NaN is written as the empty
- * string (a missing value, NA to pandas and R), infinities as "Inf" and
- * "-Inf" (what pandas and R read as infinities). Returns buf; size is at
- * least PMM_REAL_TEXT_MAX. */
-char *pmm_report_real(char *buf, size_t size, double v);
-
-/* Writes pmm_report_real's text of v to f. Returns what fputs returns. */
-int pmm_report_put_real(FILE *f, double v);
-
-/* Writes s to f as one CSV field (RFC 4180): as it is when it holds no comma,
- * quote, newline or leading/trailing space, else in double quotes with its
- * quotes doubled. */
-int pmm_report_put_field(FILE *f, const char *s);
-
-/* Parses "text", "markdown" (or "md"), "csv", "latex"; -1 if unknown. */
+/* The output format of every report the library writes and of every table
+ * the pmm program prints (one type for both). _parse reads "text",
+ * "markdown" (or "md"), "csv", "latex" (or "tex"), -1 if unknown; _name gives
+ * "text", "markdown", "csv", "latex", NULL for a value out of range. */
 int pmm_report_format_parse(const char *s);
+const char *pmm_report_format_name(int format);
 
 typedef struct pmm_report_opts {
 	pmm_report_format format;
@@ -80,8 +66,11 @@ int pmm_report_table2(FILE *f, const pmm_design *d, const pmm_select_result *sel
  * string when the model is not in that state. Returns buf. */
 char *pmm_report_collinearity(const pmm_regress_result *fit, char *buf, size_t size);
 
-/* What a coefficient table shows under each value. */
-enum { PMM_TABLE_VALUES = 0, PMM_TABLE_SE = 1, PMM_TABLE_T = 2 };
+/* What a coefficient table shows under each value. _parse reads "values",
+ * "se", "t" (-1 if unknown); _name gives them back, NULL out of range. */
+enum pmm_table_show { PMM_TABLE_VALUES = 0, PMM_TABLE_SE = 1, PMM_TABLE_T = 2, PMM_TABLE_SHOW_COUNT };
+int pmm_report_show_parse(const char *s);
+const char *pmm_report_show_name(int show);
 
 /* Writes the coefficient table of equation eq of model m, like the paper's
  * Tables 3-5: one row per term in the paper's notation (in the order of
