@@ -40,7 +40,7 @@ static int whole_campaign(const char *path, int nthreads)
 		return 1;
 	}
 	pmm_campaign_fit_opts o;
-	pmm_campaign_fit_defaults(&o);
+	pmm_campaign_fit_default(&o);
 	o.nthreads = nthreads;
 	pmm_campaign_fit *f = NULL;
 	if (pmm_campaign_fit_run(c, &o, &f, &e) != PMM_OK) {
@@ -49,7 +49,7 @@ static int whole_campaign(const char *path, int nthreads)
 	}
 	FILE *null = fopen("/dev/null", "w");
 	pmm_report_opts ro;
-	pmm_report_defaults(&ro);
+	pmm_report_default(&ro);
 	for (int eq = 0; eq < 3; eq++)
 		pmm_report_coefficients(null, f->model, eq, PMM_TABLE_T, &ro);
 	fclose(null);
@@ -103,7 +103,7 @@ int main(int argc, char **argv)
 	double gb = argc > 1 ? atof(argv[1]) : 1.0;
 	const char *dir = argc > 2 ? argv[2] : "/tmp";
 	pmm_error e;
-	int cores = pmm_online_cores();
+	int cores = pmm_parallel_cores();
 	const char *shipped = "testdata/esso-osaka/campaign/campaign.ini";
 	if (measure("shipped campaign", shipped, logs_mb(shipped), cores))
 		return 1;

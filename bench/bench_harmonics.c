@@ -1,5 +1,5 @@
-/* Benchmark: throughput of pmm_harmonic_fit (K = 3) on 8 channels and on one
- * channel of 2 million samples each, and the time of pmm_harmonic_estimate_omega.
+/* Benchmark: throughput of pmm_harmonics_fit (K = 3) on 8 channels and on one
+ * channel of 2 million samples each, and the time of pmm_harmonics_estimate_omega.
  * Usage: bench_harmonics [million samples] [repeats]. Each figure is the best
  * of the repeats (CLOCK_MONOTONIC). "Samples/s per channel" counts channel
  * samples: n * nch / time, so 8 channels sharing one time base count 8 times;
@@ -48,10 +48,10 @@ static double time_fit(const double *t, size_t n, double *const *x, size_t nch,
 	double best = INFINITY;
 	for (int r = 0; r < reps; r++) {
 		double t0 = now();
-		int rc = pmm_harmonic_fit(t, n, (const double *const *)x, nch, omega, 0.0, 3, out);
+		int rc = pmm_harmonics_fit(t, n, (const double *const *)x, nch, omega, 0.0, 3, out);
 		double dt = now() - t0;
 		if (rc != PMM_OK) {
-			fprintf(stderr, "bench_harmonics: fit failed: %s\n", pmm_strerror(rc));
+			fprintf(stderr, "bench_harmonics: fit failed: %s\n", pmm_error_string(rc));
 			exit(1);
 		}
 		if (dt < best)
@@ -66,10 +66,10 @@ static double time_omega(const double *t, size_t n, const double *x, double omeg
 	double best = INFINITY;
 	for (int r = 0; r < reps; r++) {
 		double t0 = now();
-		int rc = pmm_harmonic_estimate_omega(t, n, x, omega0, 0.1, 3, omega);
+		int rc = pmm_harmonics_estimate_omega(t, n, x, omega0, 0.1, 3, omega);
 		double dt = now() - t0;
 		if (rc != PMM_OK) {
-			fprintf(stderr, "bench_harmonics: omega failed: %s\n", pmm_strerror(rc));
+			fprintf(stderr, "bench_harmonics: omega failed: %s\n", pmm_error_string(rc));
 			exit(1);
 		}
 		if (dt < best)

@@ -151,7 +151,7 @@ int main(int argc, char **argv)
 	       "chi2 per residual %.3f, largest |estimate - truth| %.2f se\n", o.nterm, o.rtol, t, tc, res.niter,
 	       res.chi2_after / (double)res.nresid, worst);
 	pmm_identify_result_free(&res);
-	pmm_record_free(rec);
+	pmm_replay_record_free(rec);
 	pmm_sim_ship_free(s);
 	pmm_model_free(start);
 	pmm_model_free(m);

@@ -23,7 +23,7 @@ static double now(void)
 static int run(const pmm_mc_source *src, size_t n, int threads)
 {
 	pmm_mc_opts o;
-	pmm_mc_defaults(&o);
+	pmm_mc_default(&o);
 	o.ndraws = n;
 	o.nthreads = threads;
 	o.nman = 1;
@@ -85,14 +85,14 @@ int main(int argc, char **argv)
 		return 1;
 	}
 	pmm_campaign_fit_opts fo;
-	pmm_campaign_fit_defaults(&fo);
+	pmm_campaign_fit_default(&fo);
 	pmm_campaign_fit *f;
 	if (pmm_campaign_fit_run(c, &fo, &f, &err)) {
 		fprintf(stderr, "bench_mc: fit: %s\n", err.text);
 		return 1;
 	}
 	size_t k = 0;
-	while (k < f->ncond && fabs(f->cond[k].h_t - ht) > 1e-6)
+	while (k < f->ncond && fabs(f->cond[k].h_T - ht) > 1e-6)
 		k++;
 	pmm_mc_source *src;
 	if (k == f->ncond || pmm_mc_source_covariance(f, k, &src, &err)) {

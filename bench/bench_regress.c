@@ -331,7 +331,7 @@ static void bench_subsets(void)
 	dense_design(n, p, X, y);
 	pmm_regress_ws *ws = NULL;
 	double t0 = now();
-	if (pmm_regress_ws_alloc(X, y, n, p, &ws) != PMM_OK)
+	if (pmm_regress_ws_new(X, y, n, p, &ws) != PMM_OK)
 		exit(1);
 	double talloc = now() - t0;
 	const char *label[2] = {"fast (Gram Cholesky)", "accurate (QR)"};

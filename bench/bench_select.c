@@ -53,7 +53,7 @@ static pmm_design *make_design(size_t n, size_t p)
 	for (size_t j = 0; j < p; j++)
 		if (pmm_term_parse(TERMS[j], &t[j], NULL) != PMM_OK)
 			return NULL;
-	pmm_design *d = pmm_design_alloc(PMM_EQ_N, t, p);
+	pmm_design *d = pmm_design_new(PMM_EQ_N, t, p);
 	if (!d)
 		return NULL;
 	d->n = d->cap = n;
@@ -115,7 +115,7 @@ enum { RUN_SELECT, RUN_EXHAUSTIVE, RUN_RSS_ONLY };
 static double median_subsets(const pmm_design *d, int mode, int rounds, size_t *visited)
 {
 	pmm_select_opts o;
-	pmm_select_defaults(&o);
+	pmm_select_default(&o);
 	o.method = PMM_SELECT_SUBSETS;
 	o.intercept_col = 0;
 	o.best_per_size = 1;
@@ -147,7 +147,7 @@ static double median_path(const pmm_design *d, pmm_select_method method, int scr
 			  int rounds, size_t *models)
 {
 	pmm_select_opts o;
-	pmm_select_defaults(&o);
+	pmm_select_default(&o);
 	o.method = method;
 	o.intercept_col = 0;
 	double t[64];
@@ -298,7 +298,7 @@ int main(int argc, char **argv)
 		return 1;
 	printf("all subsets of %zu candidate terms, %zu rows (N equation)\n", d->p, d->n);
 	pmm_select_opts o;
-	pmm_select_defaults(&o);
+	pmm_select_default(&o);
 	o.method = PMM_SELECT_SUBSETS;
 	o.intercept_col = 0;
 	bad |= time_one(d, "subsets, BIC, best 3 per size", &o);

@@ -24,10 +24,10 @@ static double clock_s(clockid_t id)
 static int run(const pmm_campaign *c, const pmm_unc_spec *sp, size_t ndraws, int threads)
 {
 	pmm_campaign_fit_opts fo;
-	pmm_campaign_fit_defaults(&fo);
+	pmm_campaign_fit_default(&fo);
 	fo.nthreads = threads;
 	pmm_unc_opts o;
-	pmm_unc_opts_defaults(&o);
+	pmm_unc_opts_default(&o);
 	o.ndraws = ndraws;
 	o.nthreads = threads;
 	pmm_unc_result *r = NULL;

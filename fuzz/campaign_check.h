@@ -56,7 +56,7 @@ static inline void fuzz_check_campaign(const pmm_campaign *c)
 					    "run %s: table force %d %g sd %g", r->id, k, t->force[k], t->sd[k]);
 		}
 		FUZZ_ASSERT(memchr(r->id, '\0', sizeof r->id), "id not terminated");
-		FUZZ_ASSERT(isfinite(r->h_t) && r->h_t > 1, "h_T %g", r->h_t);
+		FUZZ_ASSERT(isfinite(r->h_T) && r->h_T > 1, "h_T %g", r->h_T);
 		FUZZ_ASSERT(fuzz_positive(r->speed), "speed %g", r->speed);
 		/* NaN marks a nominal value not given (an amplitude, a static
 		 * run's frequency); an infinity is never a value. */
@@ -77,8 +77,8 @@ static inline void fuzz_check_campaign(const pmm_campaign *c)
 		    "tolerances %g %g", c->conditions.speed_tolerance, c->conditions.group_tolerance);
 	for (size_t k = 0; k < c->ncond; k++) {
 		const pmm_test_condition *t = &c->cond[k];
-		FUZZ_ASSERT(isfinite(t->h_t) && t->h_t > 1 && fuzz_positive(t->speed) && isfinite(t->fn),
-			    "condition %zu: h_T %g speed %g Fn %g", k, t->h_t, t->speed, t->fn);
+		FUZZ_ASSERT(isfinite(t->h_T) && t->h_T > 1 && fuzz_positive(t->speed) && isfinite(t->Fn),
+			    "condition %zu: h_T %g speed %g Fn %g", k, t->h_T, t->speed, t->Fn);
 		FUZZ_ASSERT(isnan(t->propeller_rate) || fuzz_positive(t->propeller_rate),
 			    "condition %zu: propeller_rate %g", k, t->propeller_rate);
 		FUZZ_ASSERT(!t->pool || !isnan(t->propeller_rate), "condition %zu pooled without n0", k);

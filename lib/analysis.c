@@ -24,7 +24,7 @@
 #define G_ACCEL 9.80665
 #define DEG (M_PI / 180.0)
 
-char *pmm_flags_text(unsigned flags, char *buf, size_t size)
+char *pmm_analysis_flags_text(unsigned flags, char *buf, size_t size)
 {
 	static const char *const names[] = {"frequency", "snr", "harmonics", "trend",
 					    "amplitude", "irregular", "short", "mode",
@@ -158,13 +158,13 @@ static int analyse_steady(const pmm_campaign *c, const pmm_run *r, const pmm_ser
 	if (md && md->varied == PMM_VARIED_YAW_RATE) {
 		/* a steady turn: the measured mean yaw rate, else the nominal; the
 		 * model's inertia in it is the centripetal part of the rigid-body
-		 * forces, pmm_rigid_body at the steady state, as in yaw runs */
+		 * forces, pmm_kinematics_rigid_body at the steady state, as in yaw runs */
 		res->motion.yaw_rate_const = safe_mean(t, channel(s, cols, PMM_CH_YAW_RATE), i0, n, r->yaw_rate);
 		if (c->remove_inertia) {
 			pmm_kin k;
 			double fr[3];
 			pmm_kinematics_at(&res->motion, 0.0, &k);
-			pmm_rigid_body(&c->ship, &k, &fr[0], &fr[1], &fr[2]);
+			pmm_kinematics_rigid_body(&c->ship, &k, &fr[0], &fr[1], &fr[2]);
 			const int ids[3] = {PMM_CH_X, PMM_CH_Y, PMM_CH_N};
 			for (int j = 0; j < 3; j++) {
 				double *x = channel(s, cols, ids[j]);
@@ -217,7 +217,7 @@ static int estimate_frequency(const double *t, size_t n, const double *x, double
 {
 	const size_t most = 4000;
 	if (n <= most)
-		return pmm_harmonic_estimate_omega(t, n, x, omega0, range, K, omega);
+		return pmm_harmonics_estimate_omega(t, n, x, omega0, range, K, omega);
 	size_t k = (n + most - 1) / most, m = (n + k - 1) / k;
 	double *buf = malloc(2 * m * sizeof *buf);
 	if (!buf)
@@ -226,7 +226,7 @@ static int estimate_frequency(const double *t, size_t n, const double *x, double
 		buf[i] = t[i * k];
 		buf[m + i] = x[i * k];
 	}
-	int st = pmm_harmonic_estimate_omega(buf, m, buf + m, omega0, range, K, omega);
+	int st = pmm_harmonics_estimate_omega(buf, m, buf + m, omega0, range, K, omega);
 	free(buf);
 	return st;
 }
@@ -239,7 +239,7 @@ static int log_window(const pmm_analysis_opts *a, const pmm_run *r, const double
 		      const double *refx, int ref, int K, double omega_fixed, double *omega, size_t *i0,
 		      size_t *i1, double *periods, pmm_error *err)
 {
-	int st = pmm_harmonic_window(t, n, r->omega, a->skip_periods, a->whole_periods, K, i0, i1, periods);
+	int st = pmm_harmonics_window(t, n, r->omega, a->skip_periods, a->whole_periods, K, i0, i1, periods);
 	if (st != PMM_OK)
 		return pmm_error_set(err, PMM_EDATA, r->file, 0, 0,
 				     "run '%s': the record (%.4g s) is too short for %g skipped period(s) "
@@ -253,8 +253,8 @@ static int log_window(const pmm_analysis_opts *a, const pmm_run *r, const double
 		return pmm_error_set(err, PMM_EDATA, r->file, 0, 0,
 				     "run '%s': no frequency of the %s channel within %g %% of the nominal "
 				     "%.4g rad/s (is the frequency right?)",
-				     r->id, pmm_channel_key(ref), 100 * a->frequency_search, r->omega);
-	st = pmm_harmonic_window(t, n, *omega, a->skip_periods, a->whole_periods, K, i0, i1, periods);
+				     r->id, pmm_campaign_channel_key(ref), 100 * a->frequency_search, r->omega);
+	st = pmm_harmonics_window(t, n, *omega, a->skip_periods, a->whole_periods, K, i0, i1, periods);
 	if (st != PMM_OK)
 		return pmm_error_set(err, PMM_EDATA, r->file, 0, 0, "run '%s': record too short", r->id);
 	return PMM_OK;
@@ -299,7 +299,7 @@ static int fit_motions(const double *t, size_t i0, size_t n, const double *pos[2
 	if (nch == 0)
 		return PMM_OK;
 	pmm_fourier f[2];
-	int st = pmm_harmonic_fit(t + i0, n, x, nch, omega, 0.0, K, f);
+	int st = pmm_harmonics_fit(t + i0, n, x, nch, omega, 0.0, K, f);
 	if (st != PMM_OK)
 		return st;
 	for (size_t j = 0; j < nch; j++) {
@@ -308,7 +308,7 @@ static int fit_motions(const double *t, size_t i0, size_t n, const double *pos[2
 			out[c] = f[j];
 		} else {
 			double drift;
-			pmm_fourier_integrate(&f[j], &out[c], &drift);
+			pmm_kinematics_integrate(&f[j], &out[c], &drift);
 		}
 		has[c] = 1;
 	}
@@ -486,7 +486,7 @@ static int fit_motion(const pmm_campaign *c, const pmm_run *r, const pmm_series 
 	const double *yaw = channel(s, cols, PMM_CH_YAW), *yawr = channel(s, cols, PMM_CH_YAW_RATE);
 	int st = PMM_OK;
 	if (speed && d->surge) {
-		st = pmm_harmonic_fit(t + i0, m, (const double *const[]){speed + i0}, 1, d->omega, 0.0, K,
+		st = pmm_harmonics_fit(t + i0, m, (const double *const[]){speed + i0}, 1, d->omega, 0.0, K,
 				      &mo->speed);
 		mo->has_speed = (st == PMM_OK);
 	} else {
@@ -510,14 +510,14 @@ static int fit_motion(const pmm_campaign *c, const pmm_run *r, const pmm_series 
 		mo->yaw_const = r->drift;
 	if (st != PMM_OK)
 		return pmm_error_set(err, PMM_EDATA, r->file, 0, 0,
-				     "run '%s': the motion channels cannot be fitted (%s)", r->id, pmm_strerror(st));
+				     "run '%s': the motion channels cannot be fitted (%s)", r->id, pmm_error_string(st));
 	if (pert)
 		perturb_motion(mo, pert);
 
 	res->U = mo->has_speed ? mo->speed.c0 : mo->speed_const;
-	res->sway_amp = mo->has_sway ? pmm_fourier_amplitude(&mo->sway, 1) : 0;
-	res->yaw_amp = mo->has_yaw ? pmm_fourier_amplitude(&mo->yaw, 1) : 0;
-	res->surge_amp = mo->has_speed ? pmm_fourier_amplitude(&mo->speed, 1) / d->omega : 0;
+	res->sway_amp = mo->has_sway ? pmm_harmonics_amplitude(&mo->sway, 1) : 0;
+	res->yaw_amp = mo->has_yaw ? pmm_harmonics_amplitude(&mo->yaw, 1) : 0;
+	res->surge_amp = mo->has_speed ? pmm_harmonics_amplitude(&mo->speed, 1) / d->omega : 0;
 	return check_mode_motion(c, r, res, err);
 }
 
@@ -568,7 +568,7 @@ static int add_inertia(const pmm_campaign *c, const pmm_run *r, pmm_series *s,
 			vmax = fabs(k.v + mo->yaw.c0 * k.u);
 		if (c->remove_inertia) {
 			double xr, yr, nr;
-			pmm_rigid_body(&c->ship, &k, &xr, &yr, &nr);
+			pmm_kinematics_rigid_body(&c->ship, &k, &xr, &yr, &nr);
 			X[i] += xr;
 			Y[i] += yr;
 			N[i] += nr;
@@ -589,7 +589,7 @@ static int fit_forces(const pmm_campaign *c, const pmm_run *r, const pmm_series 
 	const double *fx[3] = {channel(s, cols, PMM_CH_X) + i0, channel(s, cols, PMM_CH_Y) + i0,
 			       channel(s, cols, PMM_CH_N) + i0};
 	pmm_fourier *ff = d->ff;
-	int st = pmm_harmonic_fit(d->tf ? d->tf : d->t + i0, m, fx, 3, d->omega, 0.0, c->analysis.harmonics, ff);
+	int st = pmm_harmonics_fit(d->tf ? d->tf : d->t + i0, m, fx, 3, d->omega, 0.0, c->analysis.harmonics, ff);
 	if (st != PMM_OK) {
 		/* the likely cause: a sample so large that the sums overflow */
 		size_t at = 0;
@@ -603,7 +603,7 @@ static int fit_forces(const pmm_campaign *c, const pmm_run *r, const pmm_series 
 		return pmm_error_set(err, PMM_EDATA, r->file, 0, 0,
 				     "run '%s': the force channels cannot be fitted (%s); the largest sample is "
 				     "%c = %.6g at t = %.6g s (a corrupt or overflowing sample?)", r->id,
-				     pmm_strerror(st), "XYN"[k], fx[k][at], d->t[i0 + at]);
+				     pmm_error_string(st), "XYN"[k], fx[k][at], d->t[i0 + at]);
 	}
 	if (pmm_quality_channels(c, r, s, cols, i0, d->i1, ff, d->tf, res) != PMM_OK)
 		return pmm_error_set(err, PMM_ENOMEM, r->file, 0, 0, "out of memory");
@@ -612,17 +612,17 @@ static int fit_forces(const pmm_campaign *c, const pmm_run *r, const pmm_series 
 	/* surge: the displacement is a pure sine when the speed is a pure cosine */
 	double t_ref = reference_origin(rf, d->yaw_ref || d->surge);
 	for (int j = 0; j < 3; j++)
-		pmm_fourier_shift(&ff[j], t_ref);
+		pmm_harmonics_shift(&ff[j], t_ref);
 	res->motion = *mo;
 	if (mo->has_sway)
-		pmm_fourier_shift(&res->motion.sway, t_ref);
+		pmm_harmonics_shift(&res->motion.sway, t_ref);
 	if (mo->has_yaw)
-		pmm_fourier_shift(&res->motion.yaw, t_ref);
+		pmm_harmonics_shift(&res->motion.yaw, t_ref);
 	if (mo->has_speed)
-		pmm_fourier_shift(&res->motion.speed, t_ref);
+		pmm_harmonics_shift(&res->motion.speed, t_ref);
 	if (mo->has_sway && mo->has_yaw) {
 		pmm_fourier sw = mo->sway;
-		pmm_fourier_shift(&sw, t_ref);
+		pmm_harmonics_shift(&sw, t_ref);
 		/* yaw is cos(wt) at t_ref; sway = A sin(wt + phase) */
 		res->sway_phase = atan2(sw.a[1], sw.b[1]);
 	}
@@ -732,9 +732,9 @@ static int analyse_dynamic(const pmm_campaign *c, const pmm_run *r, pmm_series *
 	return PMM_OK;
 }
 
-int pmm_analyse_run(const pmm_campaign *c, const pmm_run *r, pmm_run_result *res, pmm_error *err)
+int pmm_analysis_run(const pmm_campaign *c, const pmm_run *r, pmm_run_result *res, pmm_error *err)
 {
-	return pmm_analyse_run_samples(c, r, res, NULL, NULL, err);
+	return pmm_analysis_run_samples(c, r, res, NULL, NULL, err);
 }
 
 /* The analysis of a run whose channels are read (s, in SI, columns cols). */
@@ -764,7 +764,7 @@ static int analyse_series(const pmm_campaign *c, const pmm_run *r, pmm_series *s
 	if (st == PMM_OK)
 		pmm_quality_finite(res);
 	if (st == PMM_OK) {
-		res->fn = res->U / sqrt(G_ACCEL * c->ship.lpp);
+		res->Fn = res->U / sqrt(G_ACCEL * c->ship.lpp);
 		res->lpp = c->ship.lpp;
 		if (!pmm_mode_is_dynamic(r->mode) && res->motion.yaw_rate_const == 0) {
 			res->inertia_removed = 0;
@@ -785,11 +785,11 @@ static int start_result(const pmm_campaign *c, const pmm_run *r, pmm_run_result 
 {
 	if (!c || !r || !res)
 		return pmm_error_set(err, PMM_EINVAL, NULL, 0, 0, "invalid arguments");
-	pmm_gsl_quiet();
+	pmm_error_gsl_quiet();
 	memset(res, 0, sizeof *res);
 	snprintf(res->id, sizeof res->id, "%s", r->id);
 	res->mode = r->mode;
-	res->h_t = r->h_t;
+	res->h_T = r->h_T;
 	res->omega_nominal = pmm_mode_is_dynamic(r->mode) ? r->omega : NAN;
 	res->omega = res->omega_prime = res->periods = NAN;
 	res->sway_phase = NAN;
@@ -798,7 +798,7 @@ static int start_result(const pmm_campaign *c, const pmm_run *r, pmm_run_result 
 	return pmm_quality_nominal(r, err);
 }
 
-int pmm_analyse_run_samples(const pmm_campaign *c, const pmm_run *r, pmm_run_result *res,
+int pmm_analysis_run_samples(const pmm_campaign *c, const pmm_run *r, pmm_run_result *res,
 			    pmm_sample_fn fn, void *user, pmm_error *err)
 {
 	int st = start_result(c, r, res, err);
@@ -831,7 +831,7 @@ struct pmm_run_log {
 	char note[sizeof ((pmm_run_result *)0)->note]; /* what the reading and preprocessing said */
 };
 
-int pmm_run_log_read(const pmm_campaign *c, const pmm_run *r, pmm_run_log **out, pmm_error *err)
+int pmm_analysis_log_read(const pmm_campaign *c, const pmm_run *r, pmm_run_log **out, pmm_error *err)
 {
 	if (!c || !r || !out)
 		return pmm_error_set(err, PMM_EINVAL, NULL, 0, 0, "invalid arguments");
@@ -852,7 +852,7 @@ int pmm_run_log_read(const pmm_campaign *c, const pmm_run *r, pmm_run_log **out,
 	return PMM_OK;
 }
 
-void pmm_run_log_free(pmm_run_log *l)
+void pmm_analysis_log_free(pmm_run_log *l)
 {
 	if (!l)
 		return;
@@ -860,7 +860,7 @@ void pmm_run_log_free(pmm_run_log *l)
 	free(l);
 }
 
-int pmm_analyse_run_log(const pmm_campaign *c, const pmm_run *r, const pmm_run_log *log,
+int pmm_analysis_run_log(const pmm_campaign *c, const pmm_run *r, const pmm_run_log *log,
 			const pmm_run_perturbation *p, pmm_run_result *res, pmm_error *err)
 {
 	int st = start_result(c, r, res, err);

@@ -404,13 +404,13 @@ int pmm_quality_channels(const pmm_campaign *c, const pmm_run *r, const pmm_seri
 		if (fit) {
 			for (size_t i = 0; i < n; i++) {
 				double f;
-				pmm_fourier_eval(&fit[k], tf ? tf[i] : t[i], &f, NULL, NULL);
+				pmm_harmonics_eval(&fit[k], tf ? tf[i] : t[i], &f, NULL, NULL);
 				e[i] = x[i] - f;
 			}
 		} else {
 			line_residuals(t, x, n, e);
 		}
-		st = spike_channel(pmm_channel_key(ids[k]), unit_of(k), 1.0, fit ? "harmonic fit" : "line through the window",
+		st = spike_channel(pmm_campaign_channel_key(ids[k]), unit_of(k), 1.0, fit ? "harmonic fit" : "line through the window",
 				   t, x, e, n, res);
 	}
 	/* the rudder is held in every mode: its mean enters the design rows */

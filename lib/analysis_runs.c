@@ -1,4 +1,4 @@
-/* The analysis of several runs at once (pmm_analyse_runs): one work item
+/* The analysis of several runs at once (pmm_analysis_runs): one work item
  * per run on the threaded loop of lib/parallel.h. Each worker keeps the
  * error of the first run it saw fail; since a worker takes runs in
  * increasing order, that is its lowest, and the lowest over the workers is
@@ -42,7 +42,7 @@ static int analyse_one(void *user, void *ws, size_t i)
 	if (b->want && !b->want[i])
 		return PMM_OK;
 	pmm_error *e = b->errs ? &b->errs[i] : &w->scratch;
-	int st = pmm_analyse_run(x->c, &x->c->run[i], &b->res[i], e);
+	int st = pmm_analysis_run(x->c, &x->c->run[i], &b->res[i], e);
 	if (b->status)
 		b->status[i] = st;
 	if (st == PMM_OK)
@@ -55,7 +55,7 @@ static int analyse_one(void *user, void *ws, size_t i)
 	return b->keep_going ? PMM_OK : st;
 }
 
-int pmm_analyse_runs(const pmm_campaign *c, pmm_run_batch *b, pmm_error *err)
+int pmm_analysis_runs(const pmm_campaign *c, pmm_run_batch *b, pmm_error *err)
 {
 	if (!c || !b || !b->res)
 		return pmm_error_set(err, PMM_EINVAL, NULL, 0, 0, "invalid arguments");
@@ -66,7 +66,7 @@ int pmm_analyse_runs(const pmm_campaign *c, pmm_run_batch *b, pmm_error *err)
 		for (size_t i = 0; i < c->nrun; i++)
 			b->status[i] = PMM_RUN_NOT_ANALYSED;
 	/* before any thread starts: GSL's global handler is set once */
-	pmm_gsl_quiet();
+	pmm_error_gsl_quiet();
 	int nthreads = b->nthreads < 1 ? 1 : b->nthreads;
 	batch_ctx x = {.c = c, .b = b, .slot = calloc((size_t)nthreads, sizeof *x.slot)};
 	if (!x.slot)
@@ -84,7 +84,7 @@ int pmm_analyse_runs(const pmm_campaign *c, pmm_run_batch *b, pmm_error *err)
 			*err = first->first;
 		st = first->first_code;
 	} else if (st != PMM_OK) {
-		st = pmm_error_set(err, st, NULL, 0, 0, "the analysis of the runs failed: %s", pmm_strerror(st));
+		st = pmm_error_set(err, st, NULL, 0, 0, "the analysis of the runs failed: %s", pmm_error_string(st));
 	}
 	free(x.slot);
 	return st;

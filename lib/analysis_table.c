@@ -77,7 +77,7 @@ int pmm_analyse_table_run(const pmm_campaign *c, const pmm_run *r, const pmm_run
 	if (turn && c->remove_inertia) {
 		pmm_kin k;
 		pmm_kinematics_at(&res->motion, 0.0, &k);
-		pmm_rigid_body(&c->ship, &k, &rigid[0], &rigid[1], &rigid[2]);
+		pmm_kinematics_rigid_body(&c->ship, &k, &rigid[0], &rigid[1], &rigid[2]);
 	}
 	res->r_amp = res->motion.yaw_rate_const * sh->lpp / U;
 	pmm_component *comp[3] = {&res->X, &res->Y, &res->N};
@@ -97,7 +97,7 @@ int pmm_analyse_table_run(const pmm_campaign *c, const pmm_run *r, const pmm_run
 					     "run '%s': %c' is not finite in the prime system (mean carriage speed "
 					     "%.4g m/s)", r->id, "XYN"[k], U);
 	}
-	res->fn = U / sqrt(G_ACCEL * sh->lpp);
+	res->Fn = U / sqrt(G_ACCEL * sh->lpp);
 	res->lpp = sh->lpp;
 	if (turn) { /* as the log of a steady turn (lib/analysis.c) */
 		res->inertia_removed = c->remove_inertia;

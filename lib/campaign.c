@@ -36,17 +36,17 @@ static const pmm_dimension channel_quantity[PMM_CH_COUNT] = {
 	PMM_Q_TIME, PMM_Q_SPEED, PMM_Q_LENGTH, PMM_Q_SPEED, PMM_Q_ANGLE, PMM_Q_RATE,
 	PMM_Q_ANGLE, PMM_Q_REVOLUTIONS, PMM_Q_NONE, PMM_Q_FORCE, PMM_Q_FORCE, PMM_Q_MOMENT};
 
-const char *pmm_channel_key(pmm_channel_id id)
+const char *pmm_campaign_channel_key(pmm_channel_id id)
 {
 	return (unsigned)id < PMM_CH_COUNT ? channel_keys[id] : "?";
 }
 
-pmm_dimension pmm_channel_quantity(pmm_channel_id id)
+pmm_dimension pmm_campaign_channel_quantity(pmm_channel_id id)
 {
 	return (unsigned)id < PMM_CH_COUNT ? channel_quantity[id] : PMM_Q_NONE;
 }
 
-void pmm_analysis_defaults(pmm_analysis_opts *a, double lpp)
+void pmm_campaign_analysis_default(pmm_analysis_opts *a, double lpp)
 {
 	a->harmonics = 3;
 	a->skip_periods = 1.0;
@@ -212,7 +212,7 @@ static int channel_key(struct parse *p, const char *section, const char *name, c
 	int nt = pmm_cfg_tokens(value, tok, 3, buf, sizeof buf);
 	double uf0;
 	int logged = (nt == 1 && !strpbrk(value, "+*")) || ((nt == 2 || nt == 3) &&
-				 pmm_unit_factor(channel_quantity[id], tok[1], &uf0) == PMM_OK);
+				 pmm_units_factor(channel_quantity[id], tok[1], &uf0) == PMM_OK);
 	if (!logged && (strpbrk(value, "+*") || strstr(value, " - "))) {
 		/* a derived channel: parsed when the [gauges] are all known */
 		if (strlen(value) >= sizeof dch->expr)
@@ -229,12 +229,12 @@ static int channel_key(struct parse *p, const char *section, const char *name, c
 				 "expected: COLUMN [UNIT] [FACTOR], e.g. 'psi deg' or 'Fy kN -1'");
 	pmm_channel *ch = &p->c->channel[id];
 	pmm_dimension q = channel_quantity[id];
-	const char *unit = n >= 2 ? tok[1] : pmm_unit_si(q);
+	const char *unit = n >= 2 ? tok[1] : pmm_units_si(q);
 	double uf, f = 1.0;
-	if (pmm_unit_factor(q, unit, &uf) != PMM_OK) {
+	if (pmm_units_factor(q, unit, &uf) != PMM_OK) {
 		char list[160];
 		snprintf(msg, sizeof msg, "unknown %s unit '%s' (expected one of: %s)",
-			 pmm_dimension_name(q), unit, pmm_unit_list(q, list, sizeof list));
+			 pmm_units_dimension_name(q), unit, pmm_units_list(q, list, sizeof list));
 		return bad_value(p, section, name, value, msg);
 	}
 	if (n == 3 && (pmm_cfg_number(tok[2], &f, msg, sizeof msg) != 0 || f == 0.0))
@@ -313,7 +313,7 @@ static int steady_skip_value(pmm_analysis_opts *a, const char *value)
 		a->steady_skip_fraction = 1;
 		return 0;
 	}
-	if (pmm_unit_factor(PMM_Q_TIME, n == 2 ? tok[1] : "s", &f) != PMM_OK)
+	if (pmm_units_factor(PMM_Q_TIME, n == 2 ? tok[1] : "s", &f) != PMM_OK)
 		return -1;
 	a->steady_skip = v * f;
 	a->steady_skip_fraction = 0;
@@ -386,14 +386,14 @@ static int gauge_key(struct parse *p, const char *section, const char *name, con
 				 "expected: COLUMN UNIT [FACTOR], e.g. 'Fy_fore kgf' (a force or moment unit)");
 	pmm_gauge *g = &c->gauge[c->ngauge];
 	double uf, f = 1.0;
-	if (pmm_unit_factor(PMM_Q_FORCE, tok[1], &uf) == PMM_OK)
+	if (pmm_units_factor(PMM_Q_FORCE, tok[1], &uf) == PMM_OK)
 		g->q = PMM_Q_FORCE;
-	else if (pmm_unit_factor(PMM_Q_MOMENT, tok[1], &uf) == PMM_OK)
+	else if (pmm_units_factor(PMM_Q_MOMENT, tok[1], &uf) == PMM_OK)
 		g->q = PMM_Q_MOMENT;
 	else {
 		char l2[160];
 		snprintf(msg, sizeof msg, "unknown gauge unit '%s' (a force: %s; or a moment: %s)", tok[1],
-			 pmm_unit_list(PMM_Q_FORCE, list, sizeof list), pmm_unit_list(PMM_Q_MOMENT, l2, sizeof l2));
+			 pmm_units_list(PMM_Q_FORCE, list, sizeof list), pmm_units_list(PMM_Q_MOMENT, l2, sizeof l2));
 		return bad_value(p, section, name, value, msg);
 	}
 	if (n == 3 && (pmm_cfg_number(tok[2], &f, msg, sizeof msg) != 0 || f == 0.0))
@@ -509,12 +509,12 @@ static int finish_channels(struct parse *p)
 		if (id != PMM_CH_X && id != PMM_CH_Y && id != PMM_CH_N)
 			return pmm_error_set(p->err, PMM_EPARSE, p->path, ch->line, 0,
 					     "[channels] %s: only X, Y and N can be derived from gauges",
-					     pmm_channel_key(id));
+					     pmm_campaign_channel_key(id));
 		if (parse_expression(c, ch, msg, sizeof msg) != 0)
 			return pmm_error_set(p->err, PMM_EPARSE, p->path, ch->line, 0, "[channels] %s = %s: %s",
-					     pmm_channel_key(id), ch->expr, msg);
+					     pmm_campaign_channel_key(id), ch->expr, msg);
 		ch->factor = 1.0;
-		snprintf(ch->unit, sizeof ch->unit, "%s", pmm_unit_si(pmm_channel_quantity(id)));
+		snprintf(ch->unit, sizeof ch->unit, "%s", pmm_units_si(pmm_campaign_channel_quantity(id)));
 	}
 	return PMM_OK;
 }
@@ -528,7 +528,7 @@ static int zero_set(pmm_preprocess *pre, const char *dir, const char *key, const
 		int n = pmm_cfg_tokens(value, tok, 3, buf, sizeof buf);
 		double a, b, f = 1.0;
 		if (n < 2 || pmm_cfg_number(tok[0], &a, msg, msgsize) || pmm_cfg_number(tok[1], &b, msg, msgsize) ||
-		    (n == 3 && pmm_unit_factor(PMM_Q_TIME, tok[2], &f) != PMM_OK) || !(b * f > a * f)) {
+		    (n == 3 && pmm_units_factor(PMM_Q_TIME, tok[2], &f) != PMM_OK) || !(b * f > a * f)) {
 			snprintf(msg, msgsize, "expected the start and end of the window at rest, 'T0 T1 [s]' with T1 > T0");
 			return -1;
 		}
@@ -583,7 +583,7 @@ static int preprocess_key(struct parse *p, const char *section, const char *name
 		for (int id = 0; id < PMM_CH_COUNT; id++)
 			if (!strcmp(name + 7, channel_keys[id]) && id != PMM_CH_TIME) {
 				pmm_dimension q = channel_quantity[id];
-				QTY(q, pmm_unit_si(q), &pre->offset[id]);
+				QTY(q, pmm_units_si(q), &pre->offset[id]);
 				return 1;
 			}
 	return bad_key(p, section, name,
@@ -750,7 +750,7 @@ static int run_set(pmm_run *r, const char *dir, const char *key, const char *val
 		const char *def;
 		double *dst;
 	} const num[] = {
-		{"h_T", PMM_Q_NONE, "", &r->h_t},
+		{"h_T", PMM_Q_NONE, "", &r->h_T},
 		{"speed", PMM_Q_SPEED, "m/s", &r->speed},
 		{"drift", PMM_Q_ANGLE, "deg", &r->drift},
 		{"rudder", PMM_Q_ANGLE, "deg", &r->rudder},
@@ -839,10 +839,10 @@ static int run_set(pmm_run *r, const char *dir, const char *key, const char *val
 			double v, f;
 			if (pmm_cfg_number(value, &v, msg, msgsize))
 				return -1;
-			if (pmm_unit_factor(num[i].q, unit, &f) != PMM_OK) {
+			if (pmm_units_factor(num[i].q, unit, &f) != PMM_OK) {
 				char list[160];
 				snprintf(msg, msgsize, "unknown %s unit '%s' (expected one of: %s)",
-					 pmm_dimension_name(num[i].q), unit, pmm_unit_list(num[i].q, list, sizeof list));
+					 pmm_units_dimension_name(num[i].q), unit, pmm_units_list(num[i].q, list, sizeof list));
 				return -1;
 			}
 			if (!isfinite(v * f)) {
@@ -889,7 +889,7 @@ static pmm_run *new_run(struct parse *p, const char *id)
 	memset(r, 0, sizeof *r);
 	snprintf(r->id, sizeof r->id, "%s", id);
 	r->mode = 0;
-	r->h_t = NAN;
+	r->h_T = NAN;
 	r->speed = NAN;
 	r->eta = 1.0;
 	r->propeller_rate = NAN;
@@ -965,7 +965,7 @@ static pmm_test_condition *new_condition(struct parse *p, const char *name)
 		p->cond_cap = cap;
 	}
 	pmm_test_condition *t = &c->cond[c->ncond++];
-	*t = (pmm_test_condition){.h_t = NAN, .speed = NAN, .propeller_rate = NAN, .line = p->section_line};
+	*t = (pmm_test_condition){.h_T = NAN, .speed = NAN, .propeller_rate = NAN, .line = p->section_line};
 	snprintf(t->name, sizeof t->name, "%s", name);
 	return t;
 }
@@ -975,7 +975,7 @@ static int condition_key(struct parse *p, const char *section, const char *name,
 	char msg[256];
 	pmm_test_condition *t = p->cur_cond;
 	if (!strcmp(name, "h_T"))
-		QTY(PMM_Q_NONE, "", &t->h_t);
+		QTY(PMM_Q_NONE, "", &t->h_T);
 	else if (!strcmp(name, "speed"))
 		QTY(PMM_Q_SPEED, "m/s", &t->speed);
 	else if (!strcmp(name, "propeller_rate"))
@@ -1084,7 +1084,7 @@ static int unknown_runs_column(struct parse *p, long line, char **field, size_t 
 	return pmm_error_set(p->err, PMM_EPARSE, p->path, line, (long)j + 1,
 			     "unknown column %s, closest known '%s': rename the header field to '%s' "
 			     "(a unit goes in brackets: '%s [deg]'); found fields: %s; known: id, %s",
-			     pmm_text_visible(key, vis, sizeof vis), near, near, near, found, run_keys);
+			     pmm_series_text_visible(key, vis, sizeof vis), near, near, near, found, run_keys);
 }
 
 static int runs_row(void *user, long line, char **field, size_t n)
@@ -1263,7 +1263,7 @@ static int check_run(struct parse *p, const pmm_run *r)
 	else if ((nofile = !r->file[0] && !pmm_run_is_table(r)))
 		why = "has neither a log (file) nor steady forces (X, Y, N or X', Y', N' of a steady-force "
 		      "table): give one";
-	else if (!(r->h_t > 1.0))
+	else if (!(r->h_T > 1.0))
 		why = "needs h_T > 1 (water depth / draught)";
 	else if (!(r->speed > 0))
 		why = "needs a positive nominal speed";
@@ -1302,8 +1302,8 @@ int pmm_campaign_read(const char *path, pmm_campaign **out, pmm_error *err)
 	set_dir(c, path);
 	for (int i = 0; i < PMM_CH_COUNT; i++)
 		c->channel[i].factor = 1.0;
-	pmm_analysis_defaults(&c->analysis, 1.0);
-	pmm_unc_spec_init(&c->uncertainty);
+	pmm_campaign_analysis_default(&c->analysis, 1.0);
+	pmm_unc_spec_default(&c->uncertainty);
 	pmm_condition_opts_defaults(&c->conditions);
 	snprintf(c->uncertainty.path, sizeof c->uncertainty.path, "%s", path);
 	struct parse p = {.c = c, .path = path, .err = err, .status = PMM_OK,

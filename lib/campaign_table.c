@@ -49,8 +49,8 @@ static void wrong_unit(const char *key, int k, int primed, const char *unit, cha
 	const char *other = NULL;
 	for (int q = 0; q < PMM_Q_COUNT && !other; q++) {
 		double f;
-		if (q != PMM_Q_NONE && pmm_unit_factor((pmm_dimension)q, unit, &f) == PMM_OK)
-			other = pmm_dimension_name((pmm_dimension)q);
+		if (q != PMM_Q_NONE && pmm_units_factor((pmm_dimension)q, unit, &f) == PMM_OK)
+			other = pmm_units_dimension_name((pmm_dimension)q);
 	}
 	char list[160];
 	if (primed) {
@@ -61,19 +61,19 @@ static void wrong_unit(const char *key, int k, int primed, const char *unit, cha
 	pmm_dimension q = force_quantity(k);
 	if (other)
 		snprintf(msg, msgsize, "'%s' is a unit of %s, not of %s: %s takes %s", unit, other,
-			 pmm_dimension_name(q), key, pmm_unit_list(q, list, sizeof list));
+			 pmm_units_dimension_name(q), key, pmm_units_list(q, list, sizeof list));
 	else
-		snprintf(msg, msgsize, "'%s' is not a unit of %s: %s takes %s", unit, pmm_dimension_name(q), key,
-			 pmm_unit_list(q, list, sizeof list));
+		snprintf(msg, msgsize, "'%s' is not a unit of %s: %s takes %s", unit, pmm_units_dimension_name(q), key,
+			 pmm_units_list(q, list, sizeof list));
 }
 
 /* The SI factor of unit for key (a force, a moment or, primed, none). */
 static int unit_of(const char *key, int k, int primed, const char *unit, double *f, char *msg, size_t msgsize)
 {
 	if (primed) {
-		if (pmm_unit_factor(PMM_Q_NONE, unit, f) == PMM_OK)
+		if (pmm_units_factor(PMM_Q_NONE, unit, f) == PMM_OK)
 			return 0;
-	} else if (pmm_unit_factor(force_quantity(k), unit, f) == PMM_OK) {
+	} else if (pmm_units_factor(force_quantity(k), unit, f) == PMM_OK) {
 		return 0;
 	}
 	wrong_unit(key, k, primed, unit, msg, msgsize);
@@ -88,7 +88,7 @@ int pmm_run_table_header(const char *key, const char *unit, char *msg, size_t ms
 	if (k == -2 || !unit)
 		return 0;
 	if (k == -1) {
-		if (pmm_unit_factor(PMM_Q_NONE, unit, &f) == PMM_OK)
+		if (pmm_units_factor(PMM_Q_NONE, unit, &f) == PMM_OK)
 			return 0;
 		snprintf(msg, msgsize, "samples is a count: found the unit '%s'; give no unit", unit);
 		return -1;

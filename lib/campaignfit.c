@@ -12,11 +12,11 @@
 #include <stdlib.h>
 #include <string.h>
 
-void pmm_campaign_fit_defaults(pmm_campaign_fit_opts *o)
+void pmm_campaign_fit_default(pmm_campaign_fit_opts *o)
 {
 	memset(o, 0, sizeof *o);
 	o->procedure = PMM_FIT_SEQUENTIAL;
-	pmm_select_defaults(&o->sel);
+	pmm_select_default(&o->sel);
 	o->K[PMM_EQ_X] = 2;  /* X oscillates at 2w in sway and yaw */
 	o->K[PMM_EQ_Y] = 3;  /* cubic terms reach 3w */
 	o->K[PMM_EQ_N] = 3;
@@ -71,12 +71,12 @@ static int add_rows(const struct ctx *x, pmm_design *d, const pmm_fit_condition 
 		    int dynamic)
 {
 	pmm_rows_opts ro;
-	pmm_rows_defaults(&ro);
+	pmm_design_rows_default(&ro);
 	ro.K = x->o->K[d->eq];
 	ro.steady = steady;
 	ro.dynamic = dynamic;
 	ro.member = x->member;
-	return pmm_design_add_runs(d, x->c, x->res, x->nres, fc->h_t, fc->fn, &ro, NULL, NULL, x->err);
+	return pmm_design_add_runs(d, x->c, x->res, x->nres, fc->h_T, fc->Fn, &ro, NULL, NULL, x->err);
 }
 
 static const char *eq_name(int eq)
@@ -161,7 +161,7 @@ static const pmm_regress_result *stage_fit(const pmm_fit_stage *s)
 	return s->final ? s->final : s->sel->step[s->sel->chosen].fit;
 }
 
-const pmm_regress_result *pmm_fit_stage_result(const pmm_fit_stage *s)
+const pmm_regress_result *pmm_campaign_fit_stage_result(const pmm_fit_stage *s)
 {
 	return s ? stage_fit(s) : NULL;
 }
@@ -177,7 +177,7 @@ static int dynamic_design_held(const struct ctx *x, const pmm_fit_condition *fc,
  * subtracted from the responses. */
 static int subtract_held(const pmm_design *full, size_t k, const double *b, pmm_design **out)
 {
-	pmm_design *d = pmm_design_alloc(full->eq, full->term + k, full->p - k);
+	pmm_design *d = pmm_design_new(full->eq, full->term + k, full->p - k);
 	int rc = d ? PMM_OK : PMM_ENOMEM;
 	for (size_t i = 0; rc == PMM_OK && i < full->n; i++) {
 		const double *row = full->X + i * full->p;
@@ -220,7 +220,7 @@ static int dynamic_design_held(const struct ctx *x, const pmm_fit_condition *fc,
 	pmm_term terms[2 * PMM_FIT_MAX_TERMS];
 	memcpy(terms, held, k * sizeof *held);
 	memcpy(terms + k, dterms, nd * sizeof *dterms);
-	pmm_design *full = pmm_design_alloc(eq, terms, k + nd);
+	pmm_design *full = pmm_design_new(eq, terms, k + nd);
 	int rc = full ? add_rows(x, full, fc, 0, 1) : PMM_ENOMEM;
 	if (rc == PMM_OK)
 		rc = subtract_held(full, k, b, out);
@@ -328,7 +328,7 @@ static int count_runs(const struct ctx *x, const pmm_fit_condition *fc, int dyna
 {
 	int n = 0;
 	for (size_t i = 0; i < x->nres; i++)
-		if (!x->res[i].flags && pmm_run_in_condition(&x->res[i], fc->h_t, fc->fn) &&
+		if (!x->res[i].flags && pmm_condition_has_run(&x->res[i], fc->h_T, fc->Fn) &&
 		    pmm_mode_is_dynamic(x->res[i].mode) == dynamic)
 			n++;
 	return n;
@@ -342,7 +342,7 @@ static pmm_fit_stage *new_stage(pmm_fit_condition *fc, int eq, const char *name,
 	pmm_fit_stage *s = &fc->stage[eq][fc->nstage[eq]++];
 	s->eq = eq;
 	snprintf(s->name, sizeof s->name, "%s", name);
-	if (terms && !(s->design = pmm_design_alloc(eq, terms, n)))
+	if (terms && !(s->design = pmm_design_new(eq, terms, n)))
 		return NULL;
 	return s;
 }
@@ -359,7 +359,7 @@ static int fit_stages(const struct ctx *x, pmm_fit_condition *fc, int eq, pmm_fi
 		/* and what the condition's modes identify beyond eq. (5) (G, H) */
 		char modes[PMM_MODE_COUNT + 1] = "";
 		for (size_t i = 0, k = 0; i < x->nres; i++)
-			if (pmm_run_in_condition(&x->res[i], fc->h_t, fc->fn) && !strchr(modes, x->res[i].mode) &&
+			if (pmm_condition_has_run(&x->res[i], fc->h_T, fc->Fn) && !strchr(modes, x->res[i].mode) &&
 			    k < PMM_MODE_COUNT)
 				modes[k++] = (char)x->res[i].mode;
 		pmm_structure_add_modes(eq, modes, cand, PMM_FIT_MAX_TERMS, &nc);
@@ -395,7 +395,7 @@ static int fit_stages(const struct ctx *x, pmm_fit_condition *fc, int eq, pmm_fi
 	}
 	int nstat = count_runs(x, fc, 0), ndyn = count_runs(x, fc, 1), turn = 0;
 	for (size_t i = 0; i < x->nres; i++)  /* steady turns fit the r terms in the static stage */
-		turn |= !x->res[i].flags && pmm_run_in_condition(&x->res[i], fc->h_t, fc->fn) &&
+		turn |= !x->res[i].flags && pmm_condition_has_run(&x->res[i], fc->h_T, fc->Fn) &&
 			pmm_mode_find(x->res[i].mode) && pmm_mode_find(x->res[i].mode)->varied == PMM_VARIED_YAW_RATE;
 	if (x->o->procedure == PMM_FIT_JOINT) {
 		pmm_fit_stage *s = new_stage(fc, eq, "joint", cand, nc);
@@ -498,10 +498,10 @@ static int store_stage(pmm_model *m, size_t ci, const pmm_fit_stage *s)
 }
 
 /* The smallest and largest eta, v', r', delta, drift angle and u' (the
- * PMM_RANGE_* quantities) over the unflagged runs of condition (h_t, fn),
+ * PMM_RANGE_* quantities) over the unflagged runs of condition (h_T, fn),
  * dynamic runs sampled at 72 instants of a cycle of their fitted motion;
  * *surge when it has surge runs. */
-static void condition_states(const pmm_run_result *res, size_t nrun, double h_t, double fn, double *lo,
+static void condition_states(const pmm_run_result *res, size_t nrun, double h_T, double fn, double *lo,
 			     double *hi, int *surge_out)
 {
 	for (int q = 0; q < PMM_RANGE_COUNT; q++) {
@@ -511,7 +511,7 @@ static void condition_states(const pmm_run_result *res, size_t nrun, double h_t,
 	int surge = 0;
 	for (size_t i = 0; i < nrun; i++) {
 		const pmm_run_result *r = &res[i];
-		if (r->flags || !pmm_run_in_condition(r, h_t, fn))
+		if (r->flags || !pmm_condition_has_run(r, h_T, fn))
 			continue;
 		int dyn = pmm_mode_is_dynamic(r->mode) && r->omega > 0.0;
 		surge |= (pmm_mode_motion(r->mode) & PMM_MOTION_SURGE) != 0;
@@ -529,17 +529,17 @@ static void condition_states(const pmm_run_result *res, size_t nrun, double h_t,
 	*surge_out = surge;
 }
 
-void pmm_condition_span_of(const pmm_run_result *res, size_t n, double h_t, double fn, pmm_condition_span *s)
+void pmm_condition_span_of(const pmm_run_result *res, size_t n, double h_T, double fn, pmm_condition_span *s)
 {
 	memset(s, 0, sizeof *s);
 	double lo[PMM_RANGE_COUNT], hi[PMM_RANGE_COUNT];
 	int surge;
-	condition_states(res, n, h_t, fn, lo, hi, &surge);
+	condition_states(res, n, h_T, fn, lo, hi, &surge);
 	s->lo[PMM_SPAN_U] = INFINITY;
 	s->hi[PMM_SPAN_U] = -INFINITY;
 	for (size_t i = 0; i < n; i++) {
 		const pmm_run_result *r = &res[i];
-		if (!pmm_run_in_condition(r, h_t, fn))
+		if (!pmm_condition_has_run(r, h_T, fn))
 			continue;
 		if (r->flags) {
 			s->nflagged++;
@@ -604,7 +604,7 @@ static int record_range(pmm_model *m, size_t ci, const pmm_run_result *res, size
 {
 	double lo[PMM_RANGE_COUNT], hi[PMM_RANGE_COUNT];
 	int surge;
-	condition_states(res, nrun, fc->h_t, fc->fn, lo, hi, &surge);
+	condition_states(res, nrun, fc->h_T, fc->Fn, lo, hi, &surge);
 	for (int q = 0; q < PMM_RANGE_COUNT; q++) {
 		if (q == PMM_RANGE_U && !surge)
 			continue;
@@ -619,7 +619,7 @@ static int record_range(pmm_model *m, size_t ci, const pmm_run_result *res, size
 
 static int build_model(const pmm_campaign *c, const pmm_run_result *res, pmm_campaign_fit *f)
 {
-	f->model = pmm_model_alloc();
+	f->model = pmm_model_new();
 	if (!f->model)
 		return PMM_ENOMEM;
 	const pmm_ship *sh = &c->ship;
@@ -633,7 +633,7 @@ static int build_model(const pmm_campaign *c, const pmm_run_result *res, pmm_cam
 			fc->model_index = (size_t)-1;
 			continue;
 		}
-		int st = pmm_model_add_condition(f->model, fc->h_t, fc->fn, fc->regime, &fc->model_index);
+		int st = pmm_model_add_condition(f->model, fc->h_T, fc->Fn, fc->regime, &fc->model_index);
 		if (st != PMM_OK)
 			return st;
 		size_t ci = fc->model_index;
@@ -666,12 +666,12 @@ static int analyse_all(const pmm_campaign *c, const pmm_campaign_fit_opts *o, pm
 		       pmm_campaign_fit *f, pmm_error *err)
 {
 	const int nthreads = o->nthreads, one = o->one;
-	const double h_one = o->h_t, fn_one = o->fn;
+	const double h_one = o->h_T, fn_one = o->Fn;
 	int *status = malloc((c->nrun ? c->nrun : 1) * sizeof *status);
 	if (!status)
 		return pmm_error_set(err, PMM_ENOMEM, NULL, 0, 0, "out of memory");
 	pmm_run_batch b = {.nthreads = nthreads, .res = res, .status = status};
-	int st = pmm_analyse_runs(c, &b, err);
+	int st = pmm_analysis_runs(c, &b, err);
 	/* the runs before the first failing one (all of them when none failed)
 	 * were analysed: as in a serial loop, an earlier run's inertia error
 	 * comes before a later run's failure */
@@ -694,13 +694,13 @@ static int analyse_all(const pmm_campaign *c, const pmm_campaign_fit_opts *o, pm
 			l->flags = res[i].flags;
 			continue;
 		}
-		if (one && !pmm_run_in_condition(&res[i], h_one, fn_one))
+		if (one && !pmm_condition_has_run(&res[i], h_one, fn_one))
 			continue;
 		size_t k = 0;
-		while (k < f->ncond && !pmm_run_in_condition(&res[i], f->cond[k].h_t, f->cond[k].fn))
+		while (k < f->ncond && !pmm_condition_has_run(&res[i], f->cond[k].h_T, f->cond[k].Fn))
 			k++;
 		if (k == f->ncond) {
-			pmm_run_condition(&res[i], &f->cond[k].h_t, &f->cond[k].fn);
+			pmm_condition_of_run(&res[i], &f->cond[k].h_T, &f->cond[k].Fn);
 			f->ncond++;
 		}
 		f->cond[k].U += res[i].U;
@@ -709,13 +709,13 @@ static int analyse_all(const pmm_campaign *c, const pmm_campaign_fit_opts *o, pm
 	for (size_t k = 0; k < f->ncond; k++) {
 		pmm_fit_condition *fc = &f->cond[k];
 		fc->U /= (double)fc->nruns;
-		fc->regime = pmm_run_condition_regime(res, c->nrun, fc->h_t, fc->fn);
-		const pmm_test_condition *t = pmm_condition_find(c, fc->h_t, fc->fn);
+		fc->regime = pmm_condition_regime(res, c->nrun, fc->h_T, fc->Fn);
+		const pmm_test_condition *t = pmm_condition_find(c, fc->h_T, fc->Fn);
 		snprintf(fc->name, sizeof fc->name, "%s", t ? t->name : "");
 		fc->U0 = t ? t->speed : fc->U;
 		fc->n0 = t ? t->propeller_rate : NAN;
-		pmm_condition_label(c, fc->h_t, fc->fn, fc->label, sizeof fc->label);
-		pmm_condition_span_of(res, c->nrun, fc->h_t, fc->fn, &fc->span);
+		pmm_condition_label(c, fc->h_T, fc->Fn, fc->label, sizeof fc->label);
+		pmm_condition_span_of(res, c->nrun, fc->h_T, fc->Fn, &fc->span);
 	}
 	if (one && f->ncond == 0)
 		return pmm_error_set(err, PMM_EDATA, c->path, 0, 0, "no unflagged run in condition h/T %g Fn %.4f",
@@ -857,7 +857,7 @@ static void add_term(pmm_fit_rows *rw, const pmm_term *t)
 		rw->term[rw->nterm++] = *t;
 }
 
-void pmm_fit_rows_free(pmm_fit_rows *rw)
+void pmm_campaign_fit_rows_free(pmm_fit_rows *rw)
 {
 	if (!rw)
 		return;
@@ -874,7 +874,7 @@ void pmm_fit_rows_free(pmm_fit_rows *rw)
 	free(rw);
 }
 
-int pmm_fit_rows_update(pmm_fit_rows *rw, const pmm_run_result *r, size_t run)
+int pmm_campaign_fit_rows_update(pmm_fit_rows *rw, const pmm_run_result *r, size_t run)
 {
 	if (!rw || !r || run >= rw->nrun)
 		return PMM_EINVAL;
@@ -892,7 +892,7 @@ int pmm_fit_rows_update(pmm_fit_rows *rw, const pmm_run_result *r, size_t run)
 	return st;
 }
 
-void pmm_fit_rows_restore(pmm_fit_rows *rw, size_t run)
+void pmm_campaign_fit_rows_restore(pmm_fit_rows *rw, size_t run)
 {
 	if (rw && run < rw->nrun && rw->comp[run] && memcmp(&rw->key[run], &rw->nominal_key[run], sizeof *rw->key)) {
 		memcpy(rw->comp[run], rw->nominal[run],
@@ -901,7 +901,7 @@ void pmm_fit_rows_restore(pmm_fit_rows *rw, size_t run)
 	}
 }
 
-int pmm_fit_rows_new(const pmm_campaign *c, const pmm_campaign_fit_opts *o, const pmm_campaign_fit *f,
+int pmm_campaign_fit_rows_new(const pmm_campaign *c, const pmm_campaign_fit_opts *o, const pmm_campaign_fit *f,
 		     size_t cond, const pmm_run_result *res, pmm_fit_rows **out, pmm_error *err)
 {
 	if (!c || !o || !f || !res || !out || cond >= f->ncond || f->nrun != c->nrun)
@@ -932,7 +932,7 @@ int pmm_fit_rows_new(const pmm_campaign *c, const pmm_campaign_fit_opts *o, cons
 	int st = rw->in && rw->K && rw->comp && rw->nominal && rw->key && rw->nominal_key ? PMM_OK : PMM_ENOMEM;
 	for (size_t i = 0; st == PMM_OK && i < rw->nrun; i++) {
 		const pmm_run_result *m = &f->run[i];
-		if (m->flags || !pmm_run_in_condition(m, fc->h_t, fc->fn))
+		if (m->flags || !pmm_condition_has_run(m, fc->h_T, fc->Fn))
 			continue;
 		rw->in[i] = 1;
 		if (!pmm_mode_is_dynamic(m->mode))
@@ -945,7 +945,7 @@ int pmm_fit_rows_new(const pmm_campaign *c, const pmm_campaign_fit_opts *o, cons
 			st = PMM_ENOMEM;
 		if (st == PMM_OK) {
 			rw->key[i].U = NAN;
-			st = pmm_fit_rows_update(rw, &res[i], i);
+			st = pmm_campaign_fit_rows_update(rw, &res[i], i);
 		}
 		if (st == PMM_OK) {
 			memcpy(rw->nominal[i], rw->comp[i], w * sizeof **rw->comp);
@@ -953,7 +953,7 @@ int pmm_fit_rows_new(const pmm_campaign *c, const pmm_campaign_fit_opts *o, cons
 		}
 	}
 	if (st != PMM_OK) {
-		pmm_fit_rows_free(rw);
+		pmm_campaign_fit_rows_free(rw);
 		return pmm_error_set(err, st, NULL, 0, 0, "out of memory");
 	}
 	*out = rw;
@@ -1036,7 +1036,7 @@ static int solve_chosen(const pmm_design *d, const unsigned char *chosen, double
 	return st;
 }
 
-int pmm_fit_rows_solve(const pmm_fit_rows *rw, const pmm_run_result *res, double *coef, pmm_error *err)
+int pmm_campaign_fit_rows_solve(const pmm_fit_rows *rw, const pmm_run_result *res, double *coef, pmm_error *err)
 {
 	if (!rw || !res || !coef)
 		return pmm_error_set(err, PMM_EINVAL, NULL, 0, 0, "invalid arguments");
@@ -1059,7 +1059,7 @@ int pmm_fit_rows_solve(const pmm_fit_rows *rw, const pmm_run_result *res, double
 			const unsigned char *cols = NULL;
 			if (!strcmp(fs->name, "joint")) {
 				/* the weights come from a fit on every candidate */
-				d = pmm_design_alloc(e, D->term, D->p);
+				d = pmm_design_new(e, D->term, D->p);
 				st = d ? rows_add(rw, res, d, 1, 1) : PMM_ENOMEM;
 				if (st == PMM_OK)
 					st = weight_rows(d);
@@ -1071,14 +1071,14 @@ int pmm_fit_rows_solve(const pmm_fit_rows *rw, const pmm_run_result *res, double
 					pmm_term all[3 * PMM_FIT_MAX_TERMS];
 					memcpy(all, held, nh * sizeof *held);
 					memcpy(all + nh, terms, k * sizeof *terms);
-					pmm_design *full = pmm_design_alloc(e, all, nh + k);
+					pmm_design *full = pmm_design_new(e, all, nh + k);
 					st = full ? rows_add(rw, res, full, 0, 1) : PMM_ENOMEM;
 					if (st == PMM_OK)
 						st = subtract_held(full, nh, hb, &d);
 					pmm_design_free(full);
 				}
 			} else if (k) {
-				d = pmm_design_alloc(e, terms, k);
+				d = pmm_design_new(e, terms, k);
 				st = d ? rows_add(rw, res, d, 1, 0) : PMM_ENOMEM;
 			}
 			double b0[PMM_FIT_MAX_TERMS];
@@ -1103,9 +1103,9 @@ int pmm_campaign_fit_refit(const pmm_campaign *c, const pmm_campaign_fit_opts *o
 			   double *coef, pmm_error *err)
 {
 	pmm_fit_rows *rw = NULL;
-	int st = pmm_fit_rows_new(c, o, f, cond, res, &rw, err);
+	int st = pmm_campaign_fit_rows_new(c, o, f, cond, res, &rw, err);
 	if (st == PMM_OK)
-		st = pmm_fit_rows_solve(rw, res, coef, err);
-	pmm_fit_rows_free(rw);
+		st = pmm_campaign_fit_rows_solve(rw, res, coef, err);
+	pmm_campaign_fit_rows_free(rw);
 	return st;
 }

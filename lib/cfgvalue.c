@@ -12,7 +12,7 @@
 
 int pmm_cfg_number(const char *text, double *out, char *msg, size_t msgsize)
 {
-	if (pmm_parse_number(text, strlen(text), out) != 0) {
+	if (pmm_number_parse(text, strlen(text), out) != 0) {
 		snprintf(msg, msgsize, "expected a finite number, found '%s'", text);
 		return -1;
 	}
@@ -58,17 +58,17 @@ int pmm_cfg_quantity(const char *text, pmm_dimension q, const char *def_unit, do
 	int n = pmm_cfg_tokens(text, tok, 2, buf, sizeof buf);
 	if (n < 1) {
 		snprintf(msg, msgsize, "expected a number with an optional %s unit, found '%s'",
-			 pmm_dimension_name(q), text);
+			 pmm_units_dimension_name(q), text);
 		return -1;
 	}
 	double v, f;
 	if (pmm_cfg_number(tok[0], &v, msg, msgsize) != 0)
 		return -1;
 	const char *unit = n == 2 ? tok[1] : def_unit;
-	if (pmm_unit_factor(q, unit, &f) != PMM_OK) {
+	if (pmm_units_factor(q, unit, &f) != PMM_OK) {
 		char list[160];
-		snprintf(msg, msgsize, "unknown %s unit '%s' (expected one of: %s)", pmm_dimension_name(q),
-			 unit, pmm_unit_list(q, list, sizeof list));
+		snprintf(msg, msgsize, "unknown %s unit '%s' (expected one of: %s)", pmm_units_dimension_name(q),
+			 unit, pmm_units_list(q, list, sizeof list));
 		return -1;
 	}
 	if (!isfinite(v * f)) {  /* 1e308 km: finite number, infinite in SI */

@@ -67,12 +67,12 @@ static int claimed_exactly(const char *field_name, int id)
  * name part), pass 1 ignoring case. -1 if none. */
 static int find_field(const pmm_series_header_info *h, const char *want, int pass, int id)
 {
-	long num = pmm_column_number(want);
+	long num = pmm_series_column_number(want);
 	if (num > 0)
 		return pass == 0 && (size_t)num <= h->nfield ? (int)num - 1 : -1;
 	for (size_t f = 0; f < h->nfield; f++) {
 		char name[PMM_NAME_MAX], unit[32];
-		pmm_header_split(h->name[f], name, sizeof name, unit, sizeof unit);
+		pmm_series_header_split(h->name[f], name, sizeof name, unit, sizeof unit);
 		if (pass == 0 && (!strcmp(h->name[f], want) || !strcmp(name, want)))
 			return (int)f;
 		if (pass == 1 && strlen(want) >= 2 && !claimed_exactly(name, id) &&
@@ -111,7 +111,7 @@ static const char *field_unit(const pmm_series_header_info *h, int f, char *buf,
 			      const char **from)
 {
 	char name[PMM_NAME_MAX];
-	if (pmm_header_split(h->name[f], name, sizeof name, buf, size) && buf[0]) {
+	if (pmm_series_header_split(h->name[f], name, sizeof name, buf, size) && buf[0]) {
 		*from = "header";
 		return buf;
 	}
@@ -139,16 +139,16 @@ static void resolve_unit(const pmm_campaign *c, const pmm_run *r, const pmm_seri
 {
 	const pmm_channel *ch = &c->channel[id];
 	pmm_channel_use *u = &set->ch[id];
-	pmm_dimension q = pmm_channel_quantity(id);
+	pmm_dimension q = pmm_campaign_channel_quantity(id);
 	char hb[64], msg[PMM_ERROR_TEXT_MAX], list[160], vis[96];
 	const char *from = NULL;
 	const char *hu = field_unit(h, u->field, hb, sizeof hb, &from);
 	double hf = 0;
-	int hknown = hu && pmm_unit_factor(q, hu, &hf) == PMM_OK;
+	int hknown = hu && pmm_units_factor(q, hu, &hf) == PMM_OK;
 	double user = 1.0;  /* the map's factor beyond its unit */
 	if (ch->mapped) {
 		double mf = 1.0;
-		pmm_unit_factor(q, ch->unit, &mf);
+		pmm_units_factor(q, ch->unit, &mf);
 		user = ch->factor / mf;
 	}
 	if (ch->mapped && ch->unit_given) {
@@ -156,20 +156,20 @@ static void resolve_unit(const pmm_campaign *c, const pmm_run *r, const pmm_seri
 		textf(u->unit, sizeof u->unit, "%s", ch->unit);
 		u->unit_from = "map";
 		double mf = 1.0;
-		pmm_unit_factor(q, ch->unit, &mf);
+		pmm_units_factor(q, ch->unit, &mf);
 		if (hknown && fabs(hf - mf) > 1e-12 * fabs(mf)) {
 			textf(msg, sizeof msg,
 				 "run '%s': channel '%s' is mapped in %s (%s line %ld) but its column %s says "
 				 "%s (%s): the two contradict each other; correct the map or the header",
-				 r->id, pmm_channel_key(id), ch->unit, c->path, ch->line,
-				 pmm_text_visible(h->name[u->field], vis, sizeof vis), hu, from);
+				 r->id, pmm_campaign_channel_key(id), ch->unit, c->path, ch->line,
+				 pmm_series_text_visible(h->name[u->field], vis, sizeof vis), hu, from);
 			set_problem(set, id, PMM_EDATA, msg);
 		}
 		return;
 	}
 	if (!hu) {
 		u->factor = ch->mapped ? ch->factor : 1.0;
-		textf(u->unit, sizeof u->unit, "%s", pmm_unit_si(q));
+		textf(u->unit, sizeof u->unit, "%s", pmm_units_si(q));
 		u->unit_from = "SI (default)";
 		return;
 	}
@@ -179,9 +179,9 @@ static void resolve_unit(const pmm_campaign *c, const pmm_run *r, const pmm_seri
 		textf(msg, sizeof msg,
 			 "run '%s': the unit '%s' of column %s (%s) is not a %s unit (known: %s); give the "
 			 "unit in [channels], e.g. %s = %s %s FACTOR",
-			 r->id, hu, pmm_text_visible(h->name[u->field], vis, sizeof vis), from,
-			 pmm_dimension_name(q), pmm_unit_list(q, list, sizeof list), pmm_channel_key(id), ref,
-			 pmm_unit_si(q));
+			 r->id, hu, pmm_series_text_visible(h->name[u->field], vis, sizeof vis), from,
+			 pmm_units_dimension_name(q), pmm_units_list(q, list, sizeof list), pmm_campaign_channel_key(id), ref,
+			 pmm_units_si(q));
 		set_problem(set, id, PMM_EDATA, msg);
 		return;
 	}
@@ -211,7 +211,7 @@ static void resolve_derived(const pmm_campaign *c, const pmm_run *r, const pmm_s
 				gu->field = find_field(h, g->column, 0, -1);
 				if (gu->field < 0 && (gu->field = find_field(h, g->column, 1, -1)) >= 0)
 					add_note(set, "gauge '%s' taken from column %s (the name '%s' matched ignoring case)",
-						 g->name, pmm_text_visible(h->name[gu->field], vis, sizeof vis), g->column);
+						 g->name, pmm_series_text_visible(h->name[gu->field], vis, sizeof vis), g->column);
 			}
 			if (gu->field < 0) {
 				pmm_name_list((const char *const *)h->name, h->nfield, 10, found, sizeof found);
@@ -219,8 +219,8 @@ static void resolve_derived(const pmm_campaign *c, const pmm_run *r, const pmm_s
 				textf(msg, sizeof msg,
 				      "missing channel: run '%s': %s = %s needs gauge '%s', column '%s' (%s line %ld), "
 				      "which the log lacks; closest: %s; fix the [gauges] line: %s = %s %s; fields: %s",
-				      r->id, pmm_channel_key(id), ch->expr, g->name, g->column, c->path, g->line,
-				      best ? pmm_text_visible(best, vis, sizeof vis) : "(none)", g->name,
+				      r->id, pmm_campaign_channel_key(id), ch->expr, g->name, g->column, c->path, g->line,
+				      best ? pmm_series_text_visible(best, vis, sizeof vis) : "(none)", g->name,
 				      best ? best : "COLUMN", g->unit, found);
 				set_problem(set, id, PMM_ENOTFOUND, msg);
 				ok = 0;
@@ -235,20 +235,20 @@ static void resolve_derived(const pmm_campaign *c, const pmm_run *r, const pmm_s
 			const char *from = NULL;
 			const char *hu = field_unit(h, gu->field, hb, sizeof hb, &from);
 			double hf, gf = 1.0;
-			pmm_unit_factor(g->q, g->unit, &gf);
-			if (hu && pmm_unit_factor(g->q, hu, &hf) == PMM_OK && fabs(hf - gf) > 1e-12 * gf) {
+			pmm_units_factor(g->q, g->unit, &gf);
+			if (hu && pmm_units_factor(g->q, hu, &hf) == PMM_OK && fabs(hf - gf) > 1e-12 * gf) {
 				textf(msg, sizeof msg,
 				      "run '%s': gauge '%s' is given in %s (%s line %ld) but its column %s says %s "
 				      "(%s): the two contradict each other; correct the [gauges] line or the header",
 				      r->id, g->name, g->unit, c->path, g->line,
-				      pmm_text_visible(h->name[gu->field], vis, sizeof vis), hu, from);
+				      pmm_series_text_visible(h->name[gu->field], vis, sizeof vis), hu, from);
 				set_problem(set, id, PMM_EDATA, msg);
 				ok = 0;
 			}
 		}
 		u->derived = ok;
 		textf(u->column, sizeof u->column, "%s", ch->expr);
-		textf(u->unit, sizeof u->unit, "%s", pmm_unit_si(pmm_channel_quantity(id)));
+		textf(u->unit, sizeof u->unit, "%s", pmm_units_si(pmm_campaign_channel_quantity(id)));
 		u->unit_from = "gauges";
 		u->factor = 1.0;
 	}
@@ -273,7 +273,7 @@ static void absent_message(const pmm_campaign *c, const pmm_run *r, const pmm_se
 	size_t bd = (size_t)-1;
 	for (size_t f = 0; f < h->nfield; f++) {
 		char name[PMM_NAME_MAX], unit[32];
-		pmm_header_split(h->name[f], name, sizeof name, unit, sizeof unit);
+		pmm_series_header_split(h->name[f], name, sizeof name, unit, sizeof unit);
 		int taken = 0;
 		for (int o = 0; o < PMM_CH_COUNT; o++)
 			taken |= set->ch[o].field == (int)f;
@@ -289,13 +289,13 @@ static void absent_message(const pmm_campaign *c, const pmm_run *r, const pmm_se
 		}
 	}
 	const pmm_channel *ch = &c->channel[id];
-	const char *unit = ch->mapped && ch->unit_given ? ch->unit : pmm_unit_si(pmm_channel_quantity(id));
+	const char *unit = ch->mapped && ch->unit_given ? ch->unit : pmm_units_si(pmm_campaign_channel_quantity(id));
 	char ref[PMM_NAME_MAX + 2];
 	if (best)
 		column_ref(best, ref, sizeof ref);
 	else
 		textf(ref, sizeof ref, "COLUMN");
-	textf(fix, sizeof fix, "%s = %s %s", pmm_channel_key(id), ref, unit);
+	textf(fix, sizeof fix, "%s = %s %s", pmm_campaign_channel_key(id), ref, unit);
 	char head[48];
 	if (h->line > 0)
 		textf(head, sizeof head, "header (line %ld)", h->line);
@@ -303,22 +303,22 @@ static void absent_message(const pmm_campaign *c, const pmm_run *r, const pmm_se
 		textf(head, sizeof head, "the file (no header row)");
 	char what[96];
 	if (alt >= 0)
-		textf(what, sizeof what, "'%s' or '%s'", pmm_channel_key(id), pmm_channel_key(alt));
+		textf(what, sizeof what, "'%s' or '%s'", pmm_campaign_channel_key(id), pmm_campaign_channel_key(alt));
 	else
-		textf(what, sizeof what, "'%s'", pmm_channel_key(id));
+		textf(what, sizeof what, "'%s'", pmm_campaign_channel_key(id));
 	if (ch->mapped)
 		textf(msg, size,
 			 "missing channel: run '%s' (%s) needs %s (%s): no column %s, as mapped in %s line "
 			 "%ld; closest: %s; fix the [channels] line: %s; %s has fields: %s",
-			 r->id, pmm_mode_name(r->mode), what, why, pmm_text_visible(ch->column, vis, sizeof vis),
-			 c->path, ch->line, best ? pmm_text_visible(best, bv, sizeof bv) : "(none)", fix, head,
+			 r->id, pmm_mode_name(r->mode), what, why, pmm_series_text_visible(ch->column, vis, sizeof vis),
+			 c->path, ch->line, best ? pmm_series_text_visible(best, bv, sizeof bv) : "(none)", fix, head,
 			 found);
 	else
 		textf(msg, size,
 			 "missing channel: run '%s' (%s) needs %s (%s); names tried: %s (defaults; no "
 			 "[channels] line); closest: %s; add to [channels]: %s; %s has fields: %s",
 			 r->id, pmm_mode_name(r->mode), what, why, tl,
-			 best ? pmm_text_visible(best, bv, sizeof bv) : "(none)", fix, head, found);
+			 best ? pmm_series_text_visible(best, bv, sizeof bv) : "(none)", fix, head, found);
 }
 
 /* The channels a mode needs, as (channel, alternative, why, motion): every
@@ -358,8 +358,8 @@ int pmm_channels_resolve(const pmm_campaign *c, const pmm_run *r, const pmm_seri
 				if ((u->field = find_field(h, tried[i], pass, id)) >= 0 && pass == 1) {
 					u->ignored_case = 1;
 					add_note(set, "channel '%s' taken from column %s (the name '%s' matched "
-						 "ignoring case)", pmm_channel_key(id),
-						 pmm_text_visible(h->name[u->field], vis, sizeof vis), tried[i]);
+						 "ignoring case)", pmm_campaign_channel_key(id),
+						 pmm_series_text_visible(h->name[u->field], vis, sizeof vis), tried[i]);
 				}
 		if (u->field < 0)
 			continue;

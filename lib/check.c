@@ -115,8 +115,8 @@ static int check_fourier(const pmm_campaign *c, const pmm_run *r, pmm_check_run 
 			pmm_check_channel *ch = &cr->ch[id];
 			ch->derived = 1;  /* built, not read from a column */
 			ch->found_by = "table";
-			snprintf(ch->column, sizeof ch->column, "row '%s'", pmm_channel_key(id));
-			snprintf(ch->unit, sizeof ch->unit, "%s", pmm_unit_si(pmm_channel_quantity(id)));
+			snprintf(ch->column, sizeof ch->column, "row '%s'", pmm_campaign_channel_key(id));
+			snprintf(ch->unit, sizeof ch->unit, "%s", pmm_units_si(pmm_campaign_channel_quantity(id)));
 			ch->unit_from = "table (in SI)";
 			ch->factor = 1.0;
 		}
@@ -139,9 +139,9 @@ static int check_table(const pmm_run *r, pmm_check_run *cr)
 		const int primed = (t->primed >> k) & 1;
 		ch->derived = 1;  /* given, not read from a column */
 		ch->found_by = "table";
-		snprintf(ch->column, sizeof ch->column, "%s%s, line %ld", pmm_channel_key(id[k]), primed ? "'" : "",
+		snprintf(ch->column, sizeof ch->column, "%s%s, line %ld", pmm_campaign_channel_key(id[k]), primed ? "'" : "",
 			 t->line);
-		snprintf(ch->unit, sizeof ch->unit, "%s", primed ? "-" : pmm_unit_si(pmm_channel_quantity(id[k])));
+		snprintf(ch->unit, sizeof ch->unit, "%s", primed ? "-" : pmm_units_si(pmm_campaign_channel_quantity(id[k])));
 		ch->unit_from = primed ? "table (prime system)" : "table (in SI)";
 		ch->factor = 1.0;
 	}
@@ -177,7 +177,7 @@ static int verdict(const pmm_campaign *c, const pmm_run *r, pmm_check_run *cr, p
 	if (res->flags) {
 		char w[1024], names[160];
 		snprintf(w, sizeof w, "flagged '%s' by the analysis%s%s",
-			 pmm_flags_text(res->flags, names, sizeof names), res->quality[0] ? ": " : "", res->quality);
+			 pmm_analysis_flags_text(res->flags, names, sizeof names), res->quality[0] ? ": " : "", res->quality);
 		st = add_warning(cr, w);
 	}
 	free(res);

@@ -82,15 +82,15 @@ static int coefficients_csv(FILE *f, const pmm_model *m, int eq, const pmm_term 
 			char name[PMM_TERM_TEXT_MAX];
 			pmm_term_format(&rows[i], PMM_EQ_NONE, PMM_TERM_CANON, name, sizeof name);
 			fprintf(f, "%s%s%c,", keys ? o->key_values : "", keys ? "," : "", "XYN"[eq]);
-			pmm_report_put_real(f, c->h_T);
+			pmm_number_put(f, c->h_T);
 			fputc(',', f);
-			pmm_report_put_real(f, c->Fn);
+			pmm_number_put(f, c->Fn);
 			fprintf(f, ",%s,", c->regime == PMM_REGIME_ASTERN ? "astern" : "ahead");
-			pmm_report_put_field(f, name);
+			pmm_number_put_field(f, name);
 			const double v[3] = {cf->value, cf->se, cf->t};
 			for (int j = 0; j < 3; j++) {
 				fputc(',', f);
-				pmm_report_put_real(f, v[j]);
+				pmm_number_put(f, v[j]);
 			}
 			fputc('\n', f);
 		}

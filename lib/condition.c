@@ -20,9 +20,9 @@ void pmm_condition_opts_defaults(pmm_condition_opts *o)
 	o->group_tolerance = PMM_CONDITION_GROUP_TOLERANCE;
 }
 
-static double key_h_t(double h_t)
+static double key_h_t(double h_T)
 {
-	return round(h_t * 100) / 100;
+	return round(h_T * 100) / 100;
 }
 
 static double key_fn(double U, double lpp)
@@ -43,7 +43,7 @@ static int near_speed(double U, double U0, double tol)
 
 static int check_named(const pmm_campaign *c, const pmm_test_condition *k, pmm_error *err)
 {
-	const char *why = !(k->h_t > 1.0) ? "needs h_T > 1 (water depth / draught)"
+	const char *why = !(k->h_T > 1.0) ? "needs h_T > 1 (water depth / draught)"
 			  : !(k->speed > 0) ? "needs a positive speed (U0, the reference speed)"
 			  : !isnan(k->propeller_rate) && !(k->propeller_rate > 0)
 				  ? "needs a positive propeller_rate (n0, rps)"
@@ -73,12 +73,12 @@ static int join_named(pmm_campaign *c, size_t nnamed, pmm_run *r, pmm_error *err
 	}
 	pmm_test_condition *t = &c->cond[k];
 	const double tol = c->conditions.group_tolerance;
-	if (isnan(r->h_t))
-		r->h_t = t->h_t;
-	else if (!same_depth(r->h_t, t->h_t))
+	if (isnan(r->h_T))
+		r->h_T = t->h_T;
+	else if (!same_depth(r->h_T, t->h_T))
 		return pmm_error_set(err, PMM_EDATA, r->source, r->line, 0,
-				     "run '%s': h_T %g, but its condition '%s' has h_T %g", r->id, r->h_t, t->name,
-				     t->h_t);
+				     "run '%s': h_T %g, but its condition '%s' has h_T %g", r->id, r->h_T, t->name,
+				     t->h_T);
 	if (isnan(r->speed))
 		r->speed = t->speed;
 	else if (r->speed > 0 && !near_speed(r->speed, t->speed, tol) && !t->pool)
@@ -128,8 +128,8 @@ static int group_runs(pmm_campaign *c, size_t nnamed, pmm_error *err)
 	for (size_t i = 0; i < c->nrun; i++) {
 		const pmm_run *r = &c->run[i];
 		group[i] = none;
-		if (r->cond == none && r->h_t > 1.0 && r->speed > 0 && isfinite(r->speed))
-			m[nm++] = (struct member){i, key_h_t(r->h_t), r->speed};
+		if (r->cond == none && r->h_T > 1.0 && r->speed > 0 && isfinite(r->speed))
+			m[nm++] = (struct member){i, key_h_t(r->h_T), r->speed};
 	}
 	qsort(m, nm, sizeof *m, cmp_member);
 	for (size_t a = 0; a < nm;) {
@@ -159,7 +159,7 @@ static int group_runs(pmm_campaign *c, size_t nnamed, pmm_error *err)
 			continue;
 		if (order[group[i]] == none) {
 			order[group[i]] = next;
-			cond[next] = (pmm_test_condition){.h_t = key_h_t(c->run[i].h_t), .propeller_rate = NAN};
+			cond[next] = (pmm_test_condition){.h_T = key_h_t(c->run[i].h_T), .propeller_rate = NAN};
 			next++;
 		}
 		/* the mean nominal speed, as a running mean (no sum to overflow) */
@@ -198,7 +198,7 @@ int pmm_conditions_form(pmm_campaign *c, pmm_error *err)
 		}
 		/* a run that names no condition joins a declared one of its depth and speed */
 		for (size_t k = 0; k < nnamed && r->cond == none; k++)
-			if (r->h_t > 1.0 && same_depth(r->h_t, c->cond[k].h_t) && r->speed > 0 &&
+			if (r->h_T > 1.0 && same_depth(r->h_T, c->cond[k].h_T) && r->speed > 0 &&
 			    near_speed(r->speed, c->cond[k].speed, tol))
 				r->cond = k;
 	}
@@ -210,16 +210,16 @@ int pmm_conditions_form(pmm_campaign *c, pmm_error *err)
 			c->cond[c->run[i].cond].nrun++;
 	for (size_t k = 0; k < c->ncond; k++) {
 		pmm_test_condition *t = &c->cond[k];
-		t->fn = key_fn(t->speed, c->ship.lpp);
+		t->Fn = key_fn(t->speed, c->ship.lpp);
 		for (size_t j = 0; j < k; j++)
-			if (same_depth(key_h_t(t->h_t), key_h_t(c->cond[j].h_t)) && c->cond[j].fn == t->fn) {
+			if (same_depth(key_h_t(t->h_T), key_h_t(c->cond[j].h_T)) && c->cond[j].Fn == t->Fn) {
 				char a[160], b[160];
-				pmm_condition_label(c, key_h_t(t->h_t), t->fn, a, sizeof a);
+				pmm_condition_label(c, key_h_t(t->h_T), t->Fn, a, sizeof a);
 				snprintf(b, sizeof b, "%s", c->cond[j].name[0] ? c->cond[j].name : "a group of runs");
 				return pmm_error_set(err, PMM_EDATA, c->path, t->line, 0,
 						     "conditions '%s' and '%s' have one key (h/T %g, Fn %.4f): "
 						     "give them depths or speeds that differ, or merge them",
-						     t->name[0] ? t->name : a, b, key_h_t(t->h_t), t->fn);
+						     t->name[0] ? t->name : a, b, key_h_t(t->h_T), t->Fn);
 			}
 	}
 	return PMM_OK;
@@ -236,8 +236,8 @@ int pmm_run_condition_apply(const pmm_campaign *c, const pmm_run *r, pmm_run_res
 		return PMM_OK;  /* a run the reader did not see: keyed on its own values */
 	const pmm_test_condition *t = &c->cond[r->cond];
 	res->cond = r->cond;
-	res->cond_h_t = key_h_t(t->h_t);
-	res->cond_fn = t->fn;
+	res->cond_h_t = key_h_t(t->h_T);
+	res->cond_fn = t->Fn;
 	char label[200];
 	const double stol = c->conditions.speed_tolerance;
 	if (check_speed && r->speed > 0 && !near_speed(res->U, r->speed, stol))
@@ -245,7 +245,7 @@ int pmm_run_condition_apply(const pmm_campaign *c, const pmm_run *r, pmm_run_res
 				     "run '%s' (condition %s): mean carriage speed %.6g m/s, nominal %.6g m/s: "
 				     "they differ by %.3g %% (speed_tolerance %g %%); check the unit of the speed "
 				     "channel ([channels] speed = COLUMN UNIT, or the log's header unit) and the "
-				     "run's nominal speed", r->id, pmm_condition_label(c, res->cond_h_t, t->fn, label, sizeof label),
+				     "run's nominal speed", r->id, pmm_condition_label(c, res->cond_h_t, t->Fn, label, sizeof label),
 				     res->U, r->speed, 100 * fabs(res->U / r->speed - 1), 100 * stol);
 	const double n = res->prop_rate;
 	if (!isnan(t->propeller_rate) && isfinite(n)) {
@@ -255,52 +255,52 @@ int pmm_run_condition_apply(const pmm_campaign *c, const pmm_run *r, pmm_run_res
 				     "run '%s' at %g m/s is pooled into condition %s (U0 %g m/s): its eta = "
 				     "(n/n0)(U0/U) needs its propeller rate: give propeller_rate in its row or "
 				     "log a propeller channel (or its measured eta)", r->id, r->speed,
-				     pmm_condition_label(c, res->cond_h_t, t->fn, label, sizeof label), t->speed);
+				     pmm_condition_label(c, res->cond_h_t, t->Fn, label, sizeof label), t->speed);
 	}
 	return PMM_OK;
 }
 
-void pmm_run_condition(const pmm_run_result *r, double *h_t, double *fn)
+void pmm_condition_of_run(const pmm_run_result *r, double *h_T, double *fn)
 {
 	if (r->cond_fn > 0) {
-		*h_t = r->cond_h_t;
+		*h_T = r->cond_h_t;
 		*fn = r->cond_fn;
 		return;
 	}
-	*h_t = round(r->h_t * 100) / 100;
-	*fn = round(r->fn * 1e4) / 1e4;
+	*h_T = round(r->h_T * 100) / 100;
+	*fn = round(r->Fn * 1e4) / 1e4;
 }
 
-int pmm_run_in_condition(const pmm_run_result *r, double h_t, double fn)
+int pmm_condition_has_run(const pmm_run_result *r, double h_T, double fn)
 {
 	if (r->cond_fn > 0)
-		return fabs(r->cond_h_t - h_t) < 0.005 && fabs(r->cond_fn - fn) < 5e-5;
-	return fabs(r->h_t - h_t) < 0.005 && fabs(r->fn - fn) < 5e-4;
+		return fabs(r->cond_h_t - h_T) < 0.005 && fabs(r->cond_fn - fn) < 5e-5;
+	return fabs(r->h_T - h_T) < 0.005 && fabs(r->Fn - fn) < 5e-4;
 }
 
-const pmm_test_condition *pmm_condition_find(const pmm_campaign *c, double h_t, double fn)
+const pmm_test_condition *pmm_condition_find(const pmm_campaign *c, double h_T, double fn)
 {
 	for (size_t k = 0; c && k < c->ncond; k++)
-		if (same_depth(key_h_t(c->cond[k].h_t), h_t) && fabs(c->cond[k].fn - fn) < 5e-5)
+		if (same_depth(key_h_t(c->cond[k].h_T), h_T) && fabs(c->cond[k].Fn - fn) < 5e-5)
 			return &c->cond[k];
 	return NULL;
 }
 
-char *pmm_condition_label(const pmm_campaign *c, double h_t, double fn, char *buf, size_t size)
+char *pmm_condition_label(const pmm_campaign *c, double h_T, double fn, char *buf, size_t size)
 {
-	const pmm_test_condition *t = pmm_condition_find(c, h_t, fn);
+	const pmm_test_condition *t = pmm_condition_find(c, h_T, fn);
 	if (t && t->name[0])
-		snprintf(buf, size, "%s (h/T %g, Fn %.4f)", t->name, h_t, fn);
+		snprintf(buf, size, "%s (h/T %g, Fn %.4f)", t->name, h_T, fn);
 	else
-		snprintf(buf, size, "h/T %g Fn %.4f", h_t, fn);
+		snprintf(buf, size, "h/T %g Fn %.4f", h_T, fn);
 	return buf;
 }
 
-int pmm_run_condition_regime(const pmm_run_result *res, size_t n, double h_t, double fn)
+int pmm_condition_regime(const pmm_run_result *res, size_t n, double h_T, double fn)
 {
 	size_t used = 0;
 	for (size_t i = 0; i < n; i++) {
-		if (res[i].flags || !pmm_run_in_condition(&res[i], h_t, fn))
+		if (res[i].flags || !pmm_condition_has_run(&res[i], h_T, fn))
 			continue;
 		if (!(res[i].eta < 0))
 			return PMM_REGIME_AHEAD;

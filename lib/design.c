@@ -9,7 +9,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-pmm_design *pmm_design_alloc(int eq, const pmm_term *terms, size_t p)
+pmm_design *pmm_design_new(int eq, const pmm_term *terms, size_t p)
 {
 	if (p == 0 || !terms)
 		return NULL;
@@ -288,7 +288,7 @@ int pmm_design_add_rebuilt(pmm_design *d, const pmm_run_result *r, int run_index
 	for (int j = 0; j < npp; j++) {
 		double t = f->t0 + 2 * M_PI * j / (npp * r->omega);
 		double y;
-		pmm_fourier_eval(&g, t, &y, NULL, NULL);
+		pmm_harmonics_eval(&g, t, &y, NULL, NULL);
 		pmm_state s;
 		pmm_design_state(r, t, &s);
 		int st = add_row(d, &s, y, (pmm_row_info){run_index, 't', 0, t, 0});
@@ -315,7 +315,7 @@ int pmm_design_add_samples(pmm_design *d, const pmm_campaign *c, const pmm_run *
 			   pmm_run_result *res, pmm_error *err)
 {
 	struct sample_ctx ctx = {d, run_index, PMM_OK};
-	int st = pmm_analyse_run_samples(c, r, res, on_sample, &ctx, err);
+	int st = pmm_analysis_run_samples(c, r, res, on_sample, &ctx, err);
 	if (st == PMM_OK && ctx.status != PMM_OK)
 		st = pmm_error_set(err, ctx.status, r->file, 0, 0, "out of memory building time rows");
 	return st;

@@ -7,7 +7,7 @@
 
 #include <string.h>
 
-void pmm_rows_defaults(pmm_rows_opts *o)
+void pmm_design_rows_default(pmm_rows_opts *o)
 {
 	memset(o, 0, sizeof *o);
 	o->kind = PMM_ROWS_HARMONIC;
@@ -22,7 +22,7 @@ static const pmm_fourier *force_fit(const pmm_run_result *r, int eq)
 }
 
 int pmm_design_add_runs(pmm_design *d, const pmm_campaign *c, const pmm_run_result *res, size_t nres,
-			double h_t, double fn, const pmm_rows_opts *o, size_t *nruns, int *K_used,
+			double h_T, double fn, const pmm_rows_opts *o, size_t *nruns, int *K_used,
 			pmm_error *err)
 {
 	if (nruns)
@@ -40,7 +40,7 @@ int pmm_design_add_runs(pmm_design *d, const pmm_campaign *c, const pmm_run_resu
 	int kmin = 0;
 	for (size_t i = 0; i < nres; i++) {
 		const pmm_run_result *r = &res[i], *m = o->member ? &o->member[i] : r;
-		if (m->flags || !pmm_run_in_condition(m, h_t, fn) || (o->modes && !strchr(o->modes, r->mode)))
+		if (m->flags || !pmm_condition_has_run(m, h_T, fn) || (o->modes && !strchr(o->modes, r->mode)))
 			continue;
 		/* the row builder of the run's mode (pmm/mode.h) */
 		const pmm_mode_desc *md = pmm_mode_find(r->mode);
@@ -72,7 +72,7 @@ int pmm_design_add_runs(pmm_design *d, const pmm_campaign *c, const pmm_run_resu
 							  : pmm_design_add_rebuilt(d, r, (int)i, K, o->npp);
 		}
 		if (st != PMM_OK)
-			return pmm_error_set(err, st, NULL, 0, 0, "rows of run '%s': %s", r->id, pmm_strerror(st));
+			return pmm_error_set(err, st, NULL, 0, 0, "rows of run '%s': %s", r->id, pmm_error_string(st));
 		if (nruns)
 			(*nruns)++;
 	}

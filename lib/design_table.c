@@ -113,7 +113,7 @@ static int on_header(struct reader *r, long line, char **field, size_t nfield)
 	}
 	if (r->p == 0)
 		return pmm_error_set(r->err, PMM_EDATA, r->path, line, 0, "no terms given");
-	r->d = pmm_design_alloc(PMM_EQ_NONE, zero, r->p);
+	r->d = pmm_design_new(PMM_EQ_NONE, zero, r->p);
 	r->x = malloc(r->p * sizeof *r->x);
 	if (!r->d || !r->x)
 		return pmm_error_set(r->err, PMM_ENOMEM, r->path, line, 0, "out of memory");
@@ -130,7 +130,7 @@ static int on_header(struct reader *r, long line, char **field, size_t nfield)
 
 static int cell(const struct reader *r, long line, char **field, size_t j, double *v)
 {
-	if (pmm_parse_number(field[j], strlen(field[j]), v) != 0)
+	if (pmm_number_parse(field[j], strlen(field[j]), v) != 0)
 		return pmm_error_set(r->err, PMM_EPARSE, r->path, line, (long)j + 1,
 				     "column '%s': expected a finite number, found '%s'", r->name[j], field[j]);
 	return PMM_OK;

@@ -14,7 +14,7 @@ const char *pmm_version(void)
 	return PMM_VERSION_STRING;
 }
 
-const char *pmm_strerror(int code)
+const char *pmm_error_string(int code)
 {
 	switch (code) {
 	case PMM_OK: return "success";
@@ -85,7 +85,7 @@ char *pmm_error_format(const pmm_error *err, char *buf, size_t size)
 	}
 	if (n < size)
 		snprintf(buf + n, size - n, "%s",
-			 err->text[0] ? err->text : pmm_strerror(err->code));
+			 err->text[0] ? err->text : pmm_error_string(err->code));
 	return buf;
 }
 
@@ -96,7 +96,7 @@ static void gsl_handler_off(void)
 
 /* GSL's handler is one global: set once, so that threads calling this at
  * once (the analysis of several runs, the Monte Carlo draws) do not race. */
-void pmm_gsl_quiet(void)
+void pmm_error_gsl_quiet(void)
 {
 	static pthread_once_t once = PTHREAD_ONCE_INIT;
 	pthread_once(&once, gsl_handler_off);

@@ -499,7 +499,7 @@ static int harm_fit_args(const double *t, size_t n, const double *const *x,
 	return PMM_OK;
 }
 
-int pmm_harmonic_fit(const double *t, size_t n, const double *const *x,
+int pmm_harmonics_fit(const double *t, size_t n, const double *const *x,
 		     size_t nch, double omega, double t0, int K,
 		     pmm_fourier *out)
 {
@@ -530,21 +530,21 @@ int pmm_harmonic_fit(const double *t, size_t n, const double *const *x,
 
 /* ---- public: using a fit ---------------------------------------------------- */
 
-double pmm_fourier_amplitude(const pmm_fourier *f, int k)
+double pmm_harmonics_amplitude(const pmm_fourier *f, int k)
 {
 	if (!f || k < 1 || k > f->K || k > PMM_HARMONICS_MAX)
 		return NAN;
 	return hypot(f->a[k], f->b[k]);
 }
 
-void pmm_fourier_eval(const pmm_fourier *f, double t, double *x, double *dxdt,
+void pmm_harmonics_eval(const pmm_fourier *f, double t, double *x, double *dxdt,
 		      double *d2xdt2)
 {
 	double th = f ? f->omega * (t - f->t0) : NAN;
-	pmm_fourier_eval_phase(f, cos(th), sin(th), x, dxdt, d2xdt2);
+	pmm_harmonics_eval_phase(f, cos(th), sin(th), x, dxdt, d2xdt2);
 }
 
-void pmm_fourier_eval_phase(const pmm_fourier *f, double c1, double s1, double *x, double *dxdt,
+void pmm_harmonics_eval_phase(const pmm_fourier *f, double c1, double s1, double *x, double *dxdt,
 			    double *d2xdt2)
 {
 	double v = NAN, d1 = NAN, d2 = NAN;
@@ -572,7 +572,7 @@ void pmm_fourier_eval_phase(const pmm_fourier *f, double c1, double s1, double *
 		*d2xdt2 = d2;
 }
 
-void pmm_fourier_shift(pmm_fourier *f, double t0_new)
+void pmm_harmonics_shift(pmm_fourier *f, double t0_new)
 {
 	if (!f || f->K < 1 || f->K > PMM_HARMONICS_MAX)
 		return;
@@ -608,7 +608,7 @@ static double harm_rss(harm_rss_ctx *ctx, double omega)
 {
 	pmm_fourier f;
 	const double *xs[1] = {ctx->x};
-	int rc = pmm_harmonic_fit(ctx->t, ctx->n, xs, 1, omega, ctx->t[0], ctx->K, &f);
+	int rc = pmm_harmonics_fit(ctx->t, ctx->n, xs, 1, omega, ctx->t[0], ctx->K, &f);
 	if (rc != PMM_OK) {
 		if (ctx->status == PMM_OK)
 			ctx->status = rc;
@@ -802,7 +802,7 @@ static int harm_omega_args(const double *t, size_t n, const double *x,
  * stages: a centred window of HARM_STAGE_PERIODS periods is scanned over the
  * whole range, and each following window, HARM_STAGE_GROWTH times longer,
  * only refines the previous estimate. The last stage is the whole record. */
-int pmm_harmonic_estimate_omega(const double *t, size_t n, const double *x,
+int pmm_harmonics_estimate_omega(const double *t, size_t n, const double *x,
 				double omega0, double rel_range, int K,
 				double *omega)
 {
@@ -839,7 +839,7 @@ int pmm_harmonic_estimate_omega(const double *t, size_t n, const double *x,
 
 /* ---- public: the window ----------------------------------------------------------- */
 
-int pmm_harmonic_window(const double *t, size_t n, double omega,
+int pmm_harmonics_window(const double *t, size_t n, double omega,
 			double skip_periods, int whole_periods, int K,
 			size_t *i0, size_t *i1, double *periods)
 {

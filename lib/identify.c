@@ -159,11 +159,11 @@ static int residuals(ctx *c, double *f, pmm_replay_error (*errs)[PMM_RQ_COUNT], 
 			pmm_sim_ship_info in;
 			pmm_sim_ship_get_info(ship, &in);
 			pmm_sim_manoeuvre m;
-			pmm_trial_manoeuvre(t, &in, &m);
+			pmm_trials_manoeuvre(t, &in, &m);
 			pmm_sim_config cf = c->cfg;
 			cf.full_scale = 1;
 			if (pmm_sim_run(ship, &cf, &m, &sr) == PMM_OK)
-				v = pmm_trial_predicted(t, &sr);
+				v = pmm_trials_predicted(t, &sr);
 		}
 		if (pred)
 			pred[k] = v;
@@ -422,7 +422,7 @@ int pmm_identify_run(const pmm_model *m, size_t cond, const pmm_sim_config *cfg,
 			return pmm_error_set(err, PMM_EDATA, NULL, trials[k].trial->line, 0,
 					     "trial %s: an observation needs a trial value and a standard deviation > 0",
 					     trials[k].trial->measure);
-	pmm_gsl_quiet();
+	pmm_error_gsl_quiet();
 	ctx c;
 	memset(&c, 0, sizeof c);
 	c.o = o;

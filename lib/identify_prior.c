@@ -36,7 +36,7 @@ int pmm_identify_prior_from_fit(const pmm_campaign_fit *f, size_t fcond, const p
 					   "%c'%s is not among the campaign fit's chosen coefficients at h/T %g, Fn %g: "
 					   "the fit gives no covariance for it (identify it without the campaign "
 					   "prior, or fit it in the campaign)", "XYN"[o->eq[j]], name,
-					   f->cond[fcond].h_t, f->cond[fcond].fn);
+					   f->cond[fcond].h_T, f->cond[fcond].Fn);
 		}
 	}
 	double *full = st ? NULL : malloc(n * n * sizeof *full);

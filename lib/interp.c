@@ -48,10 +48,10 @@ static int copy_terms(pmm_model *out, size_t ci, const pmm_condition *a, const p
 	return PMM_OK;
 }
 
-int pmm_model_interpolate_add(const pmm_model *m, double h_t, double fn, int regime, pmm_model *r,
+int pmm_interp_model_add(const pmm_model *m, double h_T, double fn, int regime, pmm_model *r,
 			      int *outside, pmm_error *err)
 {
-	if (!m || !r || !outside || !(h_t > 1.0))
+	if (!m || !r || !outside || !(h_T > 1.0))
 		return pmm_error_set(err, PMM_EINVAL, NULL, 0, 0, "interpolation needs a model and h/T > 1");
 	*outside = 0;
 	size_t nc = pmm_model_condition_count(m), idx[256], n = 0;
@@ -71,12 +71,12 @@ int pmm_model_interpolate_add(const pmm_model *m, double h_t, double fn, int reg
 			idx[j] = idx[j - 1];
 			idx[j - 1] = t;
 		}
-	const double x = 1.0 / h_t;
+	const double x = 1.0 / h_T;
 	size_t ia = 0, ib = 0;
 	double w = 0.0;
 	int exact = 0;
 	for (size_t i = 0; i < n; i++)
-		if (pmm_model_condition(m, idx[i])->h_T == h_t) {
+		if (pmm_model_condition(m, idx[i])->h_T == h_T) {
 			ia = ib = i;
 			exact = 1;
 		}
@@ -84,7 +84,7 @@ int pmm_model_interpolate_add(const pmm_model *m, double h_t, double fn, int reg
 		if (n == 1)
 			return pmm_error_set(err, PMM_EDATA, NULL, 0, 0,
 					     "one tested depth only (h/T %g): nothing to interpolate to h/T %g",
-					     pmm_model_condition(m, idx[0])->h_T, h_t);
+					     pmm_model_condition(m, idx[0])->h_T, h_T);
 		ia = 0;
 		while (ia + 2 < n && 1.0 / pmm_model_condition(m, idx[ia + 1])->h_T < x)
 			ia++;
@@ -97,12 +97,12 @@ int pmm_model_interpolate_add(const pmm_model *m, double h_t, double fn, int reg
 	const pmm_condition *a = pmm_model_condition(m, idx[ia]), *b = pmm_model_condition(m, idx[ib]);
 	char note[160];
 	if (exact)
-		snprintf(note, sizeof note, "tested condition h/T %g", h_t);
+		snprintf(note, sizeof note, "tested condition h/T %g", h_T);
 	else
 		snprintf(note, sizeof note, "%s in T/h between h/T %g and %g", *outside ? "extrapolated" : "interpolated",
 			 a->h_T, b->h_T);
 	size_t ci;
-	int st = pmm_model_add_condition(r, h_t, a->Fn, regime, &ci);
+	int st = pmm_model_add_condition(r, h_T, a->Fn, regime, &ci);
 	if (st == PMM_OK && a->speed.source != PMM_SOURCE_NONE)
 		st = pmm_model_set_speed(r, ci, lerp(a->speed.value, b->speed.value, w), a->speed.source,
 					 a->speed.note, 0);
@@ -113,18 +113,18 @@ int pmm_model_interpolate_add(const pmm_model *m, double h_t, double fn, int reg
 	if (st == PMM_OK)
 		st = copy_terms(r, ci, a, b, w, exact ? NULL : note);
 	if (st != PMM_OK)
-		return pmm_error_set(err, st, NULL, 0, 0, "interpolation failed: %s", pmm_strerror(st));
+		return pmm_error_set(err, st, NULL, 0, 0, "interpolation failed: %s", pmm_error_string(st));
 	return PMM_OK;
 }
 
-int pmm_model_interpolate(const pmm_model *m, double h_t, double fn, int regime, pmm_model **out,
+int pmm_interp_model(const pmm_model *m, double h_T, double fn, int regime, pmm_model **out,
 			  int *outside, pmm_error *err)
 {
-	if (!m || !out || !outside || !(h_t > 1.0))
+	if (!m || !out || !outside || !(h_T > 1.0))
 		return pmm_error_set(err, PMM_EINVAL, NULL, 0, 0, "interpolation needs a model and h/T > 1");
 	*out = NULL;
 	*outside = 0;
-	pmm_model *r = pmm_model_alloc();
+	pmm_model *r = pmm_model_new();
 	if (!r)
 		return pmm_error_set(err, PMM_ENOMEM, NULL, 0, 0, "out of memory");
 	for (int s = 0; s < PMM_SHIP_COUNT; s++) {
@@ -132,7 +132,7 @@ int pmm_model_interpolate(const pmm_model *m, double h_t, double fn, int regime,
 		if (q && q->source != PMM_SOURCE_NONE)
 			pmm_model_set_ship(r, s, q->value, q->source, q->note, 0);
 	}
-	int st = pmm_model_interpolate_add(m, h_t, fn, regime, r, outside, err);
+	int st = pmm_interp_model_add(m, h_T, fn, regime, r, outside, err);
 	if (st != PMM_OK) {
 		pmm_model_free(r);
 		return st;
@@ -141,7 +141,7 @@ int pmm_model_interpolate(const pmm_model *m, double h_t, double fn, int regime,
 	return PMM_OK;
 }
 
-int pmm_model_interpolate_depth(const pmm_model *m, double h_t, double fn, pmm_model **out,
+int pmm_interp_model_depth(const pmm_model *m, double h_T, double fn, pmm_model **out,
 				pmm_interp_depth *info, pmm_error *err)
 {
 	*out = NULL;
@@ -152,9 +152,9 @@ int pmm_model_interpolate_depth(const pmm_model *m, double h_t, double fn, pmm_m
 			fn = pmm_model_condition(m, k)->Fn;
 	if (isnan(fn))
 		fn = 0;
-	info->fn = fn;
+	info->Fn = fn;
 	pmm_model *r;
-	int st = pmm_model_interpolate(m, h_t, fn, PMM_REGIME_AHEAD, &r, &info->outside, err);
+	int st = pmm_interp_model(m, h_T, fn, PMM_REGIME_AHEAD, &r, &info->outside, err);
 	if (st != PMM_OK)
 		return st;
 	for (size_t k = 0; k < pmm_model_condition_count(m); k++) {
@@ -162,7 +162,7 @@ int pmm_model_interpolate_depth(const pmm_model *m, double h_t, double fn, pmm_m
 		if (ac->regime != PMM_REGIME_ASTERN)
 			continue;
 		pmm_error aerr = {0};
-		st = pmm_model_interpolate_add(m, h_t, ac->Fn, PMM_REGIME_ASTERN, r, &info->astern_outside, &aerr);
+		st = pmm_interp_model_add(m, h_T, ac->Fn, PMM_REGIME_ASTERN, r, &info->astern_outside, &aerr);
 		if (st == PMM_ENOTFOUND || st == PMM_EDATA) {
 			/* nothing to interpolate from (r is unchanged) */
 			info->astern = PMM_INTERP_ASTERN_MISSING;

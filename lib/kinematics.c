@@ -11,7 +11,7 @@ static void signal_at(int has, const pmm_fourier *f, double c, double t, double 
 		      double *dd)
 {
 	if (has) {
-		pmm_fourier_eval(f, t, x, d, dd);
+		pmm_harmonics_eval(f, t, x, d, dd);
 	} else {
 		*x = c;
 		*d = 0.0;
@@ -24,7 +24,7 @@ static void series_at_phase(int has, const pmm_fourier *f, double cst, double c1
 			    double *d, double *dd)
 {
 	if (has) {
-		pmm_fourier_eval_phase(f, c1, s1, x, d, dd);
+		pmm_harmonics_eval_phase(f, c1, s1, x, d, dd);
 	} else {
 		*x = cst;
 		*d = *dd = 0.0;
@@ -88,7 +88,7 @@ static void ship_axes(double y, double yd, double ydd, double psi, double psid, 
 	k->rd = psidd;
 }
 
-void pmm_rigid_body(const pmm_ship *ship, const pmm_kin *k, double *x, double *y, double *n)
+void pmm_kinematics_rigid_body(const pmm_ship *ship, const pmm_kin *k, double *x, double *y, double *n)
 {
 	const double m = ship->mass, xg = ship->xg;
 	*x = m * (k->ud - k->v * k->r - xg * k->r * k->r);
@@ -96,7 +96,7 @@ void pmm_rigid_body(const pmm_ship *ship, const pmm_kin *k, double *x, double *y
 	*n = ship->iz * k->rd + m * xg * (k->vd + k->u * k->r);
 }
 
-void pmm_fourier_integrate(const pmm_fourier *vel, pmm_fourier *pos, double *drift)
+void pmm_kinematics_integrate(const pmm_fourier *vel, pmm_fourier *pos, double *drift)
 {
 	*pos = *vel;
 	*drift = vel->c0;

@@ -64,7 +64,7 @@ int pmm_mc_source_bootstrap(const pmm_campaign *c, const pmm_campaign_fit *fit,
 	if (!c || !out)
 		return PMM_EINVAL;
 	*out = NULL;
-	pmm_gsl_quiet();
+	pmm_error_gsl_quiet();
 	pmm_mc_source *s;
 	int st = mc_source_blocks(fit, cond, PMM_MC_BOOTSTRAP, &s);
 	if (st)

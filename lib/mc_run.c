@@ -10,7 +10,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-void pmm_mc_defaults(pmm_mc_opts *o)
+void pmm_mc_default(pmm_mc_opts *o)
 {
 	memset(o, 0, sizeof *o);
 	o->ndraws = PMM_MC_DEFAULT_DRAWS;
@@ -170,7 +170,7 @@ static int nominal(man_ctx *c, pmm_mc_result *r, pmm_error *err)
 		int s = pmm_sim_run(ship, &c->o->cfg, &c->o->man[m], &res);
 		if (s == PMM_ERANGE || s == PMM_EINVAL || s == PMM_ENOMEM) {
 			st = pmm_error_set(err, s, NULL, 0, 0, "%s: %s", pmm_sim_kind_name(M->man.kind),
-					   res.message[0] ? res.message : pmm_strerror(s));
+					   res.message[0] ? res.message : pmm_error_string(s));
 			break;
 		}
 		M->nominal_status = s;
@@ -216,7 +216,7 @@ static void problem_text(const man_ctx *c, size_t i, size_t m, int range, char *
 		if (range && res.nrange_warn)
 			snprintf(buf, size, "draw %zu: %s", i, pmm_sim_range_describe(&res.range_warn[0], w, sizeof w));
 		else
-			snprintf(buf, size, "draw %zu: %s", i, res.message[0] ? res.message : pmm_strerror(st));
+			snprintf(buf, size, "draw %zu: %s", i, res.message[0] ? res.message : pmm_error_string(st));
 	}
 	pmm_sim_result_free(&res);
 	pmm_sim_ship_free(ship);
@@ -305,7 +305,7 @@ int pmm_mc_run(const pmm_mc_source *src, const pmm_mc_opts *o, pmm_mc_result **o
 	int st = check_opts(o);
 	if (st)
 		return pmm_error_set(err, st, NULL, 0, 0, "draws, manoeuvres or threads out of range");
-	pmm_gsl_quiet();
+	pmm_error_gsl_quiet();
 	man_ctx *c = calloc(1, sizeof *c);
 	pmm_mc_result *r = calloc(1, sizeof *r);
 	if (!c || !r) {

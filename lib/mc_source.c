@@ -265,7 +265,7 @@ static int attach_gains(const pmm_campaign_fit *fit, const pmm_fit_condition *fc
 				st = pmm_error_set(err, PMM_ESINGULAR, NULL, 0, 0,
 						   "condition h/T %g Fn %.4f, equation %c: the dynamic stage's "
 						   "chosen terms are collinear on its rows: no gain for the static "
-						   "stage's uncertainty", fc->h_t, fc->fn, "XYN"[B->eq]);
+						   "stage's uncertainty", fc->h_T, fc->Fn, "XYN"[B->eq]);
 		}
 		free(B->X);
 		free(B->y);
@@ -286,7 +286,7 @@ int pmm_mc_source_covariance(const pmm_campaign_fit *fit, size_t cond,
 	pmm_error_clear(err);
 	if (!out)
 		return PMM_EINVAL;
-	pmm_gsl_quiet();
+	pmm_error_gsl_quiet();
 	pmm_mc_source *s;
 	int st = mc_source_blocks(fit, cond, PMM_MC_COVARIANCE, &s);
 	if (st)

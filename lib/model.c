@@ -23,7 +23,7 @@ static pmm_quantity quantity_unset(void)
 	return q;
 }
 
-pmm_model *pmm_model_alloc(void)
+pmm_model *pmm_model_new(void)
 {
 	pmm_model *m = calloc(1, sizeof *m);
 	if (!m)
@@ -490,7 +490,7 @@ int pmm_model_copy_condition(const pmm_model *m, size_t cond, pmm_model **out)
 	const pmm_condition *c = m ? pmm_model_condition(m, cond) : NULL;
 	if (!c)
 		return PMM_EINVAL;
-	pmm_model *d = pmm_model_alloc();
+	pmm_model *d = pmm_model_new();
 	if (!d)
 		return PMM_ENOMEM;
 	int st = PMM_OK;

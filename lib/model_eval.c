@@ -236,7 +236,7 @@ void pmm_model_eval(const pmm_model_compiled *c, const pmm_state *s,
 		    double f[PMM_EQ_COUNT])
 {
 	double x[PMM_F_COUNT], m[MAX_MONO];
-	pmm_state_factors(s, x);
+	pmm_term_state_factors(s, x);
 	monomials(c, x, m);
 	sums(c, m, f);
 }
@@ -248,7 +248,7 @@ int pmm_model_eval_split(const pmm_model_compiled *c, const pmm_state *s,
 	pmm_state s0 = *s;
 	s0.ud = s0.vd = s0.rd = 0.0;
 	double x[PMM_F_COUNT], m[MAX_MONO];
-	pmm_state_factors(&s0, x);
+	pmm_term_state_factors(&s0, x);
 	monomials(c, x, m);
 	sums(c, m, f);
 	for (int i = 0; i < PMM_EQ_COUNT; i++)

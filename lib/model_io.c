@@ -593,7 +593,7 @@ int pmm_model_read(const char *path, pmm_model **out, pmm_error *err)
 	int st = pmm_text_open(path, NULL, NULL, &fp, err);
 	if (st != PMM_OK)
 		return st;
-	reader r = { .path = path, .err = err, .m = pmm_model_alloc() };
+	reader r = { .path = path, .err = err, .m = pmm_model_new() };
 	struct csv_parser p;
 	if (!r.m || csv_init(&p, CSV_STRICT | CSV_APPEND_NULL) != 0) {
 		pmm_model_free(r.m);

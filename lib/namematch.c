@@ -51,7 +51,7 @@ char *pmm_name_list(const char *const *field, size_t n, size_t max, char *buf, s
 	buf[0] = '\0';
 	for (size_t i = 0; i < n && i < max && k + 1 < size; i++) {
 		char vis[96];
-		pmm_text_visible(field[i], vis, sizeof vis);
+		pmm_series_text_visible(field[i], vis, sizeof vis);
 		int w = snprintf(buf + k, size - k, "%s%s", i ? ", " : "", vis);
 		k += w > 0 ? (size_t)w : 0;
 	}

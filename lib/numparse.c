@@ -53,14 +53,14 @@ static int parse_slow(const char *s, size_t len, char dec, double *out)
 /* Scans a number starting at p (no leading blanks) and returns the position
  * just after it, or NULL when p does not start a number of the accepted form.
  * *out receives the value. The fast path needs no NUL terminator. */
-const char *pmm_scan_number(const char *p, const char *end, double *out)
+const char *pmm_number_scan(const char *p, const char *end, double *out)
 {
-	return pmm_scan_number_dec(p, end, '.', out);
+	return pmm_number_scan_dec(p, end, '.', out);
 }
 
 /* The decimal mark is a parameter so that European exports (decimal = ,)
  * take the same fast path; the strtod fallback sees a copy with a point. */
-const char *pmm_scan_number_dec(const char *p, const char *end, char dec, double *out)
+const char *pmm_number_scan_dec(const char *p, const char *end, char dec, double *out)
 {
 	const char *s = p;
 	int neg = 0;
@@ -115,12 +115,12 @@ const char *pmm_scan_number_dec(const char *p, const char *end, char dec, double
 	return parse_slow(s, (size_t)(p - s), dec, out) == 0 ? p : NULL;
 }
 
-int pmm_parse_number(const char *s, size_t len, double *out)
+int pmm_number_parse(const char *s, size_t len, double *out)
 {
-	return pmm_parse_number_dec(s, len, '.', out);
+	return pmm_number_parse_dec(s, len, '.', out);
 }
 
-int pmm_parse_number_dec(const char *s, size_t len, char dec, double *out)
+int pmm_number_parse_dec(const char *s, size_t len, char dec, double *out)
 {
 	const char *end = s + len;
 	while (s < end && is_blank(*s))
@@ -129,6 +129,6 @@ int pmm_parse_number_dec(const char *s, size_t len, char dec, double *out)
 		end--;
 	if (s == end)
 		return -1;
-	const char *p = pmm_scan_number_dec(s, end, dec, out);
+	const char *p = pmm_number_scan_dec(s, end, dec, out);
 	return p == end ? 0 : -1;
 }

@@ -13,7 +13,7 @@ static int round_trips(char *buf, size_t size, double v, int prec)
 	return strtod(buf, NULL) == v;
 }
 
-char *pmm_report_real(char *buf, size_t size, double v)
+char *pmm_number_text(char *buf, size_t size, double v)
 {
 	if (!buf || size == 0)
 		return buf;
@@ -53,13 +53,13 @@ char *pmm_report_real(char *buf, size_t size, double v)
 	return buf;
 }
 
-int pmm_report_put_real(FILE *f, double v)
+int pmm_number_put(FILE *f, double v)
 {
 	char buf[PMM_REAL_TEXT_MAX];
-	return fputs(pmm_report_real(buf, sizeof buf, v), f);
+	return fputs(pmm_number_text(buf, sizeof buf, v), f);
 }
 
-int pmm_report_put_field(FILE *f, const char *s)
+int pmm_number_put_field(FILE *f, const char *s)
 {
 	if (!s)
 		s = "";

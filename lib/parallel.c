@@ -10,7 +10,7 @@
 #include <stdlib.h>
 #include <unistd.h>
 
-int pmm_online_cores(void)
+int pmm_parallel_cores(void)
 {
 	long n = sysconf(_SC_NPROCESSORS_ONLN);
 	return n < 1 ? 1 : n > PMM_MAX_THREADS ? PMM_MAX_THREADS : (int)n;

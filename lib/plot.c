@@ -17,7 +17,7 @@ static char *dup_or_null(const char *s)
 	return s && *s ? strdup(s) : NULL;
 }
 
-pmm_plot *pmm_plot_alloc(int rows, int cols)
+pmm_plot *pmm_plot_new(int rows, int cols)
 {
 	if (rows < 1 || rows > 8 || cols < 1 || cols > 8 || rows * cols > PMM_PLOT_MAX_PANELS)
 		return NULL;

@@ -189,7 +189,7 @@ static size_t find_group(struct fit *f, const struct run *r)
 }
 
 /* astern[i]: row i belongs to an astern block, by the campaign fit's own
- * rule (pmm_run_condition_regime) applied to the table's rows of every
+ * rule (pmm_condition_regime) applied to the table's rows of every
  * mode: their h/T, Fn, eta and whether they are flagged. */
 static int astern_rows(const pmm_plot_table *t, const struct columns *c, unsigned char *astern,
 		       pmm_error *err)
@@ -198,15 +198,15 @@ static int astern_rows(const pmm_plot_table *t, const struct columns *c, unsigne
 	if (!r)
 		return pmm_error_set(err, PMM_ENOMEM, t->path, 0, 0, "out of memory");
 	for (size_t i = 0; i < t->nrow; i++) {
-		r[i].h_t = c->h_T[i];
-		r[i].fn = c->Fn[i];
+		r[i].h_T = c->h_T[i];
+		r[i].Fn = c->Fn[i];
 		r[i].eta = c->eta[i];
 		r[i].flags = strcmp(pmm_plot_table_text(t, i, c->flags), "ok") != 0;
 	}
 	for (size_t i = 0; i < t->nrow; i++) {
 		double h, fn;
-		pmm_run_condition(&r[i], &h, &fn);
-		astern[i] = pmm_run_condition_regime(r, t->nrow, h, fn) == PMM_REGIME_ASTERN;
+		pmm_condition_of_run(&r[i], &h, &fn);
+		astern[i] = pmm_condition_regime(r, t->nrow, h, fn) == PMM_REGIME_ASTERN;
 	}
 	free(r);
 	return PMM_OK;
@@ -668,7 +668,7 @@ static int build_figure(const struct fit *f, pmm_plot **out)
 {
 	struct layout L;
 	plan_layout(f, f->o->residuals, &L);
-	pmm_plot *p = pmm_plot_alloc(L.rows, L.cols);
+	pmm_plot *p = pmm_plot_new(L.rows, L.cols);
 	size_t ns = (size_t)f->o->samples;
 	double *buf = malloc((3 * f->nrun + 2 * ns) * sizeof *buf);
 	int st = p && buf ? PMM_OK : PMM_ENOMEM;
@@ -730,9 +730,9 @@ int pmm_plot_fit(const char *path, const pmm_model *model, const pmm_plot_fit_op
 		return st;
 	st = collect_runs(t, &f, info, err);
 	if (st == PMM_OK && (st = attach_models(&f, model, info)) != PMM_OK)
-		pmm_error_set(err, st, path, 0, 0, "cannot compile the model: %s", pmm_strerror(st));
+		pmm_error_set(err, st, path, 0, 0, "cannot compile the model: %s", pmm_error_string(st));
 	if (st == PMM_OK && (st = build_figure(&f, out)) != PMM_OK)
-		pmm_error_set(err, st, path, 0, 0, "cannot build the figure: %s", pmm_strerror(st));
+		pmm_error_set(err, st, path, 0, 0, "cannot build the figure: %s", pmm_error_string(st));
 	for (size_t g = 0; f.group && g < f.ngroup; g++)
 		pmm_model_compiled_free(f.group[g].model);
 	free(f.group);

@@ -372,7 +372,7 @@ static int build_spiral(pmm_plot *p, struct man *M, pmm_error *err)
 static int build(struct man *M, pmm_plot **out, pmm_error *err)
 {
 	static const int rows[PMM_PLOT_MAN_KIND_COUNT] = {1, 2, 2, 1}, cols[PMM_PLOT_MAN_KIND_COUNT] = {1, 2, 1, 1};
-	pmm_plot *p = pmm_plot_alloc(rows[M->o->kind], cols[M->o->kind]);
+	pmm_plot *p = pmm_plot_new(rows[M->o->kind], cols[M->o->kind]);
 	if (!p)
 		return pmm_error_set(err, PMM_ENOMEM, NULL, 0, 0, "out of memory");
 	int st;
@@ -384,7 +384,7 @@ static int build(struct man *M, pmm_plot **out, pmm_error *err)
 	}
 	if (st != PMM_OK) {
 		if (err && err->code == PMM_OK)
-			pmm_error_set(err, st, NULL, 0, 0, "cannot build the figure: %s", pmm_strerror(st));
+			pmm_error_set(err, st, NULL, 0, 0, "cannot build the figure: %s", pmm_error_string(st));
 		pmm_plot_free(p);
 		return st;
 	}

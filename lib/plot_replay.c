@@ -64,7 +64,7 @@ int pmm_plot_replay(const char *path, pmm_plot **out, pmm_error *err)
 	if (st == PMM_OK)
 		st = pmm_plot_table_numbers(t, "delta [deg]", &d, err);
 	pmm_plot *p = NULL;
-	if (st == PMM_OK && !(p = pmm_plot_alloc(3, 2)))
+	if (st == PMM_OK && !(p = pmm_plot_new(3, 2)))
 		st = PMM_ENOMEM;
 	size_t n = t->nrow;
 	if (st == PMM_OK) {

@@ -46,7 +46,7 @@ int pmm_plot_rows(const char *path, pmm_plot **out, pmm_error *err)
 		st = pmm_plot_table_numbers(t, "studentized_residual", &stud, err);
 	pmm_plot *p = NULL;
 	double *xs = NULL, *ys = NULL;
-	if (st == PMM_OK && (!(p = pmm_plot_alloc(1, 2)) || !(xs = malloc(t->nrow * sizeof *xs)) ||
+	if (st == PMM_OK && (!(p = pmm_plot_new(1, 2)) || !(xs = malloc(t->nrow * sizeof *xs)) ||
 			     !(ys = malloc(t->nrow * sizeof *ys))))
 		st = pmm_error_set(err, PMM_ENOMEM, path, 0, 0, "out of memory");
 	static const char *const xl[2] = {"fitted value [-]", "leverage h_ii [-]"};

@@ -91,7 +91,7 @@ int pmm_plot_sensitivity(const char *path, pmm_plot **out, pmm_error *err)
 	for (int k = 0; k < 2 && st == PMM_OK; k++)
 		st = pmm_plot_table_numbers(t, measures[k], &y[k], err);
 	pmm_plot *p = NULL;
-	if (st == PMM_OK && !(p = pmm_plot_alloc(2, 3)))
+	if (st == PMM_OK && !(p = pmm_plot_new(2, 3)))
 		st = PMM_ENOMEM;
 	double dep[PMM_PLOT_STYLES];
 	size_t nd = st == PMM_OK ? depths(h, t->nrow, dep, PMM_PLOT_STYLES) : 0;

@@ -52,7 +52,7 @@ static int add_input(pmm_plot *p, int panel, const pmm_unc_result *r, size_t k, 
 	return st;
 }
 
-int pmm_plot_uncertainty(const pmm_unc_result *r, pmm_plot **out, pmm_error *err)
+int pmm_uncertainty_plot(const pmm_unc_result *r, pmm_plot **out, pmm_error *err)
 {
 	if (!r || !out)
 		return pmm_error_set(err, PMM_EINVAL, NULL, 0, 0, "invalid arguments");
@@ -62,7 +62,7 @@ int pmm_plot_uncertainty(const pmm_unc_result *r, pmm_plot **out, pmm_error *err
 		npanel += r->cond_n[k] > 0;
 	if (npanel == 0)
 		return pmm_error_set(err, PMM_EDATA, NULL, 0, 0, "no derivatives to plot");
-	pmm_plot *p = pmm_plot_alloc((int)npanel, 1);
+	pmm_plot *p = pmm_plot_new((int)npanel, 1);
 	if (!p)
 		return pmm_error_set(err, PMM_ENOMEM, NULL, 0, 0, "out of memory");
 	int st = pmm_plot_set_title(p, "Shares of the combined variance u² per derivative");
@@ -72,8 +72,8 @@ int pmm_plot_uncertainty(const pmm_unc_result *r, pmm_plot **out, pmm_error *err
 			continue;
 		char title[160];
 		const pmm_fit_condition *fc = &r->fit->cond[k];
-		snprintf(title, sizeof title, "h/T %g, Fn %.4f%s: derivatives 1-%zu in the order of the table", fc->h_t,
-			 fc->fn, fc->regime == PMM_REGIME_ASTERN ? " astern" : "", r->cond_n[k]);
+		snprintf(title, sizeof title, "h/T %g, Fn %.4f%s: derivatives 1-%zu in the order of the table", fc->h_T,
+			 fc->Fn, fc->regime == PMM_REGIME_ASTERN ? " astern" : "", r->cond_n[k]);
 		pmm_plot_axes a;
 		pmm_plot_axes_default(&a);
 		a.xlabel = "derivative (row of the table)";
@@ -92,7 +92,7 @@ int pmm_plot_uncertainty(const pmm_unc_result *r, pmm_plot **out, pmm_error *err
 	}
 	if (st != PMM_OK) {
 		pmm_plot_free(p);
-		return pmm_error_set(err, st, NULL, 0, 0, "the uncertainty figure: %s", pmm_strerror(st));
+		return pmm_error_set(err, st, NULL, 0, 0, "the uncertainty figure: %s", pmm_error_string(st));
 	}
 	*out = p;
 	return PMM_OK;

@@ -190,7 +190,7 @@ int pmm_preprocess_apply(const pmm_campaign *c, const pmm_run *r, pmm_series *s,
 		for (size_t i = 0; i < s->nrow; i++)
 			x[i] -= off;
 		note_add(note, notesize, "offset %.6g %s subtracted from %s", off,
-			 pmm_unit_si(pmm_channel_quantity(id)), pmm_channel_key(id));
+			 pmm_units_si(pmm_campaign_channel_quantity(id)), pmm_campaign_channel_key(id));
 	}
 	const double *t = chan(s, cols, PMM_CH_TIME);
 	double mean[3] = {0, 0, 0};

@@ -42,7 +42,7 @@ size_t pmm_repeat_labels(const pmm_campaign *c, const pmm_run_result *res, size_
 		}
 	}
 	pmm_repeat_tol tol;
-	pmm_repeat_tol_default(&tol);
+	pmm_repeats_tol_default(&tol);
 	size_t ng = pmm_repeats_find(c, &tol, want, group);
 	for (size_t i = 0; i < c->nrun; i++) {
 		if (where[i] == NO_LABEL)
@@ -218,7 +218,7 @@ int pmm_campaign_fit_pure_error(const pmm_campaign *c, const pmm_run_result *res
 	for (size_t k = 0; st == PMM_OK && k < f->ncond; k++) {
 		pmm_fit_condition *fc = &f->cond[k];
 		for (size_t i = 0; i < n; i++)
-			use[i] = !res[i].flags && pmm_run_in_condition(&res[i], fc->h_t, fc->fn);
+			use[i] = !res[i].flags && pmm_condition_has_run(&res[i], fc->h_T, fc->Fn);
 		size_t ng = pmm_repeat_labels(c, res, n, use, label);
 		for (int e = 0; st == PMM_OK && e < 3; e++)
 			for (int s = 0; st == PMM_OK && s < fc->nstage[e]; s++) {

@@ -30,20 +30,20 @@ static double slope(const struct acc *a, int j, double sign)
 static size_t condition_index(pmm_linear *lin, size_t *nlin, size_t maxlin, const pmm_run_result *r)
 {
 	double h, f;
-	pmm_run_condition(r, &h, &f);
+	pmm_condition_of_run(r, &h, &f);
 	for (size_t i = 0; i < *nlin; i++)
-		if (lin[i].h_t == h && lin[i].fn == f)
+		if (lin[i].h_T == h && lin[i].Fn == f)
 			return i;
 	if (*nlin == maxlin)
 		return (size_t)-1;
 	pmm_linear *l = &lin[(*nlin)++];
 	memset(l, 0, sizeof *l);
-	l->h_t = h;
-	l->fn = f;
+	l->h_T = h;
+	l->Fn = f;
 	return *nlin - 1;
 }
 
-int pmm_linear_quicklook(const pmm_run_result *res, size_t n, pmm_linear *lin, size_t maxlin,
+int pmm_analysis_quicklook(const pmm_run_result *res, size_t n, pmm_linear *lin, size_t maxlin,
 			 size_t *nlin)
 {
 	if (!res || !lin || !nlin)

@@ -626,7 +626,7 @@ static int dense_done(pmm_regress_result *res, int status, pmm_regress_result **
 		pmm_regress_result_free(res);
 		return pmm_error_set(err, status, NULL, 0, 0,
 				     "regress: %s in the dense QR",
-				     pmm_strerror(status));
+				     pmm_error_string(status));
 	}
 	if (status == PMM_ESINGULAR)
 		pmm_error_set(err, status, NULL, 0, 0,
@@ -653,7 +653,7 @@ int pmm_regress_dense(const pmm_regress_input *in, pmm_regress_result **out,
 	status = check_design(in, err);
 	if (status != PMM_OK)
 		return status;
-	pmm_gsl_quiet();
+	pmm_error_gsl_quiet();
 
 	dense_ws w;
 	pmm_regress_result *res = pmm_regress_result_alloc_(in, &o, PMM_REGRESS_DENSE);
@@ -707,7 +707,7 @@ int pmm_regress_dense_from_r_(const pmm_regress_input *in, const double *X, size
 	}
 	if (surely_refined(r, in->p, fabs(r[in->p * (in->p + 1) + in->p]), o.flags))
 		return PMM_OK; /* before allocating anything: the caller refits */
-	pmm_gsl_quiet();
+	pmm_error_gsl_quiet();
 	dense_ws w;
 	pmm_regress_result *res = pmm_regress_result_alloc_(in, &o, PMM_REGRESS_DENSE);
 	if (!res || dense_ws_alloc(&w, in->p, in->p) != PMM_OK) {

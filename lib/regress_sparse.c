@@ -789,7 +789,7 @@ int pmm_regress_sparse(const pmm_regress_input *in, pmm_regress_result **out,
 	status = check_csc(in, err);
 	if (status != PMM_OK)
 		return status;
-	pmm_gsl_quiet();
+	pmm_error_gsl_quiet();
 
 	sparse_ws s;
 	memset(&s, 0, sizeof s);
@@ -824,7 +824,7 @@ int pmm_regress_sparse(const pmm_regress_input *in, pmm_regress_result **out,
 	if (status != PMM_OK && status != PMM_ESINGULAR) {
 		pmm_regress_result_free(res);
 		return pmm_error_set(err, status, NULL, 0, 0,
-				     "regress: %s in SuiteSparseQR", pmm_strerror(status));
+				     "regress: %s in SuiteSparseQR", pmm_error_string(status));
 	}
 	if (status == PMM_ESINGULAR)
 		pmm_error_set(err, status, NULL, 0, 0,

@@ -117,7 +117,7 @@ static int compress(pmm_regress_ws *ws, const double *X, const double *y)
 	return status;
 }
 
-int pmm_regress_ws_alloc(const double *X, const double *y, size_t n, size_t p,
+int pmm_regress_ws_new(const double *X, const double *y, size_t n, size_t p,
 			 pmm_regress_ws **out)
 {
 	if (!out)
@@ -134,7 +134,7 @@ int pmm_regress_ws_alloc(const double *X, const double *y, size_t n, size_t p,
 			if (!isfinite(X[i * p + j]))
 				return PMM_EDATA;
 	}
-	pmm_gsl_quiet();
+	pmm_error_gsl_quiet();
 	pmm_regress_ws *ws = calloc(1, sizeof *ws);
 	if (!ws)
 		return PMM_ENOMEM;

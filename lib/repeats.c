@@ -5,9 +5,9 @@
 #include <math.h>
 #include <string.h>
 
-void pmm_repeat_tol_default(pmm_repeat_tol *t)
+void pmm_repeats_tol_default(pmm_repeat_tol *t)
 {
-	t->h_t = 0.01;
+	t->h_T = 0.01;
 	t->speed = 0.005;
 	t->angle = 0.1 * M_PI / 180;
 	t->eta = 0.005;
@@ -21,9 +21,9 @@ static int near_rel(double a, double b, double rel)
 	return m == 0 || fabs(a - b) <= rel * m;
 }
 
-int pmm_runs_repeat(const pmm_run *a, const pmm_run *b, const pmm_repeat_tol *t)
+int pmm_repeats_match(const pmm_run *a, const pmm_run *b, const pmm_repeat_tol *t)
 {
-	if (a->mode != b->mode || fabs(a->h_t - b->h_t) > t->h_t)
+	if (a->mode != b->mode || fabs(a->h_T - b->h_T) > t->h_T)
 		return 0;
 	/* marked in the runs list: the mark decides */
 	if (a->repeat[0] || b->repeat[0])
@@ -49,7 +49,7 @@ size_t pmm_repeats_find(const pmm_campaign *c, const pmm_repeat_tol *t, const un
 		if (want && !want[i])
 			continue;
 		for (size_t j = 0; j < i; j++) {
-			if (group[j] != j || (want && !want[j]) || !pmm_runs_repeat(&c->run[j], &c->run[i], t))
+			if (group[j] != j || (want && !want[j]) || !pmm_repeats_match(&c->run[j], &c->run[i], t))
 				continue;
 			group[i] = j;
 			break;

@@ -30,7 +30,7 @@ static const char *const rec_defaults[PMM_REC_COUNT][3] = {
 	{ "y", "y0", NULL },
 };
 
-const char *pmm_record_channel_key(int ch)
+const char *pmm_replay_record_channel_key(int ch)
 {
 	return ch >= 0 && ch < PMM_REC_COUNT ? rec_keys[ch] : "?";
 }
@@ -71,13 +71,13 @@ static int channel_line(const char *path, long line, char *spec, map *mp, pmm_er
 	if (n < 1)
 		return pmm_error_set(err, PMM_EPARSE, path, line, 0,
 				     "channel %s: expected COLUMN [UNIT] [FACTOR], e.g. 'delta deg' or 'r deg/s -1'", key);
-	const char *unit = n >= 2 ? tok[1] : pmm_unit_si(rec_quantity[id]);
+	const char *unit = n >= 2 ? tok[1] : pmm_units_si(rec_quantity[id]);
 	double uf, f = 1.0;
-	if (pmm_unit_factor(rec_quantity[id], unit, &uf) != PMM_OK) {
+	if (pmm_units_factor(rec_quantity[id], unit, &uf) != PMM_OK) {
 		char list[160];
 		return pmm_error_set(err, PMM_EPARSE, path, line, 0, "channel %s: unknown %s unit '%s' (expected one of: %s)",
-				     key, pmm_dimension_name(rec_quantity[id]), unit,
-				     pmm_unit_list(rec_quantity[id], list, sizeof list));
+				     key, pmm_units_dimension_name(rec_quantity[id]), unit,
+				     pmm_units_list(rec_quantity[id], list, sizeof list));
 	}
 	if (n == 3 && (pmm_cfg_number(tok[2], &f, msg, sizeof msg) || f == 0.0))
 		return pmm_error_set(err, PMM_EPARSE, path, line, 0,
@@ -184,7 +184,7 @@ static int check(pmm_record *rec, pmm_error *err)
 	return PMM_OK;
 }
 
-int pmm_record_read(const char *path, pmm_record **out, pmm_error *err)
+int pmm_replay_record_read(const char *path, pmm_record **out, pmm_error *err)
 {
 	pmm_error_clear(err);
 	if (!path || !out)
@@ -241,14 +241,14 @@ int pmm_record_read(const char *path, pmm_record **out, pmm_error *err)
 	pmm_series_free(s);
 	pmm_series_names_free(names, nf);
 	if (st) {
-		pmm_record_free(rec);
+		pmm_replay_record_free(rec);
 		return st;
 	}
 	*out = rec;
 	return PMM_OK;
 }
 
-void pmm_record_free(pmm_record *r)
+void pmm_replay_record_free(pmm_record *r)
 {
 	if (!r)
 		return;

@@ -32,7 +32,7 @@ static const char *const show_names[PMM_TABLE_SHOW_COUNT] = {
 
 PMM_NAME_PAIR(pmm_report_show_parse, pmm_report_show_name, show_names, PMM_TABLE_SHOW_COUNT)
 
-void pmm_report_defaults(pmm_report_opts *o)
+void pmm_report_default(pmm_report_opts *o)
 {
 	memset(o, 0, sizeof *o);
 	o->format = PMM_REPORT_TEXT;
@@ -226,36 +226,36 @@ static int table2_csv(FILE *f, const pmm_design *d, const pmm_select_result *sel
 				continue;
 			csv_keys(f, o->key_values);
 			fprintf(f, "%zu,%d,", i + 1, i == sel->chosen);
-			pmm_report_put_field(f, d->name[j]);  /* the canonical term, or a table's column */
+			pmm_number_put_field(f, d->name[j]);  /* the canonical term, or a table's column */
 			const double nan = NAN;
 			const double v[5] = {c->aliased ? nan : c->value, c->aliased ? nan : c->se,
 					     c->aliased ? nan : c->t, c->aliased ? nan : c->p_value,
 					     c->aliased ? nan : c->vif};
 			for (int k = 0; k < 4; k++) {
 				fputc(',', f);
-				pmm_report_put_real(f, v[k]);
+				pmm_number_put(f, v[k]);
 			}
 			fputc(',', f);
 			if (!c->aliased && isfinite(c->t) && isfinite(fit->t_crit))
 				fprintf(f, "%d", fabs(c->t) >= fit->t_crit);
 			fputc(',', f);
-			pmm_report_put_real(f, v[4]);
+			pmm_number_put(f, v[4]);
 			fprintf(f, ",%d,%zu,%zu,%zu", c->aliased, s->k, fit->n, fit->df_resid);
 			const double m[6] = {fit->s, fit->f, fit->f_crit, fit->r, fit->r2, fit->adj_r2};
 			for (int k = 0; k < 6; k++) {
 				fputc(',', f);
-				pmm_report_put_real(f, m[k]);
+				pmm_number_put(f, m[k]);
 			}
 			fprintf(f, ",%d", fit->has_intercept ? 1 : 0);
 			const double m2[6] = {fit->aic, fit->bic, fit->press, fit->cond, fit->t_crit, fit->alpha};
 			for (int k = 0; k < 6; k++) {
 				fputc(',', f);
-				pmm_report_put_real(f, m2[k]);
+				pmm_number_put(f, m2[k]);
 			}
 			fputc(',', f);
-			pmm_report_put_field(f, s->why);
+			pmm_number_put_field(f, s->why);
 			fputc(',', f);
-			pmm_report_put_field(f, i == sel->chosen ? sel->why : "");
+			pmm_number_put_field(f, i == sel->chosen ? sel->why : "");
 			fputc('\n', f);
 		}
 	}

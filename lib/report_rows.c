@@ -20,7 +20,7 @@ static const char *row_kind(const pmm_row_info *ri, const pmm_run_result *r)
 static void real_field(FILE *f, double v)
 {
 	fputc(',', f);
-	pmm_report_put_real(f, v);
+	pmm_number_put(f, v);
 }
 
 int pmm_report_rows(FILE *f, const pmm_design *d, const pmm_regress_result *fit,
@@ -40,7 +40,7 @@ int pmm_report_rows(FILE *f, const pmm_design *d, const pmm_regress_result *fit,
 		fputs("run,mode,row_kind,harmonic,t_s", f);
 		for (size_t j = 0; j < ncols; j++) {
 			fputc(',', f);
-			pmm_report_put_field(f, cols[j]);
+			pmm_number_put_field(f, cols[j]);
 		}
 		fputs(",response,weight,fitted,residual,leverage,studentized_residual,cooks_distance\n", f);
 	}
@@ -50,7 +50,7 @@ int pmm_report_rows(FILE *f, const pmm_design *d, const pmm_regress_result *fit,
 		if (keys)
 			fprintf(f, "%s,", o->key_values);
 		if (r) {
-			pmm_report_put_field(f, r->id);
+			pmm_number_put_field(f, r->id);
 			fprintf(f, ",%c,", r->mode);
 		} else {
 			fprintf(f, "%d,,", ri->run + 1);

@@ -91,7 +91,7 @@ static int fourier_row(void *user, long line, char **field, size_t n)
 				     "ragged row: %zu fields where the header has %d", n, 3 + 2 * ft->ncoef);
 	int id = -1;
 	for (int k = 0; k < PMM_CH_COUNT; k++)
-		if (!strcmp(field[0], pmm_channel_key(k)))
+		if (!strcmp(field[0], pmm_campaign_channel_key(k)))
 			id = k;
 	if (id < 0 || id == PMM_CH_TIME)
 		return pmm_error_set(ft->err, PMM_EPARSE, r->file, line, 1,
@@ -100,15 +100,15 @@ static int fourier_row(void *user, long line, char **field, size_t n)
 	if (ft->seen[id])
 		return pmm_error_set(ft->err, PMM_EDATA, r->file, line, 1, "channel '%s' given twice", field[0]);
 	double f;
-	pmm_dimension q = pmm_channel_quantity(id);
-	if (pmm_unit_factor(q, field[1], &f) != PMM_OK) {
+	pmm_dimension q = pmm_campaign_channel_quantity(id);
+	if (pmm_units_factor(q, field[1], &f) != PMM_OK) {
 		char list[160];
 		return pmm_error_set(ft->err, PMM_EPARSE, r->file, line, 2, "unknown %s unit '%s' (known: %s)",
-				     pmm_dimension_name(q), field[1], pmm_unit_list(q, list, sizeof list));
+				     pmm_units_dimension_name(q), field[1], pmm_units_list(q, list, sizeof list));
 	}
 	for (size_t j = 2; j < n; j++) {
 		double v;
-		if (pmm_parse_number(field[j], strlen(field[j]), &v) != 0)
+		if (pmm_number_parse(field[j], strlen(field[j]), &v) != 0)
 			return pmm_error_set(ft->err, PMM_EPARSE, r->file, line, (long)j + 1,
 					     "expected a finite decimal number, found '%s'", field[j]);
 		ft->c[id][j - 2] = v * f;
@@ -143,9 +143,9 @@ static int read_fourier(const pmm_run *r, pmm_series **out, struct columns *cols
 			st = pmm_error_set(err, PMM_ENOTFOUND, r->file, 0, 0,
 					   "missing channel: run '%s' (%s) needs '%s'%s%s%s: add its row to the "
 					   "table (%s,UNIT,c0,a1,b1,...)", r->id, pmm_mode_name(r->mode),
-					   pmm_channel_key(need[k].id), need[k].alt >= 0 ? " or '" : "",
-					   need[k].alt >= 0 ? pmm_channel_key(need[k].alt) : "",
-					   need[k].alt >= 0 ? "'" : "", pmm_channel_key(need[k].id));
+					   pmm_campaign_channel_key(need[k].id), need[k].alt >= 0 ? " or '" : "",
+					   need[k].alt >= 0 ? pmm_campaign_channel_key(need[k].alt) : "",
+					   need[k].alt >= 0 ? "'" : "", pmm_campaign_channel_key(need[k].id));
 	pmm_series *s = NULL;
 	if (st == PMM_OK && !(s = calloc(1, sizeof *s)))
 		st = pmm_error_set(err, PMM_ENOMEM, r->file, 0, 0, "out of memory");
@@ -160,7 +160,7 @@ static int read_fourier(const pmm_run *r, pmm_series **out, struct columns *cols
 		if (id != PMM_CH_TIME && !ft->seen[id])
 			continue;
 		double *x = malloc(m * sizeof *x);
-		if (!x || append_column(s, x, pmm_channel_key(id)) != PMM_OK) {
+		if (!x || append_column(s, x, pmm_campaign_channel_key(id)) != PMM_OK) {
 			free(x);
 			st = pmm_error_set(err, PMM_ENOMEM, r->file, 0, 0, "out of memory");
 			break;

@@ -45,7 +45,7 @@ int pmm_run_check_time(const pmm_campaign *c, const pmm_run *r, const pmm_series
 		       const double *t, double *jitter, double *median_step, pmm_error *err);
 
 /* The analysis of run r on its channels s, read by pmm_run_read_channels
- * (pmm_analyse_run without the reading; s is changed: the inertia is added
+ * (pmm_analysis_run without the reading; s is changed: the inertia is added
  * to the forces of a dynamic run). For the dry run's verdict. */
 int pmm_run_analyse_read(const pmm_campaign *c, const pmm_run *r, pmm_series *s,
 			 const struct columns *cols, pmm_run_result *res, pmm_error *err);

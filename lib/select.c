@@ -14,7 +14,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-void pmm_select_defaults(pmm_select_opts *o)
+void pmm_select_default(pmm_select_opts *o)
 {
 	if (!o)
 		return;
@@ -257,7 +257,7 @@ static int resolve_opts(const pmm_design *d, const pmm_select_opts *given,
 	if (given)
 		*o = *given;
 	else
-		pmm_select_defaults(o);
+		pmm_select_default(o);
 	o->alpha = or_default(o->alpha, PMM_SELECT_ALPHA_DEFAULT);
 	o->p_enter = or_default(o->p_enter, PMM_SELECT_P_ENTER_DEFAULT);
 	o->p_remove = or_default(o->p_remove, PMM_SELECT_P_REMOVE_DEFAULT);
@@ -808,7 +808,7 @@ int pmm_select_run_rss_only_(const pmm_design *d, const pmm_select_opts *o,
 	if (o)
 		r = *o;
 	else
-		pmm_select_defaults(&r);
+		pmm_select_default(&r);
 	if (r.method != PMM_SELECT_SUBSETS || r.criterion == PMM_CRIT_PRESS) {
 		if (out)
 			*out = NULL;

@@ -277,7 +277,7 @@ int pmm_select_forward_(pmm_select_ctx_ *c, int both_ways)
 {
 	const pmm_design *d = c->d;
 	pmm_select_result *r = c->res;
-	int status = c->ws ? PMM_OK : pmm_regress_ws_alloc(d->X, d->y, c->n, c->p, &c->ws);
+	int status = c->ws ? PMM_OK : pmm_regress_ws_new(d->X, d->y, c->n, c->p, &c->ws);
 	unsigned char *in = c->tmp;
 	if (status == PMM_OK)
 		status = start_model(c, in);

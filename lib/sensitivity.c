@@ -18,12 +18,12 @@ static const char *const eta_names[] = {"rate-speed", "rate", "rate-total"};
 static const char *const param_names[] = {"radius of gyration k/L", "x'G", "rudder rate",
 					  "eta definition"};
 
-const char *pmm_eta_definition_text(int def)
+const char *pmm_sensitivity_eta_text(int def)
 {
 	return def >= 0 && def < 3 ? eta_text[def] : "?";
 }
 
-int pmm_eta_definition_parse(const char *s)
+int pmm_sensitivity_eta_parse(const char *s)
 {
 	if (s && !strcmp(s, "default"))
 		return PMM_ETA_RATE_SPEED;
@@ -92,10 +92,10 @@ static int sail_point(pmm_model *w, const pmm_sim_config *cfg0, const pmm_sim_ma
 	pmm_sim_result r;
 	pmm_sim_result_init(&r);
 	for (size_t k = 0; !st && k < nman; k++) {
-		int rs = pmm_sim_run_eta(s, &cfg, &man[k], eta, &r);
+		int rs = pmm_sensitivity_run_eta(s, &cfg, &man[k], eta, &r);
 		if (rs == PMM_ERANGE || rs == PMM_EINVAL || rs == PMM_ENOMEM) {
 			st = pmm_error_set(err, rs, NULL, 0, 0, "%s: %s", pmm_sim_kind_name(man[k].kind),
-					   r.message[0] ? r.message : pmm_strerror(rs));
+					   r.message[0] ? r.message : pmm_error_string(rs));
 			break;
 		}
 		p->status[k] = rs;

@@ -178,7 +178,7 @@ static void data_field(void *field, size_t len, void *data)
 		return;
 	const char *s = field ? field : "";
 	double v;
-	if (pmm_parse_number_dec(s, field ? len : 0, r->dec, &v) == 0) {
+	if (pmm_number_parse_dec(s, field ? len : 0, r->dec, &v) == 0) {
 		r->col[j][r->nrow] = v;
 		return;
 	}
@@ -300,7 +300,7 @@ static int build_map(struct reader *r, const char *const *names, size_t nnames, 
 		map[f] = -1;
 	for (size_t j = 0; j < nnames; j++) {
 		int found = -1;
-		long num = pmm_column_number(names[j]);
+		long num = pmm_series_column_number(names[j]);
 		if (num > 0) {
 			if ((size_t)num > r->head.n) {
 				char have[32];
@@ -346,7 +346,7 @@ static int split_blank(struct reader *r, const char *s, size_t len)
 		int j = f < r->nfield ? r->map[f] : -1;
 		const char *fe;
 		if (j >= 0) {
-			const char *q = pmm_scan_number_dec(s, end, r->dec, &r->col[j][r->nrow]);
+			const char *q = pmm_number_scan_dec(s, end, r->dec, &r->col[j][r->nrow]);
 			if (q && (q == end || *q == ' ' || *q == '\t' || *q == '\r')) {
 				fe = q;
 			} else {
@@ -570,12 +570,12 @@ static int split_plain(struct reader *r, const char *s, size_t len)
 		if (j >= 0) {
 			/* parse in place: the number's end is normally the delimiter */
 			const char *p = (s < end && *s != ' ' && *s != '\t')
-						? pmm_scan_number_dec(s, end, r->dec, &r->col[j][r->nrow])
+						? pmm_number_scan_dec(s, end, r->dec, &r->col[j][r->nrow])
 						: NULL;
 			if (!p || (p < end && *p != delim)) {
 				const char *d = memchr(s, delim, (size_t)(end - s));
 				fe = d ? d : end;
-				if (pmm_parse_number_dec(s, (size_t)(fe - s), r->dec, &r->col[j][r->nrow]) != 0) {
+				if (pmm_number_parse_dec(s, (size_t)(fe - s), r->dec, &r->col[j][r->nrow]) != 0) {
 					r->field = f;  /* the general path words the message */
 					data_field((void *)s, (size_t)(fe - s), r);
 					return r->status;
@@ -900,7 +900,7 @@ int pmm_series_header(const char *path, char ***names, size_t *nfield, pmm_error
 	return PMM_OK;
 }
 
-long pmm_column_number(const char *name)
+long pmm_series_column_number(const char *name)
 {
 	if (!name || name[0] != '#' || name[1] < '1' || name[1] > '9')
 		return 0;
@@ -909,7 +909,7 @@ long pmm_column_number(const char *name)
 	return *end == '\0' && n > 0 && n < 1000000 ? n : 0;
 }
 
-int pmm_header_split(const char *field, char *name, size_t namesize, char *unit, size_t unitsize)
+int pmm_series_header_split(const char *field, char *name, size_t namesize, char *unit, size_t unitsize)
 {
 	size_t len = strlen(field);
 	while (len > 0 && field[len - 1] == ' ')
@@ -955,7 +955,7 @@ int pmm_header_split(const char *field, char *name, size_t namesize, char *unit,
 	return 1;
 }
 
-char *pmm_text_visible(const char *s, char *buf, size_t size)
+char *pmm_series_text_visible(const char *s, char *buf, size_t size)
 {
 	size_t n = 0;
 	if (size == 0)

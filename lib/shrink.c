@@ -79,7 +79,7 @@ static int svd_make(const double *X, const double *y, size_t n, size_t p, svd *z
 	for (size_t i = 0; i < n; i++)
 		for (size_t j = 0; j < p; j++)
 			gsl_matrix_set(z->U, i, j, X[i * p + j] / z->d[j]);
-	pmm_gsl_quiet();
+	pmm_error_gsl_quiet();
 	if (gsl_linalg_SV_decomp_jacobi(z->U, z->V, z->S) != GSL_SUCCESS)
 		return PMM_EFAILED;
 	for (size_t j = 0; j < p; j++) {

@@ -53,7 +53,7 @@ static int fit_method(pmm_shrink_stage *S, int m)
 	if (st == PMM_ENOMEM)
 		return st;
 	if (st)
-		snprintf(S->why[m], sizeof S->why[m], "%s", st == PMM_ESINGULAR ? "rank deficient" : pmm_strerror(st));
+		snprintf(S->why[m], sizeof S->why[m], "%s", st == PMM_ESINGULAR ? "rank deficient" : pmm_error_string(st));
 	return PMM_OK;
 }
 
@@ -141,8 +141,8 @@ int pmm_shrink_condition_run(const pmm_campaign *c, const pmm_campaign_fit *fit,
 	pmm_shrink_condition *s = calloc(1, sizeof *s);
 	if (!s)
 		return PMM_ENOMEM;
-	s->h_t = fc->h_t;
-	s->fn = fc->fn;
+	s->h_T = fc->h_T;
+	s->Fn = fc->Fn;
 	const pmm_run_result *res = NULL;
 	int st = PMM_OK;
 	if (fit->cond[cond].nstage[0] > 1 || fit->cond[cond].nstage[1] > 1 || fit->cond[cond].nstage[2] > 1)

@@ -133,19 +133,19 @@ static void csv_rows(FILE *f, const pmm_shrink_stage *S, const row *w, const pmm
 		if (!isfinite(w->coef[j]) && !w->why)
 			continue;  /* not in this model */
 		fprintf(f, "%s%s%c,", keys ? o->key_values : "", keys ? "," : "", "XYN"[S->eq]);
-		pmm_report_put_field(f, S->name);
+		pmm_number_put_field(f, S->name);
 		fputc(',', f);
-		pmm_report_put_field(f, w->name);
+		pmm_number_put_field(f, w->name);
 		fputc(',', f);
-		pmm_report_put_field(f, S->design->name[j]);
+		pmm_number_put_field(f, S->design->name[j]);
 		const double v[] = {w->coef[j], w->t[j], w->df, w->lambda, w->k >= 0 ? (double)w->k : NAN,
 				    w->std, w->r, w->gcv};
 		for (size_t q = 0; q < sizeof v / sizeof v[0]; q++) {
 			fputc(',', f);
-			pmm_report_put_real(f, v[q]);
+			pmm_number_put(f, v[q]);
 		}
 		fputc(',', f);
-		pmm_report_put_field(f, w->why ? w->why : "");
+		pmm_number_put_field(f, w->why ? w->why : "");
 		fputc('\n', f);
 	}
 }

@@ -38,7 +38,7 @@ static void wrap_rhs(sim_run *R, void *user)
 	R->sys.params = w;
 }
 
-int pmm_sim_run_eta(const pmm_sim_ship *s, const pmm_sim_config *cfg,
+int pmm_sensitivity_run_eta(const pmm_sim_ship *s, const pmm_sim_config *cfg,
 		    const pmm_sim_manoeuvre *m, int eta_def, pmm_sim_result *res)
 {
 	if (eta_def == PMM_ETA_RATE_SPEED)

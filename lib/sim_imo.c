@@ -41,7 +41,7 @@ static int worst(const imo_ctx *c, pmm_sim_manoeuvre *m, const char *measure,
 		if (st != PMM_OK || isnan(v)) {
 			snprintf(row->note, sizeof row->note, "%s side: %.290s",
 				 side > 0 ? "starboard" : "port",
-				 res.message[0] ? res.message : pmm_strerror(st));
+				 res.message[0] ? res.message : pmm_error_string(st));
 			if (st != PMM_EDIVERGE && st != PMM_EFAILED && st != PMM_OK)
 				hard = st;
 			w = NAN;

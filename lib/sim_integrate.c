@@ -81,7 +81,7 @@ int sim_run_init(sim_run *R, const pmm_sim_ship *s, const pmm_sim_config *cfg,
 	res->U_app = R->U_app;
 	res->scale = lam;
 	R->sys = (gsl_odeiv2_system){ sim_eom_rhs, NULL, S_DIM, &R->eom };
-	pmm_gsl_quiet();
+	pmm_error_gsl_quiet();
 	R->step = gsl_odeiv2_step_alloc(stepper_type(cfg->stepper), S_DIM);
 	R->ctl = gsl_odeiv2_control_scaled_new(cfg->rtol, cfg->rtol, 1.0, 0.0,
 					       R->scale_abs, S_DIM);

@@ -184,7 +184,7 @@ int pmm_sim_ship_new(const pmm_model *m, size_t cond, pmm_sim_ship **out,
 		pmm_sim_ship_free(s);
 		if (err && !err->text[0])  /* the compiler has no error record */
 			pmm_error_set(err, st, NULL, 0, 0, "cannot compile condition h/T %g Fn %g (%s)", c->h_T,
-				      c->Fn, pmm_strerror(st));
+				      c->Fn, pmm_error_string(st));
 		return st;
 	}
 	s->info.helm = find_helm(s);

@@ -25,7 +25,7 @@ const char *pmm_structure_text(int eq, int mode)
 	return eq == PMM_EQ_X ? d->terms_x : d->terms_yn;
 }
 
-int pmm_terms_parse_list(const char *list, pmm_term *out, size_t max, size_t *n, pmm_error *err)
+int pmm_structure_parse_terms(const char *list, pmm_term *out, size_t max, size_t *n, pmm_error *err)
 {
 	*n = 0;
 	const char *p = list;
@@ -62,7 +62,7 @@ int pmm_structure_terms(int eq, int mode, pmm_term *out, size_t max, size_t *n)
 	const char *s = pmm_structure_text(eq, mode);
 	if (!s)
 		return PMM_EINVAL;
-	return pmm_terms_parse_list(s, out, max, n, NULL);
+	return pmm_structure_parse_terms(s, out, max, n, NULL);
 }
 
 int pmm_structure_add_modes(int eq, const char *modes, pmm_term *out, size_t max, size_t *n)

@@ -173,7 +173,7 @@ int pmm_synth_sample_at(const pmm_synth_setup *s, const pmm_synth_motion *m, dou
 	double X = f[PMM_EQ_X] * q * L * L, Y = f[PMM_EQ_Y] * q * L * L, N = f[PMM_EQ_N] * q * L * L * L;
 	if (s->include_inertia) {
 		double xr, yr, nr;
-		pmm_rigid_body(&s->ship, &k.kin, &xr, &yr, &nr);
+		pmm_kinematics_rigid_body(&s->ship, &k.kin, &xr, &yr, &nr);
 		X -= xr;
 		Y -= yr;
 		N -= nr;

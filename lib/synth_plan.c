@@ -21,7 +21,7 @@
 
 #define DEG (M_PI / 180.0)
 
-void pmm_synth_plan_init(pmm_synth_plan *p)
+void pmm_synth_plan_default(pmm_synth_plan *p)
 {
 	memset(p, 0, sizeof *p);
 	p->ship.rho = 1000.0;
@@ -220,10 +220,10 @@ static int parse_list(const char *text, pmm_dimension q, const char *def_unit, p
 		}
 		const char *u = nt == 2 ? tok[1] : unit;
 		double f;
-		if (pmm_unit_factor(q, u, &f) != PMM_OK) {
+		if (pmm_units_factor(q, u, &f) != PMM_OK) {
 			char known[160];
-			snprintf(msg, size, "unknown %s unit '%s' (expected one of: %s)", pmm_dimension_name(q),
-				 u, pmm_unit_list(q, known, sizeof known));
+			snprintf(msg, size, "unknown %s unit '%s' (expected one of: %s)", pmm_units_dimension_name(q),
+				 u, pmm_units_list(q, known, sizeof known));
 			return -1;
 		}
 		if (list_item(l, tok[0], f, msg, size) != 0)
@@ -350,7 +350,7 @@ static int logged_channel(const char *name)
 	static const int ids[] = {PMM_CH_TIME, PMM_CH_SPEED, PMM_CH_SWAY, PMM_CH_YAW, PMM_CH_RUDDER,
 				  PMM_CH_PROPELLER, PMM_CH_ETA, PMM_CH_X, PMM_CH_Y, PMM_CH_N};
 	for (size_t i = 0; i < sizeof ids / sizeof ids[0]; i++)
-		if (!strcmp(name, pmm_channel_key(ids[i])))
+		if (!strcmp(name, pmm_campaign_channel_key(ids[i])))
 			return ids[i];
 	return -1;
 }
@@ -385,7 +385,7 @@ static int noise_key(struct reader *r, const char *name, const char *value, doub
 	if (!once(r, name, keys, sizeof keys / sizeof keys[0]))
 		return 0;
 	pmm_dimension q = pmm_synth_channel_dimension(id);
-	const char *unit = q == PMM_Q_ANGLE ? "deg" : pmm_unit_si(q);
+	const char *unit = q == PMM_Q_ANGLE ? "deg" : pmm_units_si(q);
 	if (!quantity(r, name, value, q, unit, &dst[id]))
 		return 0;
 	if (dst == r->p->noise && !(dst[id] >= 0))
@@ -404,12 +404,12 @@ static int channel_key(struct reader *r, const char *name, const char *value)
 	if (n < 1)
 		return bad_value(r, name, "expected: COLUMN [UNIT] [FACTOR], e.g. 'psi deg' or 'Fy kN -1'");
 	pmm_dimension q = pmm_synth_channel_dimension(id);
-	const char *unit = n >= 2 ? tok[1] : pmm_unit_si(q);
+	const char *unit = n >= 2 ? tok[1] : pmm_units_si(q);
 	double uf, f = 1.0;
-	if (pmm_unit_factor(q, unit, &uf) != PMM_OK) {
+	if (pmm_units_factor(q, unit, &uf) != PMM_OK) {
 		char known[160];
 		snprintf(msg, sizeof msg, "unknown %s unit '%s' (expected one of: %s)",
-			 pmm_dimension_name(q), unit, pmm_unit_list(q, known, sizeof known));
+			 pmm_units_dimension_name(q), unit, pmm_units_list(q, known, sizeof known));
 		return bad_value(r, name, msg);
 	}
 	if (n == 3 && (pmm_cfg_number(tok[2], &f, msg, sizeof msg) != 0 || f == 0.0))
@@ -700,7 +700,7 @@ int pmm_synth_plan_read(const char *path, pmm_synth_plan **out, pmm_error *err)
 	pmm_synth_plan *p = malloc(sizeof *p);
 	if (!p)
 		return pmm_error_set(err, PMM_ENOMEM, path, 0, 0, "out of memory");
-	pmm_synth_plan_init(p);
+	pmm_synth_plan_default(p);
 	snprintf(p->path, sizeof p->path, "%s", path);
 	struct reader r = {.p = p, .path = path, .err = err, .status = PMM_OK};
 	int st = pmm_ini_read(path, NULL, 1, handler, &r, err);

@@ -336,7 +336,7 @@ static void noise_comment(FILE *f, const pmm_synth_plan *p)
 		int any = 0;
 		for (size_t i = 0; i < sizeof ids / sizeof ids[0]; i++)
 			if (x[ids[i]] != 0) {
-				fprintf(f, " %s %s", pmm_channel_key(ids[i]), nominal(b, sizeof b, x[ids[i]]));
+				fprintf(f, " %s %s", pmm_campaign_channel_key(ids[i]), nominal(b, sizeof b, x[ids[i]]));
 				any = 1;
 			}
 		fprintf(f, "%s\n", any ? "" : " none");
@@ -378,8 +378,8 @@ static void channels_section(FILE *f, const pmm_synth_plan *p)
 		if (!any++)
 			fprintf(f, "\n[channels]\n");
 		double uf = 1.0;
-		pmm_unit_factor(pmm_synth_channel_dimension(log_channels[j]), c->unit, &uf);
-		fprintf(f, "%s = %s %s", pmm_channel_key(log_channels[j]), c->column, c->unit);
+		pmm_units_factor(pmm_synth_channel_dimension(log_channels[j]), c->unit, &uf);
+		fprintf(f, "%s = %s %s", pmm_campaign_channel_key(log_channels[j]), c->column, c->unit);
 		if (c->factor != uf) {
 			char b[40];
 			fprintf(f, " %s", exact(b, 40, c->factor / uf));
@@ -451,7 +451,7 @@ static int write_logs(struct writer *w, const pmm_model *m, const pmm_synth_plan
 				st = why == PMM_ENOMEM ? PMM_ENOMEM : PMM_EDATA;
 				pmm_error_set(w->err, st, NULL, 0, 0,
 					      "cannot compile the model's condition h/T %g Fn %g (%s)",
-					      run[i].h_T, run[i].Fn, pmm_strerror(why));
+					      run[i].h_T, run[i].Fn, pmm_error_string(why));
 				break;
 			}
 			/* astern: the overlay's U0, the speed its coefficients refer to */

@@ -345,7 +345,7 @@ int pmm_term_accel_degree(const pmm_term *t)
 
 /* ---- values ---- */
 
-void pmm_state_factors(const pmm_state *s, double x[PMM_F_COUNT])
+void pmm_term_state_factors(const pmm_state *s, double x[PMM_F_COUNT])
 {
 	x[PMM_F_U] = s->u;
 	x[PMM_F_AU] = fabs(s->u);
@@ -365,7 +365,7 @@ void pmm_state_factors(const pmm_state *s, double x[PMM_F_COUNT])
 double pmm_term_value(const pmm_term *t, const pmm_state *s)
 {
 	double x[PMM_F_COUNT];
-	pmm_state_factors(s, x);
+	pmm_term_state_factors(s, x);
 	double p = 1.0;
 	for (int f = 0; f < PMM_F_COUNT; f++)
 		for (int k = 0; k < t->e[f]; k++)
@@ -376,13 +376,13 @@ double pmm_term_value(const pmm_term *t, const pmm_state *s)
 /* The equations' letters, in the order of enum pmm_equation. */
 static const char eq_letters[PMM_EQ_COUNT + 1] = "XYN";
 
-const char *pmm_eq_name(int eq)
+const char *pmm_term_eq_name(int eq)
 {
 	static const char *const name[PMM_EQ_COUNT] = {"X", "Y", "N"};
 	return eq >= 0 && eq < PMM_EQ_COUNT ? name[eq] : "?";
 }
 
-int pmm_eq_parse(const char *s)
+int pmm_term_eq_parse(const char *s)
 {
 	const char *p = s && s[0] && !s[1] ? strchr(eq_letters, s[0]) : NULL;
 	return p ? (int)(p - eq_letters) : -1;

@@ -199,7 +199,7 @@ void pmm_trials_free(pmm_trials *t)
 	free(t);
 }
 
-int pmm_trial_manoeuvre(const pmm_trial *t, const pmm_sim_ship_info *info,
+int pmm_trials_manoeuvre(const pmm_trial *t, const pmm_sim_ship_info *info,
 			pmm_sim_manoeuvre *m)
 {
 	if (!t || !info || !m)
@@ -215,7 +215,7 @@ int pmm_trial_manoeuvre(const pmm_trial *t, const pmm_sim_ship_info *info,
 	return PMM_OK;
 }
 
-double pmm_trial_predicted(const pmm_trial *t, const pmm_sim_result *r)
+double pmm_trials_predicted(const pmm_trial *t, const pmm_sim_result *r)
 {
 	for (size_t i = 0; i < r->nmeasure; i++) {
 		const pmm_sim_measure *m = &r->measure[i];

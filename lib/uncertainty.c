@@ -16,7 +16,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-void pmm_unc_opts_defaults(pmm_unc_opts *o)
+void pmm_unc_opts_default(pmm_unc_opts *o)
 {
 	memset(o, 0, sizeof *o);
 	o->ndraws = 1000;
@@ -126,7 +126,7 @@ int unc_ws_new(const unc_eng *E, unc_ws **out)
 	}
 	memcpy(w->res, E->fit->run, E->nrun * sizeof *w->res);
 	for (size_t k = 0; k < E->ncond; k++)
-		if (E->nc[k] > 0 && pmm_fit_rows_new(E->c, E->fo, E->fit, k, E->fit->run, &w->rows[k], NULL) != PMM_OK) {
+		if (E->nc[k] > 0 && pmm_campaign_fit_rows_new(E->c, E->fo, E->fit, k, E->fit->run, &w->rows[k], NULL) != PMM_OK) {
 			unc_ws_free(w);
 			return PMM_ENOMEM;
 		}
@@ -144,7 +144,7 @@ void unc_ws_free(unc_ws *w)
 	free(w->cc);
 	if (w->rows)
 		for (size_t k = 0; k < w->nrows; k++)
-			pmm_fit_rows_free(w->rows[k]);
+			pmm_campaign_fit_rows_free(w->rows[k]);
 	free(w->rows);
 	free(w);
 }
@@ -155,7 +155,7 @@ void unc_restore(const unc_eng *E, unc_ws *w, long only_run)
 	for (size_t i = 0; i < E->nrun; i++)
 		if (E->used[i] && (only_run < 0 || (size_t)only_run == i)) {
 			w->res[i] = E->fit->run[i];
-			pmm_fit_rows_restore(w->rows[E->cond_of[i]], i);
+			pmm_campaign_fit_rows_restore(w->rows[E->cond_of[i]], i);
 		}
 }
 
@@ -175,14 +175,14 @@ int unc_eval(const unc_eng *E, unc_ws *w, const double *e, const double *erun, l
 			x[s] = e[s] + (erun ? erun[i * PMM_UNC_COUNT + s] : 0);
 		pmm_run_perturbation p;
 		apply(E, i, x, w->cc, &p);
-		st = pmm_analyse_run_log(w->cc, &E->c->run[i], E->log[i], &p, &w->res[i], err);
-		if (st == PMM_OK && pmm_fit_rows_update(w->rows[E->cond_of[i]], &w->res[i], i) != PMM_OK)
+		st = pmm_analysis_run_log(w->cc, &E->c->run[i], E->log[i], &p, &w->res[i], err);
+		if (st == PMM_OK && pmm_campaign_fit_rows_update(w->rows[E->cond_of[i]], &w->res[i], i) != PMM_OK)
 			st = pmm_error_set(err, PMM_ENOMEM, NULL, 0, 0, "out of memory");
 	}
 	for (size_t k = 0; st == PMM_OK && k < E->ncond; k++) {
 		if (E->nc[k] == 0 || (only_run >= 0 && E->cond_of[only_run] != k))
 			continue;
-		st = pmm_fit_rows_solve(w->rows[k], w->res, b + E->first[k], err);
+		st = pmm_campaign_fit_rows_solve(w->rows[k], w->res, b + E->first[k], err);
 	}
 	return st;
 }
@@ -273,7 +273,7 @@ static int linear(const unc_eng *E, const pmm_unc_opts *o, lin_ctx *L, size_t nt
 	int st = pmm_parallel_run(&job, NULL);
 	if (st != PMM_OK)
 		return pmm_error_set(err, st, NULL, 0, 0, "the linear propagation could not run (%s)",
-				     pmm_strerror(st));
+				     pmm_error_string(st));
 	for (size_t t = 0; t < ntask; t++) {
 		if (L->status[t] == PMM_OK)
 			continue;
@@ -299,7 +299,7 @@ static void eng_free(unc_eng *E)
 {
 	if (E->log)
 		for (size_t i = 0; i < E->nrun; i++)
-			pmm_run_log_free(E->log[i]);
+			pmm_analysis_log_free(E->log[i]);
 	free(E->log);
 	free(E->used);
 	free(E->cond_of);
@@ -344,7 +344,7 @@ static int eng_init(unc_eng *E, const pmm_campaign *c, const pmm_unc_spec *sp,
 		for (int e = 0; e < 3; e++)
 			for (int s = 0; s < fc->nstage[e]; s++) {
 				const pmm_fit_stage *fs = &fc->stage[e][s];
-				const pmm_regress_result *r = pmm_fit_stage_result(fs);
+				const pmm_regress_result *r = pmm_campaign_fit_stage_result(fs);
 				for (size_t j = 0, idx = 0; j < fs->design->p; j++) {
 					if (!fs->chosen[j])
 						continue;
@@ -360,14 +360,14 @@ static int eng_init(unc_eng *E, const pmm_campaign *c, const pmm_unc_spec *sp,
 		if (r->flags)
 			continue;
 		for (size_t k = 0; k < E->ncond; k++)
-			if (E->nc[k] > 0 && pmm_run_in_condition(r, fit->cond[k].h_t, fit->cond[k].fn)) {
+			if (E->nc[k] > 0 && pmm_condition_has_run(r, fit->cond[k].h_T, fit->cond[k].Fn)) {
 				E->used[i] = 1;
 				E->cond_of[i] = k;
 				break;
 			}
 		if (!E->used[i])
 			continue;
-		int st = pmm_run_log_read(c, &c->run[i], &E->log[i], err);
+		int st = pmm_analysis_log_read(c, &c->run[i], &E->log[i], err);
 		if (st != PMM_OK)
 			return st;
 	}
@@ -422,7 +422,7 @@ static int assemble(const unc_eng *E, const lin_ctx *L, const lin_task *task, si
 		for (int e = 0; e < 3; e++)
 			for (int s = 0; s < fc->nstage[e]; s++) {
 				const pmm_fit_stage *fs = &fc->stage[e][s];
-				const pmm_regress_result *r = pmm_fit_stage_result(fs);
+				const pmm_regress_result *r = pmm_campaign_fit_stage_result(fs);
 				for (size_t j = 0, idx = 0; j < fs->design->p; j++) {
 					if (!fs->chosen[j])
 						continue;
@@ -628,7 +628,7 @@ static int precision_sources(const unc_eng *E, unc_bufs *B, pmm_unc_result *R)
 		pmm_error e1;
 		if (pmm_mc_source_covariance(E->fit, k, &B->prec[k], &e1) != PMM_OK) {
 			B->prec[k] = NULL;
-			snprintf(R->note, sizeof R->note, "h/T %g: no precision draws (%s)", E->fit->cond[k].h_t,
+			snprintf(R->note, sizeof R->note, "h/T %g: no precision draws (%s)", E->fit->cond[k].h_T,
 				 e1.text);
 			continue;
 		}
@@ -681,7 +681,7 @@ int pmm_uncertainty_run(const pmm_campaign *c, const pmm_unc_spec *spec,
 	st = eng_init(&E, c, sp, fo, R->fit, err);
 	if (st == PMM_OK && !isnan(sp->temperature)) {
 		double s = sp->water == PMM_WATER_SALT ? sp->salinity : 0;
-		pmm_water_density(sp->temperature, s, &R->rho_table, &R->drho_dt);
+		pmm_unc_water_density(sp->temperature, s, &R->rho_table, &R->drho_dt);
 		E.drho_dt = R->drho_dt;
 		R->u_rho = sp->in[PMM_UNC_TEMPERATURE].set ? fabs(R->drho_dt) * sp->in[PMM_UNC_TEMPERATURE].u : 0;
 	}
@@ -695,7 +695,7 @@ int pmm_uncertainty_run(const pmm_campaign *c, const pmm_unc_spec *spec,
 	if (st == PMM_OK && o->ndraws > 0) {
 		st = precision_sources(&E, &B, R);
 		if (st != PMM_OK)
-			st = pmm_error_set(err, st, NULL, 0, 0, "the precision cannot be drawn (%s)", pmm_strerror(st));
+			st = pmm_error_set(err, st, NULL, 0, 0, "the precision cannot be drawn (%s)", pmm_error_string(st));
 	}
 	mc_ctx M = {&E, o, B.prec, B.values, B.mstatus};
 	if (st == PMM_OK && o->ndraws > 0)
@@ -730,6 +730,6 @@ int pmm_unc_to_mc_source(const pmm_unc_result *r, size_t cond, pmm_mc_source *s,
 	int st = pmm_mc_source_set_covariance(s, r->cov[cond]);
 	if (st != PMM_OK)
 		return pmm_error_set(err, st, NULL, 0, 0, "the combined covariance of condition %zu cannot be "
-				     "factored (%s)", cond, pmm_strerror(st));
+				     "factored (%s)", cond, pmm_error_string(st));
 	return PMM_OK;
 }

@@ -93,7 +93,7 @@ int unc_monte_carlo(const unc_eng *E, const pmm_unc_opts *o, mc_ctx *M, pmm_unc_
 		return pmm_error_set(err, PMM_EFAILED, NULL, 0, 0, "stopped by the caller");
 	if (st != PMM_OK)
 		return pmm_error_set(err, st, NULL, 0, 0, "the Monte Carlo draws could not run (%s)",
-				     pmm_strerror(st));
+				     pmm_error_string(st));
 	R->ndraws = o->ndraws;
 	for (size_t i = 0; i < o->ndraws; i++) {
 		if (M->status[i] == PMM_OK)

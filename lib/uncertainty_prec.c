@@ -61,7 +61,7 @@ static size_t pool(const unc_eng *E, pooled *pl, pmm_error *err, int *st)
 		return 0;
 	}
 	pmm_repeat_tol tol;
-	pmm_repeat_tol_default(&tol);
+	pmm_repeats_tol_default(&tol);
 	size_t ng = pmm_repeats_find(E->c, &tol, E->used, group);
 	const pmm_run_result *res = E->fit->run;
 	for (size_t g = 0; g < E->nrun; g++) {
@@ -112,7 +112,7 @@ static size_t pool(const unc_eng *E, pooled *pl, pmm_error *err, int *st)
 static double *stage_gain(const pmm_fit_stage *fs, size_t *kout)
 {
 	const pmm_design *D = fs->design;
-	const pmm_regress_result *r = pmm_fit_stage_result(fs);
+	const pmm_regress_result *r = pmm_campaign_fit_stage_result(fs);
 	size_t cols[PMM_FIT_MAX_TERMS], k = 0;
 	for (size_t j = 0; j < D->p; j++)
 		if (fs->chosen[j])
@@ -134,7 +134,7 @@ static double *stage_gain(const pmm_fit_stage *fs, size_t *kout)
 /* The static terms held[0..kh) on the rows of dynamic design D (n x kh). */
 static double *held_on_rows(const unc_eng *E, const pmm_design *D, const pmm_term *held, size_t kh)
 {
-	pmm_design *h = pmm_design_alloc(D->eq, held, kh);
+	pmm_design *h = pmm_design_new(D->eq, held, kh);
 	if (!h)
 		return NULL;
 	int st = PMM_OK;
@@ -159,7 +159,7 @@ static void stage_cov(const unc_eng *E, const pmm_fit_stage *fs, const double *A
 		      const pooled *pl, int use_rep, double *C)
 {
 	const pmm_design *D = fs->design;
-	const pmm_regress_result *r = pmm_fit_stage_result(fs);
+	const pmm_regress_result *r = pmm_campaign_fit_stage_result(fs);
 	/* the variance the fit's own SEs use: s^2, or the repeats' pure error
 	 * where it was the larger (pmm/pureerror.h) */
 	const double s2 = fs->pe.used ? fs->pe.var : r->s * r->s;

@@ -65,10 +65,10 @@ const char *pmm_unc_unit(pmm_unc_id id, double *scale)
 		return "deg";
 	}
 	*scale = 1;
-	return d->q == PMM_Q_COUNT ? "K" : pmm_unit_si(d->q);
+	return d->q == PMM_Q_COUNT ? "K" : pmm_units_si(d->q);
 }
 
-void pmm_unc_spec_init(pmm_unc_spec *s)
+void pmm_unc_spec_default(pmm_unc_spec *s)
 {
 	memset(s, 0, sizeof *s);
 	s->water = PMM_WATER_FRESH;
@@ -138,7 +138,7 @@ static int amount(const struct unc_desc *d, const char *text, pmm_unc_input *in,
 	if (!*rest || !strcasecmp(rest, "of reading")) {
 		if (!d->relative_ok) {
 			snprintf(msg, size, "a %% of reading does not apply here: give the value in %s",
-				 d->q == PMM_Q_COUNT ? "K" : pmm_unit_si(d->q));
+				 d->q == PMM_Q_COUNT ? "K" : pmm_units_si(d->q));
 			return -1;
 		}
 		in->basis = PMM_UNC_OF_READING;

@@ -46,17 +46,17 @@ static const char *const quantity_names[PMM_Q_COUNT] = {
 	"propeller rate", "force", "moment", "mass", "moment of inertia", "density",
 	"dimensionless number"};
 
-const char *pmm_unit_si(pmm_dimension q)
+const char *pmm_units_si(pmm_dimension q)
 {
 	return (unsigned)q < PMM_Q_COUNT ? si_names[q] : "?";
 }
 
-const char *pmm_dimension_name(pmm_dimension q)
+const char *pmm_units_dimension_name(pmm_dimension q)
 {
 	return (unsigned)q < PMM_Q_COUNT ? quantity_names[q] : "?";
 }
 
-char *pmm_unit_list(pmm_dimension q, char *buf, size_t size)
+char *pmm_units_list(pmm_dimension q, char *buf, size_t size)
 {
 	size_t n = 0;
 	if (size == 0)
@@ -72,7 +72,7 @@ char *pmm_unit_list(pmm_dimension q, char *buf, size_t size)
 	return buf;
 }
 
-int pmm_unit_factor(pmm_dimension q, const char *unit, double *factor)
+int pmm_units_factor(pmm_dimension q, const char *unit, double *factor)
 {
 	if (!unit)
 		unit = "";

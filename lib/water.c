@@ -21,7 +21,7 @@ static double smow(double t, double *d)
 	return r;
 }
 
-int pmm_water_density(double t, double s, double *rho, double *drho_dt)
+int pmm_unc_water_density(double t, double s, double *rho, double *drho_dt)
 {
 	if (!(t >= 0 && t <= 40) || !(s >= 0 && s <= 42))
 		return PMM_ERANGE;

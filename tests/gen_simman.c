@@ -20,7 +20,7 @@
  *   eta = (n/n0)(U0/U), n the propeller rate held near n0;
  *   the model's X', Y', N' (pmm_model_eval) at v' = -sin beta, r' = r L/U,
  *   delta, eta, u = 0, times 1/2 rho U^2 L^2 (L^3 for N);
- *   the logged force is that less the rigid-body force (pmm_rigid_body at
+ *   the logged force is that less the rigid-body force (pmm_kinematics_rigid_body at
  *   the steady state: -m v r - m xG r^2, m u r, m xG u r), since the
  *   campaign says forces_include_inertia = yes;
  *   plus a per-run offset and white noise per sample.
@@ -216,7 +216,7 @@ static void rigid_steady(const gen *g, double U, double beta, double r, double r
 	k.u = U * cos(beta);
 	k.v = -U * sin(beta);
 	k.r = r;
-	pmm_rigid_body(&g->ship, &k, &rb[0], &rb[1], &rb[2]);
+	pmm_kinematics_rigid_body(&g->ship, &k, &rb[0], &rb[1], &rb[2]);
 }
 
 /* The hydrodynamic force less the rigid-body force at a steady state (SI). */

@@ -24,7 +24,7 @@ for s in $undeclared; do
 	fail=1
 done
 # and the API is there: a few functions every user needs
-for s in pmm_version pmm_strerror pmm_regress_dense pmm_campaign_read pmm_report_real pmm_design_add_runs; do
+for s in pmm_version pmm_error_string pmm_regress_dense pmm_campaign_read pmm_number_text pmm_design_add_runs; do
 	printf '%s\n' "$syms" | grep -qx "$s" || { echo "FAIL: $LIB does not export $s"; fail=1; }
 done
 [ $fail -eq 0 ] && echo "ok: $n symbols exported, each declared in include/pmm/"

@@ -134,7 +134,7 @@ static int analyse(pmm_campaign *c, const char *id, pmm_run_result *r)
 	CHECK(run != NULL, "run %s", id);
 	if (!run)
 		return -1;
-	int st = pmm_analyse_run(c, run, r, &e);
+	int st = pmm_analysis_run(c, run, r, &e);
 	CHECK(st == PMM_OK, "run %s: %s", id, e.text);
 	return st;
 }
@@ -166,7 +166,7 @@ static void exact_linear(void)
 	CHECK_NEAR(res[0].periods, floor((120 - 2 * M_PI / W) / (2 * M_PI / W)), 0);
 	pmm_linear lin[4];
 	size_t nlin;
-	CHECK(pmm_linear_quicklook(res, 2, lin, 4, &nlin) == PMM_OK && nlin == 1, "one condition");
+	CHECK(pmm_analysis_quicklook(res, 2, lin, 4, &nlin) == PMM_OK && nlin == 1, "one condition");
 	CHECK(lin[0].nsway == 1 && lin[0].nyaw == 1, "runs %d %d", lin[0].nsway, lin[0].nyaw);
 	CHECK_REL(lin[0].yv, YV, 1e-7);
 	CHECK_REL(lin[0].yvd, YVD, 1e-7);
@@ -286,7 +286,7 @@ static void static_drift(void)
 	if (ct && analyse(ct, "A3", &r) == PMM_OK)
 		CHECK(r.flags == PMM_FLAG_TREND, "drifting zero: flags %u", r.flags);
 	pmm_campaign_free(ct);
-	int st = pmm_analyse_run(c, pmm_campaign_find_run(c, "A2"), &r, &e);
+	int st = pmm_analysis_run(c, pmm_campaign_find_run(c, "A2"), &r, &e);
 	CHECK(st == PMM_EDATA && strstr(e.text, "sway position moves"), "static that sways: %d %s", st, e.text);
 	pmm_campaign_free(c);
 }

@@ -1,6 +1,6 @@
-/* The analysis of a campaign's runs on several threads (pmm_analyse_runs)
+/* The analysis of a campaign's runs on several threads (pmm_analysis_runs)
  * against the serial loop it replaces: on the shipped simulated Esso Osaka
- * campaign (246 runs) every result equals pmm_analyse_run's byte for byte
+ * campaign (246 runs) every result equals pmm_analysis_run's byte for byte
  * for 1, 2, 3 and 7 threads; with runs broken on purpose (their logs
  * pointed at missing files) the failure reported is the first in run order
  * whatever the threads, every run before it is analysed, and --keep-going
@@ -16,20 +16,20 @@
 
 #define CAMPAIGN "testdata/esso-osaka/campaign/campaign.ini"
 
-static pmm_run_result *serial;  /* pmm_analyse_run, run by run */
+static pmm_run_result *serial;  /* pmm_analysis_run, run by run */
 
 static void test_equal_to_serial(const pmm_campaign *c)
 {
 	pmm_error e;
 	for (size_t i = 0; i < c->nrun; i++)
-		CHECK(pmm_analyse_run(c, &c->run[i], &serial[i], &e) == PMM_OK, "serial run %zu: %s", i, e.text);
+		CHECK(pmm_analysis_run(c, &c->run[i], &serial[i], &e) == PMM_OK, "serial run %zu: %s", i, e.text);
 	const int threads[] = {1, 2, 3, 7};
 	pmm_run_result *res = malloc(c->nrun * sizeof *res);
 	int *status = malloc(c->nrun * sizeof *status);
 	for (int k = 0; k < 4; k++) {
 		memset(res, 0xa5, c->nrun * sizeof *res);
 		pmm_run_batch b = {.nthreads = threads[k], .res = res, .status = status};
-		int st = pmm_analyse_runs(c, &b, &e);
+		int st = pmm_analysis_runs(c, &b, &e);
 		CHECK(st == PMM_OK, "%d threads: %s", threads[k], e.text);
 		size_t differ = 0, failed = 0;
 		for (size_t i = 0; i < c->nrun; i++) {
@@ -65,7 +65,7 @@ static void test_failures(pmm_campaign *c)
 		/* stop at the first failure */
 		pmm_error e;
 		pmm_run_batch b = {.want = want, .nthreads = nthreads, .res = res, .status = status};
-		int st = pmm_analyse_runs(c, &b, &e);
+		int st = pmm_analysis_runs(c, &b, &e);
 		CHECK(st == PMM_EIO, "%d threads, stop: status %d", nthreads, st);
 		CHECK(strstr(e.text, "run-17.csv") || strstr(e.file, "run-17.csv"),
 		      "%d threads: the first failure in run order is run 17's, not '%s' '%s'", nthreads, e.file,
@@ -89,7 +89,7 @@ static void test_failures(pmm_campaign *c)
 		memset(errs, 0, c->nrun * sizeof *errs);
 		b.keep_going = 1;
 		b.errs = errs;
-		st = pmm_analyse_runs(c, &b, &e);
+		st = pmm_analysis_runs(c, &b, &e);
 		CHECK(st == PMM_EIO && strstr(e.file, "run-17.csv"), "%d threads, keep going: %d %s", nthreads, st,
 		      e.file);
 		size_t ok = 0, bad = 0, skipped = 0;
@@ -126,21 +126,21 @@ static void test_regime(void)
 	pmm_run_result r[4];
 	memset(r, 0, sizeof r);
 	for (int i = 0; i < 4; i++) {
-		r[i].h_t = 1.5;
-		r[i].fn = 0.0319;
+		r[i].h_T = 1.5;
+		r[i].Fn = 0.0319;
 		r[i].eta = -1;
 	}
-	r[3].fn = 0.0655;  /* another condition, ahead */
+	r[3].Fn = 0.0655;  /* another condition, ahead */
 	r[3].eta = 1;
-	CHECK(pmm_run_condition_regime(r, 4, 1.5, 0.0319) == PMM_REGIME_ASTERN, "all eta < 0: astern");
-	CHECK(pmm_run_condition_regime(r, 4, 1.5, 0.0655) == PMM_REGIME_AHEAD, "eta 1: ahead");
+	CHECK(pmm_condition_regime(r, 4, 1.5, 0.0319) == PMM_REGIME_ASTERN, "all eta < 0: astern");
+	CHECK(pmm_condition_regime(r, 4, 1.5, 0.0655) == PMM_REGIME_AHEAD, "eta 1: ahead");
 	r[1].eta = 0;
-	CHECK(pmm_run_condition_regime(r, 4, 1.5, 0.0319) == PMM_REGIME_AHEAD, "one run at eta 0: ahead");
+	CHECK(pmm_condition_regime(r, 4, 1.5, 0.0319) == PMM_REGIME_AHEAD, "one run at eta 0: ahead");
 	r[1].flags = PMM_FLAG_SNR;
-	CHECK(pmm_run_condition_regime(r, 4, 1.5, 0.0319) == PMM_REGIME_ASTERN, "the flagged run does not count");
+	CHECK(pmm_condition_regime(r, 4, 1.5, 0.0319) == PMM_REGIME_ASTERN, "the flagged run does not count");
 	r[0].flags = r[2].flags = PMM_FLAG_SNR;
-	CHECK(pmm_run_condition_regime(r, 4, 1.5, 0.0319) == PMM_REGIME_AHEAD, "every run flagged: not astern");
-	CHECK(pmm_run_condition_regime(r, 4, 11.9, 0.0319) == PMM_REGIME_AHEAD, "no run at all: not astern");
+	CHECK(pmm_condition_regime(r, 4, 1.5, 0.0319) == PMM_REGIME_AHEAD, "every run flagged: not astern");
+	CHECK(pmm_condition_regime(r, 4, 11.9, 0.0319) == PMM_REGIME_AHEAD, "no run at all: not astern");
 }
 
 static void test_arguments(const pmm_campaign *c)
@@ -148,12 +148,12 @@ static void test_arguments(const pmm_campaign *c)
 	pmm_error e;
 	pmm_run_result r;
 	pmm_run_batch b = {.nthreads = PMM_MAX_THREADS + 1, .res = &r};
-	CHECK(pmm_analyse_runs(c, &b, &e) == PMM_ERANGE && strstr(e.text, "threads"), "too many threads: %s",
+	CHECK(pmm_analysis_runs(c, &b, &e) == PMM_ERANGE && strstr(e.text, "threads"), "too many threads: %s",
 	      e.text);
 	b.res = NULL;
 	b.nthreads = 1;
-	CHECK(pmm_analyse_runs(c, &b, &e) == PMM_EINVAL, "no result array");
-	CHECK(pmm_analyse_runs(NULL, &b, &e) == PMM_EINVAL, "no campaign");
+	CHECK(pmm_analysis_runs(c, &b, &e) == PMM_EINVAL, "no result array");
+	CHECK(pmm_analysis_runs(NULL, &b, &e) == PMM_EINVAL, "no campaign");
 }
 
 int main(void)

@@ -61,8 +61,8 @@ static void against_truth(const pmm_campaign_fit *f, const pmm_model *truth)
 	for (size_t k = 0; k < f->ncond; k++) {
 		const pmm_fit_condition *fc = &f->cond[k];
 		size_t tk;
-		if (pmm_model_find(truth, fc->h_t, fc->fn, fc->regime, 1e-3, &tk) != PMM_OK) {
-			CHECK(0, "no true condition h/T %g Fn %g regime %d", fc->h_t, fc->fn, fc->regime);
+		if (pmm_model_find(truth, fc->h_T, fc->Fn, fc->regime, 1e-3, &tk) != PMM_OK) {
+			CHECK(0, "no true condition h/T %g Fn %g regime %d", fc->h_T, fc->Fn, fc->regime);
 			continue;
 		}
 		const pmm_condition *tc = pmm_model_condition(truth, tk);
@@ -79,17 +79,17 @@ static void against_truth(const pmm_campaign_fit *f, const pmm_model *truth)
 				if (!(fabs(tr->value / se) >= 5))
 					continue;
 				const pmm_coef *fit = pmm_model_find_coef(f->model, fc->model_index, eq, &tr->term);
-				CHECK(fit != NULL, "h/T %g %c'%s: true %.4g, |t| %.1f, not selected", fc->h_t, "XYN"[eq],
+				CHECK(fit != NULL, "h/T %g %c'%s: true %.4g, |t| %.1f, not selected", fc->h_T, "XYN"[eq],
 				      name, tr->value, fabs(tr->value / se));
 				if (!fit)
 					continue;
 				checked++;
 				if (is_linear(&tr->term))
 					CHECK(fabs(fit->value / tr->value - 1) <= 0.02, "h/T %g %c'%s: %.5g vs true %.5g (2 %%)",
-					      fc->h_t, "XYN"[eq], name, fit->value, tr->value);
+					      fc->h_T, "XYN"[eq], name, fit->value, tr->value);
 				else
 					CHECK(fabs(fit->value - tr->value) <= 4 * fit->se,
-					      "h/T %g %c'%s: %.5g vs true %.5g, se %.2g", fc->h_t, "XYN"[eq], name, fit->value,
+					      "h/T %g %c'%s: %.5g vs true %.5g, se %.2g", fc->h_T, "XYN"[eq], name, fit->value,
 					      tr->value, fit->se);
 			}
 	}
@@ -127,19 +127,19 @@ static void table2_case(const pmm_campaign *c)
 {
 	pmm_term terms[6];
 	size_t p;
-	pmm_terms_parse_list("v vn v|v| v|v|n vnn vvv", terms, 6, &p, NULL);
-	pmm_design *d = pmm_design_alloc(PMM_EQ_N, terms, p);
+	pmm_structure_parse_terms("v vn v|v| v|v|n vnn vvv", terms, 6, &p, NULL);
+	pmm_design *d = pmm_design_new(PMM_EQ_N, terms, p);
 	for (size_t i = 0; d && i < c->nrun; i++) {
 		const pmm_run *r = &c->run[i];
-		if (r->mode != 'A' || fabs(r->h_t - 1.5) > 1e-6)
+		if (r->mode != 'A' || fabs(r->h_T - 1.5) > 1e-6)
 			continue;
 		pmm_run_result res;
 		pmm_error e;
-		if (pmm_analyse_run(c, r, &res, &e) == PMM_OK && !res.flags)
+		if (pmm_analysis_run(c, r, &res, &e) == PMM_OK && !res.flags)
 			pmm_design_add_steady(d, &res, (int)i);
 	}
 	pmm_select_opts o;
-	pmm_select_defaults(&o);
+	pmm_select_default(&o);
 	o.method = PMM_SELECT_BACKWARD;
 	o.intercept_col = -1;
 	pmm_select_result *sel = NULL;
@@ -222,7 +222,7 @@ static void noiseless(const pmm_model *truth)
 	pmm_campaign *c = sail(truth, "testdata/esso-osaka/plan.ini", "campaignfit", dir, sizeof dir, noiseless_plan);
 	if (c) {
 		pmm_campaign_fit_opts o;
-		pmm_campaign_fit_defaults(&o);
+		pmm_campaign_fit_default(&o);
 		o.sel.method = PMM_SELECT_NONE;
 		pmm_campaign_fit *f = NULL;
 		st = pmm_campaign_fit_run(c, &o, &f, &e);
@@ -279,7 +279,7 @@ static void eta_alias(const pmm_model *truth)
 	pmm_campaign_fit *f = NULL;
 	if (c) {
 		pmm_campaign_fit_opts o;
-		pmm_campaign_fit_defaults(&o);
+		pmm_campaign_fit_default(&o);
 		st = pmm_campaign_fit_run(c, &o, &f, &e);
 	}
 	CHECK(st == PMM_OK, "eta-alias fit: %s", e.text);
@@ -323,7 +323,7 @@ int main(void)
 	if (!truth || !c)
 		return CHECK_DONE();
 	pmm_campaign_fit_opts o;
-	pmm_campaign_fit_defaults(&o);
+	pmm_campaign_fit_default(&o);
 	pmm_campaign_fit *seq = NULL, *joint = NULL;
 	int st = pmm_campaign_fit_run(c, &o, &seq, &e);
 	CHECK(st == PMM_OK, "sequential: %s", e.text);
@@ -337,10 +337,10 @@ int main(void)
 				nastern++;
 				/* the astern block: X alone, on its terms in eta */
 				CHECK(seq->cond[k].nstage[0] == 1 && seq->cond[k].nstage[1] == 0 &&
-					      seq->cond[k].nstage[2] == 0 && fabs(seq->cond[k].fn - 0.0319) < 2e-4,
-				      "astern condition h/T %g: stages %d %d %d, Fn %g", seq->cond[k].h_t,
+					      seq->cond[k].nstage[2] == 0 && fabs(seq->cond[k].Fn - 0.0319) < 2e-4,
+				      "astern condition h/T %g: stages %d %d %d, Fn %g", seq->cond[k].h_T,
 				      seq->cond[k].nstage[0], seq->cond[k].nstage[1], seq->cond[k].nstage[2],
-				      seq->cond[k].fn);
+				      seq->cond[k].Fn);
 			}
 		CHECK(seq->ncond == 6 && nastern == 3, "%zu conditions (%zu astern), %zu runs left out",
 		      seq->ncond, nastern, seq->nleft);
@@ -356,7 +356,7 @@ int main(void)
 		for (int eq = 0; eq < 3; eq++)
 			for (int s = 0; s < seq->cond[k].nstage[eq]; s++)
 				CHECK(seq->cond[k].stage[eq][s].sel->n_eta_alias == 0, "h/T %g %c %s: %zu folded",
-				      seq->cond[k].h_t, "XYN"[eq], seq->cond[k].stage[eq][s].name,
+				      seq->cond[k].h_T, "XYN"[eq], seq->cond[k].stage[eq][s].name,
 				      seq->cond[k].stage[eq][s].sel->n_eta_alias);
 	eta_alias(truth);
 	noiseless(truth);

@@ -248,7 +248,7 @@ static int step_fit(struct ctx *cx, long n, struct outcome *o)
 	pmm_error e;
 	pmm_campaign_fit *f = NULL;
 	pmm_campaign_fit_opts fo;
-	pmm_campaign_fit_defaults(&fo);
+	pmm_campaign_fit_default(&fo);
 	fo.nthreads = 1;
 	arm(n);
 	int st = pmm_campaign_fit_run(cx->c, &fo, &f, &e);

@@ -32,16 +32,16 @@ static pmm_campaign *read_campaign(const char *name, const char *text, pmm_error
 	return c;
 }
 
-static const char *run_text(char *buf, size_t size, const char *id, double h_t, double speed)
+static const char *run_text(char *buf, size_t size, const char *id, double h_T, double speed)
 {
-	snprintf(buf, size, "[run %s]\nfile = %s.csv\nmode = A\nh_T = %g\nspeed = %g m/s\n", id, id, h_t, speed);
+	snprintf(buf, size, "[run %s]\nfile = %s.csv\nmode = A\nh_T = %g\nspeed = %g m/s\n", id, id, h_T, speed);
 	return buf;
 }
 
 /* nominal speeds 1.000, 1.004, 0.996 and 1.5, 1.505 at h/T 10, 1.0 at h/T 1.5 */
 static const struct {
 	const char *id;
-	double h_t, speed;
+	double h_T, speed;
 } runs[] = {{"a", 10, 1.000}, {"b", 10, 1.5}, {"c", 10, 1.004}, {"d", 1.5, 1.0}, {"e", 10, 0.996},
 	    {"f", 10, 1.505}};
 enum { NRUNS = sizeof runs / sizeof *runs };
@@ -51,7 +51,7 @@ static void test_grouping(int reverse)
 	char text[4096] = "", one[256];
 	for (int i = 0; i < NRUNS; i++) {
 		int k = reverse ? NRUNS - 1 - i : i;
-		strcat(text, run_text(one, sizeof one, runs[k].id, runs[k].h_t, runs[k].speed));
+		strcat(text, run_text(one, sizeof one, runs[k].id, runs[k].h_T, runs[k].speed));
 	}
 	pmm_error err;
 	pmm_campaign *c = read_campaign(reverse ? "rev.ini" : "fwd.ini", text, &err);
@@ -67,13 +67,13 @@ static void test_grouping(int reverse)
 	CHECK(d->cond != a->cond && d->cond != b->cond, "h/T 1.5 apart");
 	const pmm_test_condition *t = &c->cond[a->cond];
 	CHECK_NEAR(t->speed, (1.000 + 1.004 + 0.996) / 3, 1e-12);
-	CHECK_NEAR(t->fn, round(t->speed / sqrt(9.80665 * 2.0) * 1e4) / 1e4, 1e-15);
+	CHECK_NEAR(t->Fn, round(t->speed / sqrt(9.80665 * 2.0) * 1e4) / 1e4, 1e-15);
 	CHECK_NEAR(c->cond[b->cond].speed, (1.5 + 1.505) / 2, 1e-12);
 	CHECK(t->nrun == 3 && c->cond[b->cond].nrun == 2 && c->cond[d->cond].nrun == 1, "run counts");
 	/* the conditions in the order of their first run */
 	CHECK(c->run[0].cond == 0, "the first run's condition comes first");
 	char label[200];
-	pmm_condition_label(c, 10, t->fn, label, sizeof label);
+	pmm_condition_label(c, 10, t->Fn, label, sizeof label);
 	CHECK(!strcmp(label, "h/T 10 Fn 0.2258"), "label '%s'", label);
 	pmm_campaign_free(c);
 }
@@ -97,7 +97,7 @@ static void test_named(void)
 	const pmm_run *r = pmm_campaign_find_run(c, "r"), *s = pmm_campaign_find_run(c, "s");
 	CHECK(p->cond == 0 && q->cond == 0 && r->cond == 0, "p, q by name, r by its depth and speed");
 	CHECK(s->cond == 1 && c->ncond == 2, "s (0.6 %% off U0) in a condition of its own");
-	CHECK(q->h_t == 10 && q->speed == 1.0, "q takes the condition's h_T %g and speed %g", q->h_t, q->speed);
+	CHECK(q->h_T == 10 && q->speed == 1.0, "q takes the condition's h_T %g and speed %g", q->h_T, q->speed);
 	pmm_run_result res;
 	memset(&res, 0, sizeof res);
 	res.U = 0.8 * 1.005;
@@ -107,8 +107,8 @@ static void test_named(void)
 	/* eta = (n/n0)(U0/U) with the nominal n = 12 rps, n0 = 10 rps, U0 = 1 m/s */
 	CHECK_NEAR(res.eta, 12.0 / 10.0 * (1.0 / (0.8 * 1.005)), 1e-14);
 	CHECK_NEAR(res.prop_rate, 12.0, 0);
-	CHECK(res.cond_h_t == 10 && res.cond_fn == c->cond[0].fn, "the key");
-	CHECK(pmm_run_in_condition(&res, 10, c->cond[0].fn) && !pmm_run_in_condition(&res, 10, c->cond[1].fn),
+	CHECK(res.cond_h_t == 10 && res.cond_fn == c->cond[0].Fn, "the key");
+	CHECK(pmm_condition_has_run(&res, 10, c->cond[0].Fn) && !pmm_condition_has_run(&res, 10, c->cond[1].Fn),
 	      "membership by the key");
 	/* a logged propeller channel overrides the nominal rate */
 	res.prop_rate = 11.0;
@@ -121,7 +121,7 @@ static void test_named(void)
 	      "message: %s", err.text);
 	CHECK(pmm_run_condition_apply(c, p, &res, 0, &err) == PMM_OK, "unchecked (a perturbed analysis)");
 	char label[200];
-	pmm_condition_label(c, 10, c->cond[0].fn, label, sizeof label);
+	pmm_condition_label(c, 10, c->cond[0].Fn, label, sizeof label);
 	CHECK(!strcmp(label, "deep (h/T 10, Fn 0.2258)"), "label '%s'", label);
 	pmm_campaign_free(c);
 }

@@ -170,7 +170,7 @@ static int analyse(const pmm_campaign *c, const char *id, pmm_run_result *r)
 	CHECK(run != NULL, "run %s", id);
 	if (!run)
 		return -1;
-	int st = pmm_analyse_run(c, run, r, &e);
+	int st = pmm_analysis_run(c, run, r, &e);
 	CHECK(st == PMM_OK, "run %s: %s", id, e.text);
 	return st;
 }

@@ -68,7 +68,7 @@ static void sway_describing_functions(void)
 
 	/* harmonic rows: mean, cos 1, sin 1 */
 	pmm_term terms[2] = {term("v"), term("v.")};
-	pmm_design *d = pmm_design_alloc(PMM_EQ_Y, terms, 2);
+	pmm_design *d = pmm_design_new(PMM_EQ_Y, terms, 2);
 	CHECK(d && pmm_design_add_harmonic(d, &r, 0, 1, 1) == PMM_OK && d->n == 3, "3 rows");
 	if (d && d->n == 3) {
 		CHECK_NEAR(d->X[2], va, 1e-14);                              /* v, cos row */
@@ -80,7 +80,7 @@ static void sway_describing_functions(void)
 
 	/* rebuilt time rows: the force from its harmonics at 4 instants */
 	pmm_term one = term("0");
-	d = pmm_design_alloc(PMM_EQ_Y, &one, 1);
+	d = pmm_design_new(PMM_EQ_Y, &one, 1);
 	CHECK(d && pmm_design_add_rebuilt(d, &r, 0, 3, 4) == PMM_OK && d->n == 4, "4 rebuilt rows");
 	if (d && d->n == 4) {
 		/* at wt = pi/2: c0 + b1 - ... cos(3 pi/2) = 0 */
@@ -130,7 +130,7 @@ static void steady_rows(void)
 	r.motion.yaw_const = r.beta;
 	r.N.mean = 0.004;
 	pmm_term terms[3] = {term("v"), term("vn"), term("d|d|")};
-	pmm_design *d = pmm_design_alloc(PMM_EQ_N, terms, 3);
+	pmm_design *d = pmm_design_new(PMM_EQ_N, terms, 3);
 	CHECK(d && pmm_design_add_steady(d, &r, 7) == PMM_OK && d->n == 1, "one steady row");
 	if (d && d->n == 1) {
 		CHECK_NEAR(d->X[0], sin(0.2), 1e-15);   /* v' = -sin(beta) */

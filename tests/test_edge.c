@@ -78,7 +78,7 @@ static int analyse(const char *campaign, pmm_run_result *res, pmm_error *err)
 	pmm_campaign *c = NULL;
 	int st = pmm_campaign_read(p, &c, err);
 	if (st == PMM_OK)
-		st = pmm_analyse_run(c, &c->run[0], res, err);
+		st = pmm_analysis_run(c, &c->run[0], res, err);
 	pmm_campaign_free(c);
 	return st;
 }
@@ -228,8 +228,8 @@ static void test_single_run(void)
 	pmm_run_result one;
 	memset(&one, 0, sizeof one);
 	one.mode = 'C';
-	one.h_t = 11.9;
-	one.fn = 0.0655;
+	one.h_T = 11.9;
+	one.Fn = 0.0655;
 	one.v_amp = 0.05;
 	one.vdot_amp = 0.0232;
 	one.Y.out = -1.2e-3;
@@ -238,7 +238,7 @@ static void test_single_run(void)
 	one.N.in = 1.0e-6;
 	pmm_linear lin;
 	size_t nlin = 0;
-	st = pmm_linear_quicklook(&one, 1, &lin, 1, &nlin);
+	st = pmm_analysis_quicklook(&one, 1, &lin, 1, &nlin);
 	CHECK(st == PMM_OK && nlin == 1, "quick look: %d, %zu conditions", st, nlin);
 	if (st == PMM_OK && nlin == 1) {
 		CHECK(lin.nsway == 1 && lin.nyaw == 0, "nsway %d nyaw %d", lin.nsway, lin.nyaw);
@@ -416,14 +416,14 @@ static void test_magnitudes(void)
 	};
 	for (size_t i = 0; i < sizeof num / sizeof num[0]; i++) {
 		double v = -1;
-		int rc = pmm_parse_number(num[i].text, strlen(num[i].text), &v);
+		int rc = pmm_number_parse(num[i].text, strlen(num[i].text), &v);
 		CHECK(rc == num[i].status, "'%s': %d", num[i].text, rc);
 		if (rc == 0)
 			CHECK(v == num[i].value, "'%s' read as %.17g", num[i].text, v);
 	}
 	double z = 1;
-	CHECK(pmm_parse_number("-0", 2, &z) == 0 && z == 0 && signbit(z), "-0 lost its sign");
-	CHECK(pmm_parse_number("-1e-400", 7, &z) == 0 && z == 0 && signbit(z), "-1e-400: %g", z);
+	CHECK(pmm_number_parse("-0", 2, &z) == 0 && z == 0 && signbit(z), "-0 lost its sign");
+	CHECK(pmm_number_parse("-1e-400", 7, &z) == 0 && z == 0 && signbit(z), "-1e-400: %g", z);
 
 	/* a run with values at the edges of a log's range: tiny forces are
 	 * numbers, not errors; a force of 1e309 is an error naming the field */

@@ -92,7 +92,7 @@ static int fit1(const double *t, size_t n, const double *x, double omega,
 		double t0, int K, pmm_fourier *f)
 {
 	const double *xs[1] = {x};
-	return pmm_harmonic_fit(t, n, xs, 1, omega, t0, K, f);
+	return pmm_harmonics_fit(t, n, xs, 1, omega, t0, K, f);
 }
 
 static void check_coefs(const pmm_fourier *f, const signal *s, double tol)
@@ -142,7 +142,7 @@ static void test_exact_whole_periods(void)
 		p2 += s.a[k] * s.a[k] + s.b[k] * s.b[k];
 	CHECK_REL(f.rms_signal, sqrt(p2 / 2.0), 1e-12);
 	CHECK_REL(f.higher_share, signal_higher_share(&s), 1e-12);
-	CHECK_REL(pmm_fourier_amplitude(&f, 2), hypot(0.3, 0.2), 1e-12);
+	CHECK_REL(pmm_harmonics_amplitude(&f, 2), hypot(0.3, 0.2), 1e-12);
 }
 
 /* 7.37 periods: no orthogonality to lean on, still exact. */
@@ -195,7 +195,7 @@ static void test_multichannel(void)
 	sample(&s3, T, n, 0.0, NULL, X3);
 	const double *xs[3] = {X, X2, X3};
 	pmm_fourier f[3];
-	CHECK(pmm_harmonic_fit(T, n, xs, 3, omega, 5.0, 3, f) == PMM_OK, "fit");
+	CHECK(pmm_harmonics_fit(T, n, xs, 3, omega, 5.0, 3, f) == PMM_OK, "fit");
 	check_coefs(&f[0], &s1, 1e-11);
 	check_coefs(&f[1], &s2, 1e-9); /* 1e4 mean: rounding ~ eps * 1e4 */
 	check_coefs(&f[2], &s3, 1e-11);
@@ -205,7 +205,7 @@ static void test_multichannel(void)
 /* ---- whole-period windows and the DFT ---------------------------------------- */
 
 /* A signal with an unmodelled 5th harmonic, on a window chosen by
- * pmm_harmonic_window: uniform whole periods make the basis orthogonal, so
+ * pmm_harmonics_window: uniform whole periods make the basis orthogonal, so
  * the fit equals the DFT computed here and harmonics 1..3 are exact, and
  * the residual is exactly the 5th harmonic (RMS amp5 / sqrt 2). On 7.37
  * periods the 5th harmonic leaks, which shows that the window matters. */
@@ -221,7 +221,7 @@ static void test_whole_window_dft(void)
 	sample(&s, T, n, 0.0, NULL, X);
 	size_t i0, i1;
 	double periods;
-	CHECK(pmm_harmonic_window(T, n, omega, 0.5, 1, 3, &i0, &i1, &periods) == PMM_OK, "window");
+	CHECK(pmm_harmonics_window(T, n, omega, 0.5, 1, 3, &i0, &i1, &periods) == PMM_OK, "window");
 	CHECK(periods == 10.0 && i1 - i0 == 1250, "periods %g samples %zu", periods, i1 - i0);
 	pmm_fourier f;
 	CHECK(fit1(T + i0, i1 - i0, X + i0, omega, 0.0, 3, &f) == PMM_OK, "fit");
@@ -412,15 +412,15 @@ static void test_eval(void)
 			x2 += -w * w * (f.a[k] * cos(th) + f.b[k] * sin(th));
 		}
 		double v, d1, d2;
-		pmm_fourier_eval(&f, ts[i], &v, &d1, &d2);
+		pmm_harmonics_eval(&f, ts[i], &v, &d1, &d2);
 		CHECK_NEAR(v, x0, 1e-13);
 		CHECK_NEAR(d1, x1, 1e-13);
 		CHECK_NEAR(d2, x2, 1e-12);
 		double only;
-		pmm_fourier_eval(&f, ts[i], NULL, &only, NULL);
+		pmm_harmonics_eval(&f, ts[i], NULL, &only, NULL);
 		CHECK_NEAR(only, x1, 1e-13);
 	}
-	CHECK(isnan(pmm_fourier_amplitude(&f, 0)) && isnan(pmm_fourier_amplitude(&f, 4)),
+	CHECK(isnan(pmm_harmonics_amplitude(&f, 0)) && isnan(pmm_harmonics_amplitude(&f, 4)),
 	      "amplitude outside 1..K is NaN");
 }
 
@@ -436,7 +436,7 @@ static void test_shift(void)
 	f.a[2] = 1.0;
 	f.se_a[1] = 0.1;
 	f.se_b[1] = 0.3;
-	pmm_fourier_shift(&f, 0.25 * TWO_PI / 2.0);
+	pmm_harmonics_shift(&f, 0.25 * TWO_PI / 2.0);
 	CHECK_NEAR(f.a[1], 0.0, 1e-15);
 	CHECK_NEAR(f.b[1], -1.0, 1e-15);
 	CHECK_NEAR(f.a[2], -1.0, 1e-15);
@@ -446,16 +446,16 @@ static void test_shift(void)
 
 	/* The same function after a shift, and back again. */
 	pmm_fourier g = fourier_example(), h = g;
-	pmm_fourier_shift(&h, 7.77);
+	pmm_harmonics_shift(&h, 7.77);
 	CHECK(h.t0 == 7.77, "t0 moved");
 	for (double t = -2.0; t < 9.0; t += 1.37) {
 		double vg, vh;
-		pmm_fourier_eval(&g, t, &vg, NULL, NULL);
-		pmm_fourier_eval(&h, t, &vh, NULL, NULL);
+		pmm_harmonics_eval(&g, t, &vg, NULL, NULL);
+		pmm_harmonics_eval(&h, t, &vh, NULL, NULL);
 		CHECK_NEAR(vh, vg, 1e-13);
 	}
 	CHECK_REL(h.se_a[2], g.se_a[2], 1e-14); /* equal a, b errors: invariant */
-	pmm_fourier_shift(&h, g.t0);
+	pmm_harmonics_shift(&h, g.t0);
 	for (int k = 1; k <= 3; k++) {
 		CHECK_NEAR(h.a[k], g.a[k], 1e-14);
 		CHECK_NEAR(h.b[k], g.b[k], 1e-14);
@@ -470,7 +470,7 @@ static void test_shift(void)
 	pmm_fourier f0, f1;
 	CHECK(fit1(T, n, X, omega, 0.0, 3, &f0) == PMM_OK, "fit t0");
 	CHECK(fit1(T, n, X, omega, 12.3, 3, &f1) == PMM_OK, "fit t1");
-	pmm_fourier_shift(&f0, 12.3);
+	pmm_harmonics_shift(&f0, 12.3);
 	for (int k = 1; k <= 3; k++) {
 		CHECK_NEAR(f0.a[k], f1.a[k], 1e-12);
 		CHECK_NEAR(f0.b[k], f1.b[k], 1e-12);
@@ -485,7 +485,7 @@ static void check_window(const double *t, size_t n, double omega, double skip,
 {
 	size_t i0 = 12345, i1 = 12345;
 	double periods = -1.0;
-	int rc = pmm_harmonic_window(t, n, omega, skip, whole, K, &i0, &i1, &periods);
+	int rc = pmm_harmonics_window(t, n, omega, skip, whole, K, &i0, &i1, &periods);
 	CHECK(rc == rc_want, "rc %d want %d (skip %g whole %d K %d)", rc, rc_want, skip, whole, K);
 	if (rc == PMM_OK && rc_want == PMM_OK) {
 		CHECK(i0 == i0_want && i1 == i1_want, "[%zu, %zu) want [%zu, %zu)", i0, i1,
@@ -520,14 +520,14 @@ static void test_window(void)
 	/* Bad arguments. */
 	size_t i0, i1;
 	double p;
-	CHECK(pmm_harmonic_window(T, 1000, 0.0, 0.0, 1, 3, &i0, &i1, &p) == PMM_EINVAL, "omega 0");
-	CHECK(pmm_harmonic_window(T, 1000, w1, -1.0, 1, 3, &i0, &i1, &p) == PMM_EINVAL, "skip < 0");
-	CHECK(pmm_harmonic_window(T, 1000, w1, NAN, 1, 3, &i0, &i1, &p) == PMM_EINVAL, "skip NaN");
-	CHECK(pmm_harmonic_window(T, 1000, w1, 0.0, 1, 0, &i0, &i1, &p) == PMM_EINVAL, "K 0");
-	CHECK(pmm_harmonic_window(T, 1, w1, 0.0, 1, 1, &i0, &i1, &p) == PMM_EINVAL, "n 1");
-	CHECK(pmm_harmonic_window(T, 1000, w1, 0.0, 1, 3, NULL, &i1, &p) == PMM_EINVAL, "NULL");
+	CHECK(pmm_harmonics_window(T, 1000, 0.0, 0.0, 1, 3, &i0, &i1, &p) == PMM_EINVAL, "omega 0");
+	CHECK(pmm_harmonics_window(T, 1000, w1, -1.0, 1, 3, &i0, &i1, &p) == PMM_EINVAL, "skip < 0");
+	CHECK(pmm_harmonics_window(T, 1000, w1, NAN, 1, 3, &i0, &i1, &p) == PMM_EINVAL, "skip NaN");
+	CHECK(pmm_harmonics_window(T, 1000, w1, 0.0, 1, 0, &i0, &i1, &p) == PMM_EINVAL, "K 0");
+	CHECK(pmm_harmonics_window(T, 1, w1, 0.0, 1, 1, &i0, &i1, &p) == PMM_EINVAL, "n 1");
+	CHECK(pmm_harmonics_window(T, 1000, w1, 0.0, 1, 3, NULL, &i1, &p) == PMM_EINVAL, "NULL");
 	double back[4] = {0.0, 1.0, 0.5, 2.0};
-	CHECK(pmm_harmonic_window(back, 4, w1, 0.0, 1, 1, &i0, &i1, &p) == PMM_EINVAL, "unsorted");
+	CHECK(pmm_harmonics_window(back, 4, w1, 0.0, 1, 1, &i0, &i1, &p) == PMM_EINVAL, "unsorted");
 
 	/* Jittered times: the rule as inequalities. t[i0] is the first sample
 	 * at or after t[0] + skip P; the window holds exactly the samples in
@@ -539,7 +539,7 @@ static void test_window(void)
 	for (double skip = 0.0; skip < 3.0; skip += 0.37) {
 		size_t a, b;
 		double N;
-		if (pmm_harmonic_window(T, 2000, TWO_PI / P, skip, 1, 3, &a, &b, &N) != PMM_OK) {
+		if (pmm_harmonics_window(T, 2000, TWO_PI / P, skip, 1, 3, &a, &b, &N) != PMM_OK) {
 			CHECK(0, "window with skip %g", skip);
 			continue;
 		}
@@ -573,9 +573,9 @@ static void test_fit_errors(void)
 	CHECK(fit1(T, 100, X, omega, NAN, 1, f) == PMM_EINVAL, "t0 NaN");
 	CHECK(fit1(NULL, 100, X, omega, 0.0, 1, f) == PMM_EINVAL, "t NULL");
 	CHECK(fit1(T, 100, X, omega, 0.0, 1, NULL) == PMM_EINVAL, "out NULL");
-	CHECK(pmm_harmonic_fit(T, 100, NULL, 1, omega, 0.0, 1, f) == PMM_EINVAL, "x NULL");
-	CHECK(pmm_harmonic_fit(T, 100, xs, 0, omega, 0.0, 1, f) == PMM_EINVAL, "nch 0");
-	CHECK(pmm_harmonic_fit(T, 100, xs, 2, omega, 0.0, 1, f) == PMM_EINVAL, "x[1] NULL");
+	CHECK(pmm_harmonics_fit(T, 100, NULL, 1, omega, 0.0, 1, f) == PMM_EINVAL, "x NULL");
+	CHECK(pmm_harmonics_fit(T, 100, xs, 0, omega, 0.0, 1, f) == PMM_EINVAL, "nch 0");
+	CHECK(pmm_harmonics_fit(T, 100, xs, 2, omega, 0.0, 1, f) == PMM_EINVAL, "x[1] NULL");
 	X[50] = NAN;
 	CHECK(fit1(T, 100, X, omega, 0.0, 1, f) == PMM_EINVAL, "NaN in x");
 	X[50] = INFINITY;
@@ -619,13 +619,13 @@ static void test_omega_exact(void)
 	times_uniform(T, n, 0.0, P / 50.0);
 	sample(&s, T, n, 0.0, NULL, X);
 	double w = 0.0;
-	CHECK(pmm_harmonic_estimate_omega(T, n, X, 1.07 * omega, 0.15, 3, &w) == PMM_OK, "K 3");
+	CHECK(pmm_harmonics_estimate_omega(T, n, X, 1.07 * omega, 0.15, 3, &w) == PMM_OK, "K 3");
 	CHECK_REL(w, omega, 1e-9);
 	/* A long record (200 periods) goes through the staged search. */
 	const size_t nl = 8000;
 	times_uniform(T, nl, 0.0, P / 40.0);
 	sample(&s, T, nl, 0.0, NULL, X);
-	CHECK(pmm_harmonic_estimate_omega(T, nl, X, 0.9 * omega, 0.2, 3, &w) == PMM_OK, "long");
+	CHECK(pmm_harmonics_estimate_omega(T, nl, X, 0.9 * omega, 0.2, 3, &w) == PMM_OK, "long");
 	CHECK_REL(w, omega, 1e-9);
 }
 
@@ -649,8 +649,8 @@ static void test_omega_noisy(void)
 	for (int it = 0; it < trials; it++) {
 		sample(&s, T, n, sigma, &r, X);
 		double w = 0.0;
-		int rc = pmm_harmonic_estimate_omega(T, n, X, 1.05 * omega, 0.1, 1, &w);
-		CHECK(rc == PMM_OK, "trial %d: %s", it, pmm_strerror(rc));
+		int rc = pmm_harmonics_estimate_omega(T, n, X, 1.05 * omega, 0.1, 1, &w);
+		CHECK(rc == PMM_OK, "trial %d: %s", it, pmm_error_string(rc));
 		if (it == 0)
 			CHECK_NEAR(w, omega, 5.0 * crlb);
 		sum2 += (w - omega) * (w - omega);
@@ -671,20 +671,20 @@ static void test_omega_errors(void)
 	 * the RSS (half-width 2 pi / 80 s = 0.079 rad/s): the RSS rises from the
 	 * near end, so the minimum sits on the boundary. (Far outside, a side
 	 * lobe may hold an interior minimum: see docs/harmonic-fit.md.) */
-	CHECK(pmm_harmonic_estimate_omega(T, n, X, 1.06, 0.04, 3, &w) == PMM_EFAILED, "above");
-	CHECK(pmm_harmonic_estimate_omega(T, n, X, 0.94, 0.04, 3, &w) == PMM_EFAILED, "below");
-	CHECK(pmm_harmonic_estimate_omega(T, n, X, 1.05, 0.1, 3, &w) == PMM_OK, "inside");
+	CHECK(pmm_harmonics_estimate_omega(T, n, X, 1.06, 0.04, 3, &w) == PMM_EFAILED, "above");
+	CHECK(pmm_harmonics_estimate_omega(T, n, X, 0.94, 0.04, 3, &w) == PMM_EFAILED, "below");
+	CHECK(pmm_harmonics_estimate_omega(T, n, X, 1.05, 0.1, 3, &w) == PMM_OK, "inside");
 	CHECK_REL(w, omega, 1e-9);
-	CHECK(pmm_harmonic_estimate_omega(T, n, X, 1.0, 0.0, 3, &w) == PMM_EINVAL, "range 0");
-	CHECK(pmm_harmonic_estimate_omega(T, n, X, 1.0, 1.0, 3, &w) == PMM_EINVAL, "range 1");
-	CHECK(pmm_harmonic_estimate_omega(T, n, X, 0.0, 0.1, 3, &w) == PMM_EINVAL, "omega0 0");
-	CHECK(pmm_harmonic_estimate_omega(T, n, X, 1.0, 0.1, 0, &w) == PMM_EINVAL, "K 0");
-	CHECK(pmm_harmonic_estimate_omega(T, 7, X, 1.0, 0.1, 3, &w) == PMM_EINVAL, "n 7");
-	CHECK(pmm_harmonic_estimate_omega(T, n, X, 1.0, 0.1, 3, NULL) == PMM_EINVAL, "NULL");
+	CHECK(pmm_harmonics_estimate_omega(T, n, X, 1.0, 0.0, 3, &w) == PMM_EINVAL, "range 0");
+	CHECK(pmm_harmonics_estimate_omega(T, n, X, 1.0, 1.0, 3, &w) == PMM_EINVAL, "range 1");
+	CHECK(pmm_harmonics_estimate_omega(T, n, X, 0.0, 0.1, 3, &w) == PMM_EINVAL, "omega0 0");
+	CHECK(pmm_harmonics_estimate_omega(T, n, X, 1.0, 0.1, 0, &w) == PMM_EINVAL, "K 0");
+	CHECK(pmm_harmonics_estimate_omega(T, 7, X, 1.0, 0.1, 3, &w) == PMM_EINVAL, "n 7");
+	CHECK(pmm_harmonics_estimate_omega(T, n, X, 1.0, 0.1, 3, NULL) == PMM_EINVAL, "NULL");
 	X[3] = NAN;
-	CHECK(pmm_harmonic_estimate_omega(T, n, X, 1.0, 0.1, 3, &w) == PMM_EINVAL, "NaN x");
+	CHECK(pmm_harmonics_estimate_omega(T, n, X, 1.0, 0.1, 3, &w) == PMM_EINVAL, "NaN x");
 	T[5] = T[4];
-	CHECK(pmm_harmonic_estimate_omega(T, n, X, 1.0, 0.1, 3, &w) == PMM_EINVAL, "t repeats");
+	CHECK(pmm_harmonics_estimate_omega(T, n, X, 1.0, 0.1, 3, &w) == PMM_EINVAL, "t repeats");
 }
 
 int main(void)

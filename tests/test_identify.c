@@ -141,7 +141,7 @@ static void test_recovery(pmm_model *truth, size_t deep)
 	pmm_model_free(out);
 	pmm_model_free(start);
 	for (int k = 0; k < 2; k++)
-		pmm_record_free(rec[k]);
+		pmm_replay_record_free(rec[k]);
 }
 
 static void test_uninformed(pmm_model *truth, size_t deep)
@@ -182,7 +182,7 @@ static void test_uninformed(pmm_model *truth, size_t deep)
 		pmm_identify_result_free(&r);
 	}
 	pmm_model_free(m);
-	pmm_record_free(rec);
+	pmm_replay_record_free(rec);
 }
 
 static void test_trials(pmm_model *truth, size_t deep)
@@ -398,7 +398,7 @@ static void test_full_prior(pmm_model *truth, size_t deep)
 	CHECK(pmm_identify_run(m, deep, &c, (const pmm_record *const *)&rec, 1, NULL, 0, &o, &rf, NULL, &err) ==
 		      PMM_EDATA && strstr(err.text, "positive definite"), "not positive definite: %s", err.text);
 	pmm_model_free(m);
-	pmm_record_free(rec);
+	pmm_replay_record_free(rec);
 }
 
 static void test_prior_from_fit(void)
@@ -409,7 +409,7 @@ static void test_prior_from_fit(void)
 	CHECK(pmm_campaign_read(PMM_SOURCE_DIR "/testdata/esso-osaka/campaign/campaign.ini", &cp, &err) == PMM_OK,
 	      "%s", err.text);
 	pmm_campaign_fit_opts fo;
-	pmm_campaign_fit_defaults(&fo);
+	pmm_campaign_fit_default(&fo);
 	CHECK(cp && pmm_campaign_fit_run(cp, &fo, &f, &err) == PMM_OK, "%s", err.text);
 	if (!f) {
 		pmm_campaign_free(cp);

@@ -33,7 +33,7 @@ int main(void)
 	CHECK(pmm_model_find(m, 1.5, 0.0655, PMM_REGIME_AHEAD, 1e-6, &k15) == PMM_OK, "h/T 1.5 present");
 
 	/* exact at a tested depth */
-	st = pmm_model_interpolate(m, 1.5, 0.0655, PMM_REGIME_AHEAD, &r, &outside, &e);
+	st = pmm_interp_model(m, 1.5, 0.0655, PMM_REGIME_AHEAD, &r, &outside, &e);
 	CHECK(st == PMM_OK && outside == 0, "interpolate at 1.5: %s", e.text);
 	if (st == PMM_OK) {
 		const pmm_condition *a = pmm_model_condition(m, k15), *b = pmm_model_condition(r, 0);
@@ -53,7 +53,7 @@ int main(void)
 	pmm_model_free(r);
 
 	/* between 1.5 and 11.9 */
-	st = pmm_model_interpolate(m, 2.0, 0.0655, PMM_REGIME_AHEAD, &r, &outside, &e);
+	st = pmm_interp_model(m, 2.0, 0.0655, PMM_REGIME_AHEAD, &r, &outside, &e);
 	CHECK(st == PMM_OK && outside == 0, "interpolate at 2.0: %s", e.text);
 	if (st == PMM_OK) {
 		double w = (0.5 - 1 / 1.5) / (1 / 11.9 - 1 / 1.5);
@@ -64,21 +64,21 @@ int main(void)
 	pmm_model_free(r);
 
 	/* outside: shallower than 1.2 and deeper than 11.9 */
-	st = pmm_model_interpolate(m, 1.1, 0.0655, PMM_REGIME_AHEAD, &r, &outside, &e);
+	st = pmm_interp_model(m, 1.1, 0.0655, PMM_REGIME_AHEAD, &r, &outside, &e);
 	CHECK(st == PMM_OK && outside == 1, "h/T 1.1 flagged outside (%d)", outside);
 	pmm_model_free(r);
-	st = pmm_model_interpolate(m, 30, 0.0655, PMM_REGIME_AHEAD, &r, &outside, &e);
+	st = pmm_interp_model(m, 30, 0.0655, PMM_REGIME_AHEAD, &r, &outside, &e);
 	CHECK(st == PMM_OK && outside == 1, "h/T 30 flagged outside (%d)", outside);
 	pmm_model_free(r);
-	st = pmm_model_interpolate(m, 2.0, 0.2, PMM_REGIME_AHEAD, &r, &outside, &e);
+	st = pmm_interp_model(m, 2.0, 0.2, PMM_REGIME_AHEAD, &r, &outside, &e);
 	CHECK(st == PMM_ENOTFOUND, "no condition at Fn 0.2: %d", st);
 
 	/* the astern block (Table 3's second X block, Fn 0.0319) added beside
 	 * the ahead condition: X'eta = 90 at h/T 1.5 and 138 at 11.9 */
-	st = pmm_model_interpolate(m, 2.0, 0.0655, PMM_REGIME_AHEAD, &r, &outside, &e);
+	st = pmm_interp_model(m, 2.0, 0.0655, PMM_REGIME_AHEAD, &r, &outside, &e);
 	int aout = -1;
 	if (st == PMM_OK)
-		st = pmm_model_interpolate_add(m, 2.0, 0.0319, PMM_REGIME_ASTERN, r, &aout, &e);
+		st = pmm_interp_model_add(m, 2.0, 0.0319, PMM_REGIME_ASTERN, r, &aout, &e);
 	CHECK(st == PMM_OK && aout == 0 && pmm_model_condition_count(r) == 2, "astern at 2.0: %s", e.text);
 	if (st == PMM_OK) {
 		double w = (0.5 - 1 / 1.5) / (1 / 11.9 - 1 / 1.5);
@@ -94,8 +94,8 @@ int main(void)
 		      "both found by key");
 	}
 	pmm_model_free(r);
-	r = pmm_model_alloc();
-	st = pmm_model_interpolate_add(m, 2.0, 0.2, PMM_REGIME_ASTERN, r, &aout, &e);
+	r = pmm_model_new();
+	st = pmm_interp_model_add(m, 2.0, 0.2, PMM_REGIME_ASTERN, r, &aout, &e);
 	CHECK(st == PMM_ENOTFOUND && pmm_model_condition_count(r) == 0, "no astern at Fn 0.2: %d", st);
 	pmm_model_free(r);
 
@@ -104,7 +104,7 @@ int main(void)
 	size_t len = 0;
 	FILE *f = open_memstream(&buf, &len);
 	pmm_report_opts o;
-	pmm_report_defaults(&o);
+	pmm_report_default(&o);
 	st = pmm_report_coefficients(f, m, PMM_EQ_Y, PMM_TABLE_VALUES, &o);
 	fclose(f);
 	CHECK(st == PMM_OK, "table");

@@ -60,7 +60,7 @@ static double *held_gain(const pmm_campaign_fit *f, const pmm_fit_stage *S, cons
 	for (size_t j = 0; j < ks; j++)
 		sterm[j] = S->design->term[scol[j]];
 	const pmm_design *d = D->design;
-	pmm_design *h = pmm_design_alloc(D->eq, sterm, ks);
+	pmm_design *h = pmm_design_new(D->eq, sterm, ks);
 	for (size_t i = 0; i < d->n;) {
 		size_t e = i;
 		int K = 0, with_mean = d->row[i].kind == 'm';
@@ -195,7 +195,7 @@ static void test_linear(const pmm_campaign_fit *f, size_t k)
 	CHECK(worst < 1e-8, "the source's covariance matrix against the one made here: %.3g", worst);
 	free(C);
 	pmm_mc_opts o;
-	pmm_mc_defaults(&o);
+	pmm_mc_default(&o);
 	o.ndraws = 40000;
 	o.seed = 7;
 	o.nthreads = 2;
@@ -206,7 +206,7 @@ static void test_linear(const pmm_campaign_fit *f, size_t k)
 	pmm_mc_summarise(x, o.ndraws, 1, w, &st);
 	double sd = sqrt(var), se_sd = sd / sqrt(2.0 * (o.ndraws - 1)), se_mean = sd / sqrt(o.ndraws);
 	printf("linear measure a'b (%zu coefficients, h/T %g): MC mean %.5f sd %.5f; exact %.5f, delta sd %.5f "
-	       "(+- %.5f)\n", n, f->cond[k].h_t, st.mean, st.sd, mean0, sd, se_sd);
+	       "(+- %.5f)\n", n, f->cond[k].h_T, st.mean, st.sd, mean0, sd, se_sd);
 	CHECK(fabs(st.sd - sd) < 4 * se_sd, "MC sd %.6g vs delta %.6g", st.sd, sd);
 	CHECK(fabs(st.mean - mean0) < 4 * se_mean, "MC mean %.6g vs %.6g", st.mean, mean0);
 	CHECK(st.n == o.ndraws, "all draws counted");
@@ -274,7 +274,7 @@ static void test_delta_turn(const pmm_campaign_fit *f, size_t k)
 		for (size_t j = 0; j < n; j++)
 			var += J[i] * J[j] * S[i * n + j];
 	pmm_mc_opts o;
-	pmm_mc_defaults(&o);
+	pmm_mc_default(&o);
 	o.ndraws = 3000;
 	o.nthreads = 2;
 	o.nman = 1;
@@ -285,7 +285,7 @@ static void test_delta_turn(const pmm_campaign_fit *f, size_t k)
 	double sd = NAN, mean = stat_of(&r->man[0], "tactical diameter", &sd);
 	double dsd = sqrt(var), se_sd = dsd / sqrt(2.0 * (o.ndraws - 1));
 	printf("tactical diameter (h/T %g): MC %.2f m sd %.3f m; delta method sd %.3f m (+- %.3f sampling)\n",
-	       f->cond[k].h_t, mean, sd, dsd, se_sd);
+	       f->cond[k].h_T, mean, sd, dsd, se_sd);
 	/* sampling error, and 5 % for what the linearisation leaves out */
 	CHECK(fabs(sd - dsd) < 4 * se_sd + 0.05 * dsd, "MC sd %.4g vs delta %.4g", sd, dsd);
 	CHECK(r->man[0].n_ok == o.ndraws, "every draw turned: %zu", r->man[0].n_ok);
@@ -298,7 +298,7 @@ static void test_delta_turn(const pmm_campaign_fit *f, size_t k)
 static pmm_mc_result *run_mc(const pmm_mc_source *src, uint64_t seed, int threads, size_t n)
 {
 	pmm_mc_opts o;
-	pmm_mc_defaults(&o);
+	pmm_mc_default(&o);
 	o.ndraws = n;
 	o.seed = seed;
 	o.nthreads = threads;
@@ -390,7 +390,7 @@ static void test_bookkeeping(const pmm_campaign_fit *f, size_t k)
 	pmm_error err;
 	pmm_mc_source_covariance(f, k, &src, &err);
 	pmm_mc_opts o;
-	pmm_mc_defaults(&o);
+	pmm_mc_default(&o);
 	o.ndraws = 400;
 	o.nthreads = 2;
 	o.progress = stop_at_half;
@@ -457,11 +457,11 @@ int main(void)
 		return 1;
 	}
 	pmm_campaign_fit_opts fo;
-	pmm_campaign_fit_defaults(&fo);
+	pmm_campaign_fit_default(&fo);
 	pmm_campaign_fit *f;
 	CHECK(pmm_campaign_fit_run(c, &fo, &f, &err) == PMM_OK, "%s", err.text);
 	size_t k = 0; /* deep water */
-	while (k + 1 < f->ncond && fabs(f->cond[k].h_t - 11.9) > 1e-6)
+	while (k + 1 < f->ncond && fabs(f->cond[k].h_T - 11.9) > 1e-6)
 		k++;
 	test_linear(f, k);
 	test_delta_turn(f, k);

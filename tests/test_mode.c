@@ -82,8 +82,8 @@ static pmm_run_result result_of(const pmm_mode_desc *d)
 	r.mode = d->letter;
 	r.U = 0.5848;
 	r.lpp = 8.125;
-	r.h_t = 1.5;
-	r.fn = 0.0655;
+	r.h_T = 1.5;
+	r.Fn = 0.0655;
 	r.eta = 1.0;
 	r.beta = -0.05;
 	r.delta = 0.1;
@@ -117,18 +117,18 @@ static void every_mode_gives_rows(void)
 {
 	pmm_term t[2];
 	size_t nt = 0;
-	CHECK(pmm_terms_parse_list("0 n", t, 2, &nt, NULL) == PMM_OK && nt == 2, "terms");
+	CHECK(pmm_structure_parse_terms("0 n", t, 2, &nt, NULL) == PMM_OK && nt == 2, "terms");
 	for (size_t i = 0; i < PMM_MODE_COUNT; i++) {
 		const pmm_mode_desc *d = pmm_mode_at(i);
 		pmm_run_result r = result_of(d);
 		for (int eq = PMM_EQ_X; eq <= PMM_EQ_N; eq++) {
-			pmm_design *des = pmm_design_alloc(eq, t, nt);
+			pmm_design *des = pmm_design_new(eq, t, nt);
 			pmm_rows_opts o;
-			pmm_rows_defaults(&o);
+			pmm_design_rows_default(&o);
 			o.K = 1;
 			pmm_error err = {0};
 			size_t nruns = 0;
-			int st = des ? pmm_design_add_runs(des, NULL, &r, 1, r.h_t, r.fn, &o, &nruns, NULL, &err)
+			int st = des ? pmm_design_add_runs(des, NULL, &r, 1, r.h_T, r.Fn, &o, &nruns, NULL, &err)
 				     : PMM_ENOMEM;
 			const size_t want = d->rows == PMM_MODE_ROWS_STEADY ? 1 : 3;
 			CHECK(st == PMM_OK && nruns == 1 && des->n == want,
@@ -142,11 +142,11 @@ static void every_mode_gives_rows(void)
 	/* a letter outside the table has no builder: an error, not steady rows */
 	pmm_run_result q = result_of(pmm_mode_at(0));
 	q.mode = 'Q';
-	pmm_design *des = pmm_design_alloc(PMM_EQ_Y, t, nt);
+	pmm_design *des = pmm_design_new(PMM_EQ_Y, t, nt);
 	pmm_rows_opts o;
-	pmm_rows_defaults(&o);
+	pmm_design_rows_default(&o);
 	pmm_error err = {0};
-	CHECK(pmm_design_add_runs(des, NULL, &q, 1, q.h_t, q.fn, &o, NULL, NULL, &err) == PMM_EINVAL &&
+	CHECK(pmm_design_add_runs(des, NULL, &q, 1, q.h_T, q.Fn, &o, NULL, NULL, &err) == PMM_EINVAL &&
 		      strstr(err.text, "no row builder"),
 	      "mode Q refused: %s", err.text);
 	pmm_design_free(des);
@@ -173,8 +173,8 @@ static void table_itself(void)
 		/* its terms parse, and are those pmm_structure_text gives */
 		pmm_term t[32];
 		size_t n;
-		CHECK(pmm_terms_parse_list(d->terms_x, t, 32, &n, NULL) == PMM_OK &&
-			      pmm_terms_parse_list(d->terms_yn, t, 32, &n, NULL) == PMM_OK,
+		CHECK(pmm_structure_parse_terms(d->terms_x, t, 32, &n, NULL) == PMM_OK &&
+			      pmm_structure_parse_terms(d->terms_yn, t, 32, &n, NULL) == PMM_OK,
 		      "mode %c terms parse", d->letter);
 		CHECK(!strcmp(pmm_structure_text(PMM_EQ_X, d->letter), d->terms_x) &&
 			      !strcmp(pmm_structure_text(PMM_EQ_N, d->letter), d->terms_yn),

@@ -274,7 +274,7 @@ static void test_overlay(void)
 	pmm_model_free(m);
 
 	/* Overlay terms the base lacks are added; shared ones replaced. */
-	m = pmm_model_alloc();
+	m = pmm_model_new();
 	size_t i, j;
 	pmm_model_add_condition(m, 2.0, 0.0655, PMM_REGIME_AHEAD, &i);
 	pmm_model_add_condition(m, 2.0, 0.0319, PMM_REGIME_ASTERN, &j);
@@ -316,7 +316,7 @@ static pmm_model *build_model(void)
 {
 	static const char *const terms[] = { "v", "r", "v|v|", "vrr", "vvr",
 					     "d", "dn", "0", "n", "v.", "r." };
-	pmm_model *m = pmm_model_alloc();
+	pmm_model *m = pmm_model_new();
 	size_t a, b;
 	CHECK(pmm_model_add_condition(m, 1.0 / 3.0, 0.0655, PMM_REGIME_AHEAD, &a) == PMM_OK, "add a");
 	CHECK(pmm_model_add_condition(m, 11.9, 0.0319, PMM_REGIME_ASTERN, &b) == PMM_OK, "add b");
@@ -440,7 +440,7 @@ static void test_round_trip(void)
 	}
 	pmm_model_free(m);
 	CHECK(pmm_model_write(NULL, p1, NULL) == PMM_EINVAL, "write NULL");
-	pmm_model *e = pmm_model_alloc();
+	pmm_model *e = pmm_model_new();
 	CHECK(pmm_model_write(e, "/nonexistent-dir/x.csv", &err) == PMM_EIO,
 	      "write to a missing folder");
 	pmm_model_free(e);
@@ -657,7 +657,7 @@ static void test_check(void)
 /* The API's own failure paths. */
 static void test_api(void)
 {
-	pmm_model *m = pmm_model_alloc();
+	pmm_model *m = pmm_model_new();
 	size_t i = 7, j = 7;
 	CHECK(pmm_model_add_condition(m, 1.5, 0.0655, PMM_REGIME_AHEAD, &i) == PMM_OK, "add");
 	CHECK(pmm_model_add_condition(m, 1.5, 0.0655, PMM_REGIME_AHEAD, &j) == PMM_EDATA &&

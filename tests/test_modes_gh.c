@@ -76,7 +76,7 @@ static int analyse_arm(pmm_run_result *res, pmm_error *e)
 	pmm_campaign *c = NULL;
 	int st = pmm_campaign_read(tpath("arm.ini"), &c, e);
 	if (st == PMM_OK)
-		st = pmm_analyse_run(c, &c->run[0], res, e);
+		st = pmm_analysis_run(c, &c->run[0], res, e);
 	pmm_campaign_free(c);
 	return st;
 }
@@ -150,12 +150,12 @@ static void test_arm_inertia(void)
 	pmm_campaign_free(c);
 	/* repeats: arm runs at one drift and rudder angle but other radii are
 	 * other test points; at one radius they repeat */
-	pmm_run a = {.mode = 'H', .h_t = 10, .speed = 1, .eta = 1, .drift = 0.1, .yaw_rate = 0.1}, b = a;
+	pmm_run a = {.mode = 'H', .h_T = 10, .speed = 1, .eta = 1, .drift = 0.1, .yaw_rate = 0.1}, b = a;
 	pmm_repeat_tol tol;
-	pmm_repeat_tol_default(&tol);
-	CHECK(pmm_runs_repeat(&a, &b, &tol), "one turn: repeats");
+	pmm_repeats_tol_default(&tol);
+	CHECK(pmm_repeats_match(&a, &b, &tol), "one turn: repeats");
 	b.yaw_rate = 0.2;
-	CHECK(!pmm_runs_repeat(&a, &b, &tol), "another turn: not a repeat");
+	CHECK(!pmm_repeats_match(&a, &b, &tol), "another turn: not a repeat");
 }
 
 /* ---- a known model sailed through A, B, G, H and fitted back ---- */
@@ -198,7 +198,7 @@ static double truth_of(int eq, const pmm_term *t)
 
 static pmm_model *known_model(void)
 {
-	pmm_model *m = pmm_model_alloc();
+	pmm_model *m = pmm_model_new();
 	size_t c;
 	pmm_model_add_condition(m, 5.0, U0 / sqrt(9.80665 * Lpp), PMM_REGIME_AHEAD, &c);
 	pmm_model_set_speed(m, c, U0, PMM_SOURCE_GIVEN, NULL, 0);
@@ -215,7 +215,7 @@ static pmm_model *known_model(void)
 static pmm_synth_plan *known_plan(void)
 {
 	pmm_synth_plan *p = malloc(sizeof *p);
-	pmm_synth_plan_init(p);
+	pmm_synth_plan_default(p);
 	snprintf(p->name, sizeof p->name, "G and H");
 	p->ship.lpp = Lpp;
 	p->ship.beam = 1.325;
@@ -283,7 +283,7 @@ static pmm_run_result *sail_known(size_t *nres, pmm_campaign **camp)
 		return NULL;
 	pmm_run_result *res = calloc((*camp)->nrun, sizeof *res);
 	for (size_t i = 0; i < (*camp)->nrun; i++) {
-		st = pmm_analyse_run(*camp, &(*camp)->run[i], &res[i], &e);
+		st = pmm_analysis_run(*camp, &(*camp)->run[i], &res[i], &e);
 		CHECK(st == PMM_OK && res[i].flags == 0, "run %s: %s (flags %u)", (*camp)->run[i].id, e.text,
 		      res[i].flags);
 	}
@@ -301,12 +301,12 @@ static void test_fit_back(const pmm_run_result *res, size_t nres)
 	for (int eq = PMM_EQ_X; eq <= PMM_EQ_N; eq++) {
 		pmm_term t[64];
 		size_t p = candidates(eq, "ABGH", t, 64);
-		pmm_design *d = pmm_design_alloc(eq, t, p);
+		pmm_design *d = pmm_design_new(eq, t, p);
 		pmm_rows_opts o;
-		pmm_rows_defaults(&o);
+		pmm_design_rows_default(&o);
 		pmm_error e = {0};
 		size_t nr = 0;
-		int st = pmm_design_add_runs(d, NULL, res, nres, 5.0, res[0].fn, &o, &nr, NULL, &e);
+		int st = pmm_design_add_runs(d, NULL, res, nres, 5.0, res[0].Fn, &o, &nr, NULL, &e);
 		CHECK(st == PMM_OK && nr == nres, "rows: %s (%zu of %zu runs)", e.text, nr, nres);
 		pmm_regress_input in = {.n = d->n, .p = d->p, .X = d->X, .y = d->y,
 					.names = (const char *const *)d->name, .has_intercept = 1,
@@ -341,7 +341,7 @@ static void test_plot_families(const pmm_campaign *c, const pmm_run_result *res,
 	fprintf(f, "run,mode,h_T,Fn,omega' [-],beta [deg],delta [deg],eta,r'a,X'0,Y'0,N'0,inertia,flags\n");
 	for (size_t i = 0; i < nres; i++)
 		fprintf(f, "%s,%c,%.17g,%.17g,,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%s,ok\n", res[i].id,
-			res[i].mode, res[i].h_t, res[i].fn, res[i].beta / DEG, res[i].delta / DEG, res[i].eta,
+			res[i].mode, res[i].h_T, res[i].Fn, res[i].beta / DEG, res[i].delta / DEG, res[i].eta,
 			res[i].r_amp, res[i].X.mean, res[i].Y.mean, res[i].N.mean,
 			res[i].inertia_removed ? "removed" : "none");
 	fclose(f);

@@ -53,9 +53,9 @@ int main(void)
 	}
 	pmm_run_result *one = calloc(c->nrun, sizeof *one), *four = calloc(c->nrun, sizeof *four);
 	pmm_run_batch b1 = {.nthreads = 1, .res = one}, b4 = {.nthreads = 4, .res = four};
-	CHECK(pmm_analyse_runs(c, &b1, &e) == PMM_OK, "1 thread: %s", e.text);
+	CHECK(pmm_analysis_runs(c, &b1, &e) == PMM_OK, "1 thread: %s", e.text);
 	refused = 0;
-	CHECK(pmm_analyse_runs(c, &b4, &e) == PMM_OK, "4 threads refused: %s", e.text);
+	CHECK(pmm_analysis_runs(c, &b4, &e) == PMM_OK, "4 threads refused: %s", e.text);
 	CHECK(refused == 1, "the first refusal ends the asking: %d", refused);
 	size_t differ = 0;
 	for (size_t i = 0; i < c->nrun; i++)

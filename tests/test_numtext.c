@@ -1,4 +1,4 @@
-/* Numbers in data files (pmm_report_real, docs/outputs.md): the shortest
+/* Numbers in data files (pmm_number_text, docs/outputs.md): the shortest
  * decimal text that strtod reads back to the same double. Checked against
  * strtod itself on fixed cases and on 200000 doubles of every magnitude:
  * each text reads back exactly, and the same number with one digit fewer
@@ -15,7 +15,7 @@
 static void expect(double v, const char *want)
 {
 	char b[PMM_REAL_TEXT_MAX];
-	pmm_report_real(b, sizeof b, v);
+	pmm_number_text(b, sizeof b, v);
 	CHECK(!strcmp(b, want), "%.17g gives '%s', expected '%s'", v, b, want);
 }
 
@@ -57,7 +57,7 @@ int main(void)
 		if (i % 2)  /* also numbers of few digits, as data has */
 			v = (double)(long)(next(&s) % 100000) / (double)(1 + next(&s) % 1000);
 		char b[PMM_REAL_TEXT_MAX], c[400];
-		pmm_report_real(b, sizeof b, v);
+		pmm_number_text(b, sizeof b, v);
 		if (strtod(b, NULL) != v)
 			bad_trip++;
 		/* whole numbers below 1e17 are written with all their digits */
@@ -83,11 +83,11 @@ int main(void)
 	FILE *f = tmpfile();
 	CHECK(f != NULL, "tmpfile");
 	if (f) {
-		pmm_report_put_field(f, "OLS, all terms");
+		pmm_number_put_field(f, "OLS, all terms");
 		fputc('|', f);
-		pmm_report_put_field(f, "say \"hi\"");
+		pmm_number_put_field(f, "say \"hi\"");
 		fputc('|', f);
-		pmm_report_put_field(f, "plain");
+		pmm_number_put_field(f, "plain");
 		rewind(f);
 		size_t n = fread(buf, 1, sizeof buf - 1, f);
 		buf[n] = '\0';

@@ -43,10 +43,10 @@ static size_t count_in_file(const char *path, const char *needle)
 
 static void test_api_failures(void)
 {
-	CHECK(pmm_plot_alloc(0, 1) == NULL, "0 rows");
-	CHECK(pmm_plot_alloc(9, 1) == NULL, "9 rows");
+	CHECK(pmm_plot_new(0, 1) == NULL, "0 rows");
+	CHECK(pmm_plot_new(9, 1) == NULL, "9 rows");
 	pmm_plot_free(NULL);
-	pmm_plot *p = pmm_plot_alloc(1, 2);
+	pmm_plot *p = pmm_plot_new(1, 2);
 	CHECK(p != NULL, "alloc");
 	pmm_plot_axes a;
 	pmm_plot_axes_default(&a);
@@ -108,7 +108,7 @@ static int write_quietly(pmm_plot *p, const char *path, long *stdout_bytes)
  * 1e-300 at 1, values near the largest double, NaNs. */
 static void test_awkward_ranges(void)
 {
-	pmm_plot *p = pmm_plot_alloc(2, 3);
+	pmm_plot *p = pmm_plot_new(2, 3);
 	double one[1] = {1}, same[3] = {2, 2, 2}, tiny[3] = {1, 1 + 1e-15, 1 - 1e-15}, huge[2] = {-1e300, 1e300},
 	       nan3[3] = {NAN, 1, NAN}, idx[3] = {0, 1, 2};
 	const double *ys[5] = {one, same, tiny, huge, nan3};
@@ -142,7 +142,7 @@ static const double Yv = -0.02, Yvvv = 0.05, Yvd = -0.017, Yr = 0.008, Yrd = -0.
 
 static pmm_model *reference_model(void)
 {
-	pmm_model *m = pmm_model_alloc();
+	pmm_model *m = pmm_model_new();
 	size_t c;
 	pmm_model_add_condition(m, 1.5, 0.0655, PMM_REGIME_AHEAD, &c);
 	pmm_model_set_mass(m, c, PMM_MASS_M, 0.018, PMM_SOURCE_MEASURED, NULL, 0);

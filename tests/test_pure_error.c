@@ -99,7 +99,7 @@ static void one_case(pmm_campaign *c, int expect_used)
 	pmm_run_result res[NRUN];
 	pmm_error e = {0};
 	pmm_run_batch b = {.nthreads = 1, .res = res};
-	CHECK(pmm_analyse_runs(c, &b, &e) == PMM_OK, "analysis: %s", e.text);
+	CHECK(pmm_analysis_runs(c, &b, &e) == PMM_OK, "analysis: %s", e.text);
 	size_t label[NRUN];
 	CHECK(pmm_repeat_labels(c, res, NRUN, NULL, label) == 2, "two repeated points");
 	for (int i = 0; i < NRUN; i++)
@@ -108,11 +108,11 @@ static void one_case(pmm_campaign *c, int expect_used)
 			      "labels of runs %d, %d", i, j);
 	pmm_term v;
 	pmm_term_parse("v", &v, NULL);
-	pmm_design *d = pmm_design_alloc(PMM_EQ_Y, &v, 1);
+	pmm_design *d = pmm_design_new(PMM_EQ_Y, &v, 1);
 	pmm_rows_opts ro;
-	pmm_rows_defaults(&ro);
+	pmm_design_rows_default(&ro);
 	double ht, fn;
-	pmm_run_condition(&res[0], &ht, &fn);
+	pmm_condition_of_run(&res[0], &ht, &fn);
 	CHECK(pmm_design_add_runs(d, c, res, NRUN, ht, fn, &ro, NULL, NULL, &e) == PMM_OK && d->n == NRUN, "rows");
 	struct hand h = by_hand(d);
 	pmm_regress_input in = {.n = d->n, .p = 1, .X = d->X, .y = d->y, .alpha = 0.05};
@@ -154,7 +154,7 @@ static void one_case(pmm_campaign *c, int expect_used)
 
 	/* the campaign fit: the static stage of Y, and the model file's SE */
 	pmm_campaign_fit_opts o;
-	pmm_campaign_fit_defaults(&o);
+	pmm_campaign_fit_default(&o);
 	o.sel.method = PMM_SELECT_NONE;
 	pmm_term t0, tv;
 	pmm_term_parse("0", &t0, NULL);

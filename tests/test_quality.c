@@ -221,7 +221,7 @@ static void analysed_runs(void)
 		const pmm_run *r = &c->run[i];
 		pmm_run_result res;
 		pmm_error e;
-		int st = pmm_analyse_run(c, r, &res, &e);
+		int st = pmm_analysis_run(c, r, &res, &e);
 		CHECK(st == PMM_OK, "run %s: %s", r->id, e.text);
 		if (st != PMM_OK)
 			continue;
@@ -257,14 +257,14 @@ static void analysed_runs(void)
 	const pmm_run *a0 = pmm_campaign_find_run(c, "A00");
 	pmm_run_log *lg = NULL;
 	pmm_error e;
-	if (a0 && pmm_run_log_read(c, a0, &lg, &e) == PMM_OK) {
+	if (a0 && pmm_analysis_log_read(c, a0, &lg, &e) == PMM_OK) {
 		pmm_run_perturbation pt = {0};
 		pt.offset[PMM_CH_RUDDER] = M_PI / 180;
 		pmm_run_result res;
-		int st = pmm_analyse_run_log(c, a0, lg, &pt, &res, &e);
+		int st = pmm_analysis_run_log(c, a0, lg, &pt, &res, &e);
 		CHECK(st == PMM_OK && fabs(res.delta - M_PI / 180) < 1e-3, "rudder offset 1 deg: %d %s", st,
 		      st ? e.text : "");
-		pmm_run_log_free(lg);
+		pmm_analysis_log_free(lg);
 	}
 	CHECK(clean == 3 * seeds && alarms == 0, "%d false alarms in %d clean runs", alarms, clean);
 	CHECK(spiked == 3 * seeds && caught == spiked, "15 sd spike in X caught in %d of %d runs", caught, spiked);

@@ -714,7 +714,7 @@ static void test_workspace(void)
 		y[i] = 1 + a - b + 0.3 * row[3] + 0.01 * row[5] + 0.05 * noise(&s);
 	}
 	pmm_regress_ws *ws = NULL;
-	CHECK(pmm_regress_ws_alloc(X, y, N, P, &ws) == PMM_OK, "ws");
+	CHECK(pmm_regress_ws_new(X, y, N, P, &ws) == PMM_OK, "ws");
 	if (!ws)
 		return;
 	CHECK(pmm_regress_ws_n(ws) == N && pmm_regress_ws_p(ws) == P, "dims");
@@ -756,12 +756,12 @@ static void test_workspace(void)
 	/* a collinear pair is refused by both methods */
 	for (size_t i = 0; i < N; i++)
 		X[i * P + 4] = 2 * X[i * P + 1] - X[i * P + 2];
-	CHECK(pmm_regress_ws_alloc(X, y, N, P, &ws) == PMM_OK, "ws2");
+	CHECK(pmm_regress_ws_new(X, y, N, P, &ws) == PMM_OK, "ws2");
 	size_t col3[3] = {1, 2, 4};
 	CHECK(pmm_regress_ws_rss(ws, col3, 3, PMM_RSS_FAST, &rss) == PMM_ESINGULAR, "fast collinear");
 	CHECK(pmm_regress_ws_rss(ws, col3, 3, PMM_RSS_ACCURATE, &rss) == PMM_ESINGULAR, "acc collinear");
 	pmm_regress_ws_free(ws);
-	CHECK(pmm_regress_ws_alloc(NULL, y, N, P, &ws) == PMM_EINVAL && ws == NULL, "NULL X");
+	CHECK(pmm_regress_ws_new(NULL, y, N, P, &ws) == PMM_EINVAL && ws == NULL, "NULL X");
 }
 
 int main(void)

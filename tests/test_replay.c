@@ -86,7 +86,7 @@ static void test_exact(const char *dir, pmm_sim_ship *s, int kind)
 	CHECK(write_record(path, &sim, 1.0, 1, 0, 0, 0, 0, 0, 0) == 0, "write");
 	pmm_record *rec = NULL;
 	pmm_error err;
-	CHECK(pmm_record_read(path, &rec, &err) == PMM_OK, "read: %s", err.text);
+	CHECK(pmm_replay_record_read(path, &rec, &err) == PMM_OK, "read: %s", err.text);
 	if (!rec) {
 		pmm_sim_result_free(&sim);
 		return;
@@ -119,7 +119,7 @@ static void test_exact(const char *dir, pmm_sim_ship *s, int kind)
 		CHECK_REL(measure(&r, "tactical diameter", 1), pmm_sim_result_get(&sim, "tactical diameter"), 1e-6);
 	}
 	pmm_replay_free(&r);
-	pmm_record_free(rec);
+	pmm_replay_record_free(rec);
 	pmm_sim_result_free(&sim);
 }
 
@@ -139,7 +139,7 @@ static void test_noise(const char *dir, pmm_sim_ship *s)
 	CHECK(write_record(path, &sim, 1.0, 0, sd_psi, off_psi, sd_r, off_r, sd_uv, sd_xy) == 0, "write");
 	pmm_record *rec = NULL;
 	pmm_error err;
-	CHECK(pmm_record_read(path, &rec, &err) == PMM_OK, "read: %s", err.text);
+	CHECK(pmm_replay_record_read(path, &rec, &err) == PMM_OK, "read: %s", err.text);
 	if (!rec) {
 		pmm_sim_result_free(&sim);
 		return;
@@ -176,7 +176,7 @@ static void test_noise(const char *dir, pmm_sim_ship *s)
 	      "predicted overshoot 1 %g against %g", measure(&r, "overshoot 1", 1),
 	      pmm_sim_result_get(&sim, "overshoot 1"));
 	pmm_replay_free(&r);
-	pmm_record_free(rec);
+	pmm_replay_record_free(rec);
 	pmm_sim_result_free(&sim);
 }
 
@@ -191,9 +191,9 @@ static void bad(const char *dir, const char *name, const char *text, int code, c
 	fclose(f);
 	pmm_record *rec = NULL;
 	pmm_error err;
-	int st = pmm_record_read(path, &rec, &err);
+	int st = pmm_replay_record_read(path, &rec, &err);
 	CHECK(st == code && !rec && strstr(err.text, says), "%s: %d %s", name, st, err.text);
-	pmm_record_free(rec);
+	pmm_replay_record_free(rec);
 }
 
 static void test_bad(const char *dir)

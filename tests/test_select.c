@@ -49,7 +49,7 @@ static pmm_design *make_design(int eq, const char *const *names, size_t p, size_
 	for (size_t j = 0; j < p; j++)
 		if (pmm_term_parse(names[j], &t[j], NULL) != PMM_OK)
 			return NULL;
-	pmm_design *d = pmm_design_alloc(eq, t, p);
+	pmm_design *d = pmm_design_new(eq, t, p);
 	if (!d)
 		return NULL;
 	d->n = d->cap = n;
@@ -145,7 +145,7 @@ static void test_table2_model1(void)
 {
 	pmm_design *d = mode_a(SIX, 6, SIGMA, SEED, 0.0);
 	pmm_select_opts o;
-	pmm_select_defaults(&o);
+	pmm_select_default(&o);
 	o.method = PMM_SELECT_NONE;
 	pmm_select_result *r = run(d, &o, PMM_OK);
 	if (r) {
@@ -173,7 +173,7 @@ static void test_table2_backward(void)
 	static const char *const model4[3] = {"v", "vn", "v|v|"};
 	pmm_design *d = mode_a(SIX, 6, SIGMA, SEED, 0.0);
 	pmm_select_opts o;
-	pmm_select_defaults(&o);
+	pmm_select_default(&o);
 	pmm_select_result *r = run(d, &o, PMM_OK);
 	if (!r)
 		goto out;
@@ -212,7 +212,7 @@ static void test_table2_other_methods(void)
 	static const char *const model4[3] = {"v", "vn", "v|v|"};
 	pmm_design *d = mode_a(SIX, 6, SIGMA, SEED, 0.0);
 	pmm_select_opts o;
-	pmm_select_defaults(&o);
+	pmm_select_default(&o);
 	const pmm_select_method m[3] = {PMM_SELECT_FORWARD, PMM_SELECT_STEPWISE,
 					PMM_SELECT_SUBSETS};
 	for (int i = 0; i < 3; i++) {
@@ -268,7 +268,7 @@ static void test_hierarchy(void)
 	}
 	static const char *const vn[1] = {"vn"};
 	pmm_select_opts o;
-	pmm_select_defaults(&o);
+	pmm_select_default(&o);
 	pmm_select_result *r = run(d, &o, PMM_OK);
 	if (r)
 		CHECK(model_is(d, chosen(r)->in, vn, 1), "backward without hierarchy: {vn}");
@@ -305,7 +305,7 @@ static void test_hierarchy_parents(void)
 {
 	pmm_design *d = mode_a(SIX, 6, SIGMA, SEED, 0.0);
 	pmm_select_opts o;
-	pmm_select_defaults(&o);
+	pmm_select_default(&o);
 	o.method = PMM_SELECT_SUBSETS;
 	o.hierarchy = 1;
 	o.best_per_size = 10;
@@ -338,7 +338,7 @@ static void test_forced(void)
 	fin[vvv] = 1;
 	fout[vav] = 1;
 	pmm_select_opts o;
-	pmm_select_defaults(&o);
+	pmm_select_default(&o);
 	o.force_in = fin;
 	o.force_out = fout;
 	const pmm_select_method m[4] = {PMM_SELECT_BACKWARD, PMM_SELECT_FORWARD,
@@ -364,7 +364,7 @@ static void test_refusals(void)
 {
 	pmm_design *d = mode_a(SIX, 6, SIGMA, SEED, 0.0);
 	pmm_select_opts o;
-	pmm_select_defaults(&o);
+	pmm_select_default(&o);
 	pmm_select_result *r = NULL;
 	pmm_error err;
 	o.method = PMM_SELECT_STEPWISE;
@@ -372,20 +372,20 @@ static void test_refusals(void)
 	o.p_remove = 0.05;
 	CHECK(pmm_select(d, &o, &r, &err) == PMM_EINVAL && !r, "p_remove < p_enter refused");
 	CHECK(strstr(err.text, "p_remove"), "%s", err.text);
-	pmm_select_defaults(&o);
+	pmm_select_default(&o);
 	o.alpha = 1.5;
 	CHECK(pmm_select(d, &o, &r, &err) == PMM_EINVAL, "alpha out of range");
-	pmm_select_defaults(&o);
+	pmm_select_default(&o);
 	o.intercept_col = 6;
 	CHECK(pmm_select(d, &o, &r, &err) == PMM_EINVAL, "intercept column out of range");
 	CHECK(pmm_select(NULL, &o, &r, &err) == PMM_EINVAL, "NULL design");
 	CHECK(pmm_select(d, &o, NULL, &err) == PMM_EINVAL, "NULL result");
-	pmm_select_defaults(&o);
+	pmm_select_default(&o);
 	unsigned char all[6] = {1, 1, 1, 1, 1, 1};
 	o.force_out = all;
 	CHECK(pmm_select(d, &o, &r, &err) == PMM_EDATA, "everything forced out");
 	d->n = 6; /* too few rows for six candidates */
-	pmm_select_defaults(&o);
+	pmm_select_default(&o);
 	o.eta_tol = -1; /* (these rows are at one eta: the eta rule would fold three first) */
 	CHECK(pmm_select(d, &o, &r, &err) == PMM_EDATA && strstr(err.text, "rows"), "%s",
 	      err.text);
@@ -406,7 +406,7 @@ static void test_parity(void)
 		d->y[i] = -0.017 * v + 1e-5 * sin((double)i);
 	}
 	pmm_select_opts o;
-	pmm_select_defaults(&o);
+	pmm_select_default(&o);
 	pmm_select_result *r = NULL;
 	pmm_error err;
 	CHECK(pmm_select(d, &o, &r, &err) == PMM_EDATA && !r, "parity-breaking vv refused");
@@ -434,7 +434,7 @@ static void test_aliased(void)
 		d->y[i] = -1245e-5 * v + 364e-5 * v * fabs(v) + SIGMA * rng_gauss(&g);
 	}
 	pmm_select_opts o;
-	pmm_select_defaults(&o);
+	pmm_select_default(&o);
 	pmm_select_result *r = run(d, &o, PMM_OK);
 	if (r) {
 		CHECK(strstr(r->step[0].why, "aliased, dropped: "), "%s", r->step[0].why);
@@ -503,7 +503,7 @@ static void test_eta_children(void)
 		scatter[i] = 1.0 + 0.003 * rng_gauss(&g);
 	}
 	pmm_select_opts o;
-	pmm_select_defaults(&o);
+	pmm_select_default(&o);
 	o.intercept_col = 0;
 
 	/* every drift row at eta = 1: vn and vnn go into v, dn and n stay */
@@ -712,7 +712,7 @@ static void test_cycle_guard(void)
 		d->y[i] = b1 * d->X[2 * i] + b2 * d->X[2 * i + 1] + e[i] / sqrt(ee);
 
 	pmm_select_opts o;
-	pmm_select_defaults(&o);
+	pmm_select_default(&o);
 	o.method = PMM_SELECT_STEPWISE;
 	o.p_enter = 0.10;
 	o.p_remove = 0.05;
@@ -758,7 +758,7 @@ static void test_determinism(void)
 {
 	pmm_design *d = mode_a(SIX, 6, SIGMA, SEED, 0.0);
 	pmm_select_opts o;
-	pmm_select_defaults(&o);
+	pmm_select_default(&o);
 	const pmm_select_method m[4] = {PMM_SELECT_BACKWARD, PMM_SELECT_FORWARD,
 					PMM_SELECT_STEPWISE, PMM_SELECT_SUBSETS};
 	for (int i = 0; i < 4; i++) {
@@ -777,13 +777,13 @@ static void test_bounds_and_cp(void)
 {
 	pmm_design *d = mode_a(SIX, 6, SIGMA, SEED, 0.0);
 	pmm_select_opts o;
-	pmm_select_defaults(&o);
+	pmm_select_default(&o);
 	o.max_steps = 1;
 	pmm_select_result *r = run(d, &o, PMM_OK);
 	if (r)
 		CHECK(r->nstep == 2 && strstr(r->why, "max_steps"), "%zu: %s", r->nstep, r->why);
 	pmm_select_result_free(r);
-	pmm_select_defaults(&o);
+	pmm_select_default(&o);
 	o.method = PMM_SELECT_NONE;
 	r = run(d, &o, PMM_OK);
 	double s2 = r ? r->step[0].fit->s * r->step[0].fit->s : NAN;
@@ -900,7 +900,7 @@ static void compare_subsets(const pmm_design *d, int icol, pmm_select_criterion 
 	best b;
 	brute_force(d, icol, crit == PMM_CRIT_PRESS, hier, &b);
 	pmm_select_opts o;
-	pmm_select_defaults(&o);
+	pmm_select_default(&o);
 	o.method = PMM_SELECT_SUBSETS;
 	o.criterion = crit;
 	o.intercept_col = icol;
@@ -1023,7 +1023,7 @@ out:
 static void test_branch_and_bound(void)
 {
 	pmm_select_opts o;
-	pmm_select_defaults(&o);
+	pmm_select_default(&o);
 	o.method = PMM_SELECT_SUBSETS;
 	o.parity = 0;
 	o.intercept_col = 0;
@@ -1126,7 +1126,7 @@ static void test_qr_update(void)
 	pmm_design *d = random_design(11, 90, 0);
 	pmm_regress_ws *ws = NULL;
 	pmm_qrup_ *u = NULL;
-	if (!d || pmm_regress_ws_alloc(d->X, d->y, d->n, d->p, &ws) != PMM_OK ||
+	if (!d || pmm_regress_ws_new(d->X, d->y, d->n, d->p, &ws) != PMM_OK ||
 	    pmm_qrup_alloc_(pmm_regress_ws_triangle_(ws), NBB, pmm_regress_ws_scale_(ws)[NBB], &u) !=
 		    PMM_OK) {
 		CHECK(0, "qr update: setup");
@@ -1300,7 +1300,7 @@ static void test_updated_refits(void)
 					d->X[i * NBB + 6] = d->X[i * NBB + 4] + 0.05 * d->X[i * NBB + 6];
 			for (int k = 0; k < 4; k++) {
 				pmm_select_opts o;
-				pmm_select_defaults(&o);
+				pmm_select_default(&o);
 				o.method = m[k];
 				o.parity = 0;
 				o.intercept_col = 0;
@@ -1318,7 +1318,7 @@ static void test_updated_refits(void)
 	CHECK(updated > 100, "%zu models refitted from the update", updated);
 	pmm_design *d = mode_a(SIX, 6, SIGMA, SEED, 0.0);
 	pmm_select_opts o;
-	pmm_select_defaults(&o);
+	pmm_select_default(&o);
 	for (int k = 0; d && k < 4; k++) {
 		o.method = m[k];
 		size_t n = same_as_scratch(d, &o, mname[k]);
@@ -1332,7 +1332,7 @@ static void test_updated_refits(void)
 	for (int big = 0; big <= 1; big++) {
 		pmm_design *dd = random_design(7, big ? 400 : 150, 0); /* n (p+1)^2: 90 000, 33 750 */
 		pmm_select_opts ob;
-		pmm_select_defaults(&ob);
+		pmm_select_default(&ob);
 		ob.parity = 0;
 		ob.intercept_col = 0;
 		for (int k = 0; dd && k < 4; k++) {

@@ -41,7 +41,7 @@ static double direct(const pmm_model *m, size_t cond, const pmm_sim_config *cfg,
  * eta^k moves to the same term without eta. */
 static pmm_model *eta_folded(const pmm_model *m, size_t cond, size_t *out)
 {
-	pmm_model *f = pmm_model_alloc();
+	pmm_model *f = pmm_model_new();
 	const pmm_condition *c = pmm_model_condition(m, cond);
 	for (int i = 0; i < PMM_SHIP_COUNT; i++) {
 		const pmm_quantity *q = pmm_model_ship(m, i);
@@ -143,8 +143,8 @@ int main(void)
 	pmm_sim_result_init(&r);
 	pmm_sim_ship *s;
 	pmm_sim_ship_new(m, cond, &s, &err);
-	CHECK(pmm_sim_run_eta(s, &cfg, &st, PMM_ETA_RATE, &r) == PMM_EINVAL, "stop with another eta");
-	CHECK(pmm_eta_definition_parse("rate-total") == PMM_ETA_RATE_TOTAL && pmm_eta_definition_parse("x") < 0,
+	CHECK(pmm_sensitivity_run_eta(s, &cfg, &st, PMM_ETA_RATE, &r) == PMM_EINVAL, "stop with another eta");
+	CHECK(pmm_sensitivity_eta_parse("rate-total") == PMM_ETA_RATE_TOTAL && pmm_sensitivity_eta_parse("x") < 0,
 	      "names");
 	pmm_sim_result_free(&r);
 	pmm_sim_ship_free(s);

@@ -110,7 +110,7 @@ static void number_parser(void)
 				     "9007199254740993", "0.1", "  3.25 ", "1e-400"};
 	for (size_t i = 0; i < sizeof good / sizeof good[0]; i++) {
 		double v, ref = strtod(good[i], NULL);
-		int st = pmm_parse_number(good[i], strlen(good[i]), &v);
+		int st = pmm_number_parse(good[i], strlen(good[i]), &v);
 		CHECK(st == 0 && memcmp(&v, &ref, sizeof v) == 0, "'%s' -> %.17g (st %d), strtod %.17g",
 		      good[i], v, st, ref);
 	}
@@ -118,7 +118,7 @@ static void number_parser(void)
 				    "0x10", "1,5", "1.2.3", "1e400", "12a", "--1"};
 	for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
 		double v;
-		CHECK(pmm_parse_number(bad[i], strlen(bad[i]), &v) == -1, "'%s' accepted", bad[i]);
+		CHECK(pmm_number_parse(bad[i], strlen(bad[i]), &v) == -1, "'%s' accepted", bad[i]);
 	}
 	/* random numbers printed with a few formats must parse to strtod's value */
 	int mismatches = 0;
@@ -134,7 +134,7 @@ static void number_parser(void)
 		const char *fmt = (i % 4 == 0) ? "%.17g" : (i % 4 == 1) ? "%.6f" : (i % 4 == 2) ? "%.9e" : "%g";
 		snprintf(buf, sizeof buf, fmt, x);
 		double v, ref = strtod(buf, NULL);
-		if (pmm_parse_number(buf, strlen(buf), &v) != 0 || memcmp(&v, &ref, sizeof v) != 0)
+		if (pmm_number_parse(buf, strlen(buf), &v) != 0 || memcmp(&v, &ref, sizeof v) != 0)
 			if (mismatches++ < 5)
 				fprintf(stderr, "mismatch on '%s'\n", buf);
 	}

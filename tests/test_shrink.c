@@ -207,12 +207,12 @@ static void test_campaign(void)
 		return;
 	}
 	pmm_campaign_fit_opts fo;
-	pmm_campaign_fit_defaults(&fo);
+	pmm_campaign_fit_default(&fo);
 	pmm_campaign_fit *f;
 	CHECK(pmm_campaign_fit_run(c, &fo, &f, &err) == PMM_OK, "%s", err.text);
 	pmm_shrink_condition *s = NULL;
 	size_t k = 0; /* h/T 1.5, ahead */
-	while (k + 1 < f->ncond && (fabs(f->cond[k].h_t - 1.5) > 1e-6 || f->cond[k].regime != PMM_REGIME_AHEAD))
+	while (k + 1 < f->ncond && (fabs(f->cond[k].h_T - 1.5) > 1e-6 || f->cond[k].regime != PMM_REGIME_AHEAD))
 		k++;
 	CHECK(pmm_shrink_condition_run(c, f, k, &s, &err) == PMM_OK, "%s", err.text);
 	if (s) {
@@ -233,7 +233,7 @@ static void test_campaign(void)
 		CHECK(worst < 1e-6, "stage 0 OLS of all candidates = QR (%.3g SE)", worst);
 		pmm_regress_result_free(q);
 		pmm_report_opts ro;
-		pmm_report_defaults(&ro);
+		pmm_report_default(&ro);
 		FILE *devnull = fopen("/dev/null", "w");
 		for (size_t i = 0; i < s->nstage; i++)
 			CHECK(pmm_shrink_report(devnull, &s->stage[i], &ro) == PMM_OK, "report");

@@ -255,7 +255,7 @@ static void test_trials_file(void)
 	in.U0 = 0.5848;
 	in.scale = 40;
 	pmm_sim_manoeuvre m;
-	pmm_trial_manoeuvre(&t->row[0], &in, &m);
+	pmm_trials_manoeuvre(&t->row[0], &in, &m);
 	CHECK_REL(m.speed, 7.3 * PMM_SIM_KNOT / (0.5848 * sqrt(40.0)), 1e-12);
 	/* the paper's zig-zags are port entry */
 	CHECK(m.rudder == 20 && m.psi == 20 && m.side == -1 && t->row[0].side == -1, "zig-zag orders");
@@ -282,7 +282,7 @@ static void test_trials_file(void)
 		st = pmm_trials_read(bad, &t, &err);
 		CHECK(st == PMM_OK && t->row[0].side == 0, "side not stated: %s", err.text);
 		if (st == PMM_OK) {
-			CHECK(pmm_trial_manoeuvre(&t->row[0], &in, &m) == PMM_OK && m.side == 1, "default side");
+			CHECK(pmm_trials_manoeuvre(&t->row[0], &in, &m) == PMM_OK && m.side == 1, "default side");
 			pmm_trials_free(t);
 		}
 		remove(bad);

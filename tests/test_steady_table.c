@@ -136,7 +136,7 @@ static int analyse(const pmm_campaign *c, pmm_run_result *res)
 {
 	pmm_error e = {0};
 	pmm_run_batch b = {.nthreads = 1, .res = res};
-	int st = pmm_analyse_runs(c, &b, &e);
+	int st = pmm_analysis_runs(c, &b, &e);
 	CHECK(st == PMM_OK, "analysis: %s", e.text);
 	return st;
 }
@@ -151,8 +151,8 @@ static void compare_results(const pmm_run_result *a, const pmm_run_result *b, do
 {
 	for (int i = 0; i < NRUN; i++) {
 		const pmm_run_result *x = &a[i], *y = &b[i];
-		CHECK(x->mode == y->mode && x->h_t == y->h_t, "%s run %d: mode/depth", what, i);
-		CHECK(same(x->U, y->U, rel) && same(x->fn, y->fn, rel), "%s run %d: U %.17g vs %.17g", what, i, x->U, y->U);
+		CHECK(x->mode == y->mode && x->h_T == y->h_T, "%s run %d: mode/depth", what, i);
+		CHECK(same(x->U, y->U, rel) && same(x->Fn, y->Fn, rel), "%s run %d: U %.17g vs %.17g", what, i, x->U, y->U);
 		CHECK(same(x->beta, y->beta, rel) && same(x->delta, y->delta, rel) && x->eta == y->eta,
 		      "%s run %d: beta %.17g vs %.17g, delta %.17g vs %.17g", what, i, x->beta, y->beta, x->delta, y->delta);
 		CHECK(same(x->motion.speed_const, y->motion.speed_const, rel) &&
@@ -185,15 +185,15 @@ static void compare_fits(const pmm_campaign *c, const pmm_run_result *a, const p
 	pmm_term terms[3];
 	size_t p = 0;
 	pmm_error e = {0};
-	CHECK(pmm_terms_parse_list(eq == PMM_EQ_X ? "0 vv dd" : "v d vvv", terms, 3, &p, &e) == PMM_OK, "terms");
+	CHECK(pmm_structure_parse_terms(eq == PMM_EQ_X ? "0 vv dd" : "v d vvv", terms, 3, &p, &e) == PMM_OK, "terms");
 	pmm_regress_result *fit[2] = {NULL, NULL};
 	const pmm_run_result *res[2] = {a, b};
 	for (int s = 0; s < 2; s++) {
-		pmm_design *d = pmm_design_alloc(eq, terms, p);
+		pmm_design *d = pmm_design_new(eq, terms, p);
 		pmm_rows_opts ro;
-		pmm_rows_defaults(&ro);
+		pmm_design_rows_default(&ro);
 		double h, fn;
-		pmm_run_condition(&res[s][0], &h, &fn);
+		pmm_condition_of_run(&res[s][0], &h, &fn);
 		int st = pmm_design_add_runs(d, c, res[s], NRUN, h, fn, &ro, NULL, NULL, &e);
 		CHECK(st == PMM_OK && d->n == NRUN, "%s: rows (%s)", what, e.text);
 		pmm_regress_input in = {.n = d->n, .p = d->p, .X = d->X, .y = d->y, .names = (const char *const *)d->name,
@@ -249,18 +249,18 @@ static void identity(const char *tag, double U, double step, double angle_step, 
 		pmm_run_log *ll = NULL, *lt = NULL;
 		pmm_error e = {0};
 		pmm_run_result x, y;
-		CHECK(pmm_run_log_read(cl, &cl->run[i], &ll, &e) == PMM_OK, "log read");
-		CHECK(pmm_run_log_read(ct, &ct->run[i], &lt, &e) == PMM_OK, "table 'log' read: %s", e.text);
-		if (ll && lt && pmm_analyse_run_log(cl, &cl->run[i], ll, &p, &x, &e) == PMM_OK &&
-		    pmm_analyse_run_log(ct, &ct->run[i], lt, &p, &y, &e) == PMM_OK) {
+		CHECK(pmm_analysis_log_read(cl, &cl->run[i], &ll, &e) == PMM_OK, "log read");
+		CHECK(pmm_analysis_log_read(ct, &ct->run[i], &lt, &e) == PMM_OK, "table 'log' read: %s", e.text);
+		if (ll && lt && pmm_analysis_run_log(cl, &cl->run[i], ll, &p, &x, &e) == PMM_OK &&
+		    pmm_analysis_run_log(ct, &ct->run[i], lt, &p, &y, &e) == PMM_OK) {
 			CHECK(same(y.U, x.U, rel) && same(y.Y.mean, x.Y.mean, rel) && same(y.N.mean, x.N.mean, rel),
 			      "%s run %d perturbed: U %.17g vs %.17g, Y' %.17g vs %.17g", tag, i, y.U, x.U, y.Y.mean,
 			      x.Y.mean);
 		} else {
 			CHECK(0, "perturbed analysis: %s", e.text);
 		}
-		pmm_run_log_free(ll);
-		pmm_run_log_free(lt);
+		pmm_analysis_log_free(ll);
+		pmm_analysis_log_free(lt);
 	}
 done:
 	pmm_campaign_free(cl);
@@ -307,8 +307,8 @@ static void primed_and_units(void)
 				  "X = -0.25 kN\nY = 1.5 kN\nN = -4000 N*m\nsamples = 4\n");
 	pmm_campaign *c = read_campaign("mixed.ini");
 	pmm_run_result res[2];
-	if (c && pmm_analyse_run(c, &c->run[0], &res[0], NULL) == PMM_OK &&
-	    pmm_analyse_run(c, &c->run[1], &res[1], NULL) == PMM_OK) {
+	if (c && pmm_analysis_run(c, &c->run[0], &res[0], NULL) == PMM_OK &&
+	    pmm_analysis_run(c, &c->run[1], &res[1], NULL) == PMM_OK) {
 		CHECK(res[0].X.mean == -0.0015 && res[0].Y.mean == 0.0042 && res[0].N.mean == 0.0012,
 		      "primed means as given");
 		CHECK(res[0].Y.se_mean == 0.0001 / 10 && res[0].X.se_mean == 0, "primed se %.17g", res[0].Y.se_mean);
@@ -319,7 +319,7 @@ static void primed_and_units(void)
 	}
 	pmm_campaign_free(c);
 	c = read_campaign("section.ini");
-	if (c && pmm_analyse_run(c, &c->run[0], &res[0], NULL) == PMM_OK) {
+	if (c && pmm_analysis_run(c, &c->run[0], &res[0], NULL) == PMM_OK) {
 		CHECK_REL(res[0].Y.sd, 10 / (q * L * L), 1e-15); /* 0.01 kN */
 		CHECK_REL(res[0].Y.se_mean, 10 / (q * L * L) / 2, 1e-15);
 		CHECK_REL(res[0].delta, 10 * M_PI / 180, 1e-15);

@@ -72,7 +72,7 @@ static void esso_ship(pmm_synth_plan *p)
 static pmm_synth_plan *new_plan(double h, double omega)
 {
 	pmm_synth_plan *p = malloc(sizeof *p);
-	pmm_synth_plan_init(p);
+	pmm_synth_plan_default(p);
 	snprintf(p->name, sizeof p->name, "test");
 	esso_ship(p);
 	p->depths.n = 1;
@@ -85,7 +85,7 @@ static pmm_synth_plan *new_plan(double h, double omega)
 /* A linear model: Y' = Y'v v' + Y'v. v.' + Y'r r' + Y'r. r.', N' likewise. */
 static pmm_model *linear_model(double h)
 {
-	pmm_model *m = pmm_model_alloc();
+	pmm_model *m = pmm_model_new();
 	size_t c;
 	pmm_model_add_condition(m, h, 0.0655, PMM_REGIME_AHEAD, &c);
 	pmm_model_set_speed(m, c, U, PMM_SOURCE_GIVEN, NULL, 0);
@@ -134,7 +134,7 @@ static size_t sail(const pmm_model *m, const pmm_synth_plan *p, const char *name
 	CHECK(c->nrun == sum.nruns && c->nrun <= nmax, "%zu runs", c->nrun);
 	size_t n = 0;
 	for (size_t i = 0; i < c->nrun && i < nmax; i++) {
-		st = pmm_analyse_run(c, &c->run[i], &res[n], &e);
+		st = pmm_analysis_run(c, &c->run[i], &res[n], &e);
 		CHECK(st == PMM_OK, "run %s: %s", c->run[i].id, e.text);
 		if (st == PMM_OK)
 			n++;
@@ -148,7 +148,7 @@ static pmm_linear quicklook(const pmm_run_result *res, size_t n)
 	pmm_linear lin[4];
 	size_t nlin = 0;
 	memset(lin, 0, sizeof lin);
-	CHECK(pmm_linear_quicklook(res, n, lin, 4, &nlin) == PMM_OK && nlin == 1, "%zu conditions", nlin);
+	CHECK(pmm_analysis_quicklook(res, n, lin, 4, &nlin) == PMM_OK && nlin == 1, "%zu conditions", nlin);
 	return lin[0];
 }
 

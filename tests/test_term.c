@@ -275,14 +275,14 @@ static void test_algebra(void)
  * exact letters X, Y, N are equations. */
 static void test_equation_names(void)
 {
-	CHECK(!strcmp(pmm_eq_name(PMM_EQ_X), "X") && !strcmp(pmm_eq_name(PMM_EQ_Y), "Y") &&
-		      !strcmp(pmm_eq_name(PMM_EQ_N), "N") && !strcmp(pmm_eq_name(PMM_EQ_COUNT), "?") &&
-		      !strcmp(pmm_eq_name(PMM_EQ_NONE), "?"),
+	CHECK(!strcmp(pmm_term_eq_name(PMM_EQ_X), "X") && !strcmp(pmm_term_eq_name(PMM_EQ_Y), "Y") &&
+		      !strcmp(pmm_term_eq_name(PMM_EQ_N), "N") && !strcmp(pmm_term_eq_name(PMM_EQ_COUNT), "?") &&
+		      !strcmp(pmm_term_eq_name(PMM_EQ_NONE), "?"),
 	      "equation names");
 	for (int e = 0; e < PMM_EQ_COUNT; e++)
-		CHECK(pmm_eq_parse(pmm_eq_name(e)) == e, "equation %d round trip", e);
-	CHECK(pmm_eq_parse("x") == -1 && pmm_eq_parse("XY") == -1 && pmm_eq_parse("") == -1 &&
-		      pmm_eq_parse(NULL) == -1 && pmm_eq_parse("?") == -1,
+		CHECK(pmm_term_eq_parse(pmm_term_eq_name(e)) == e, "equation %d round trip", e);
+	CHECK(pmm_term_eq_parse("x") == -1 && pmm_term_eq_parse("XY") == -1 && pmm_term_eq_parse("") == -1 &&
+		      pmm_term_eq_parse(NULL) == -1 && pmm_term_eq_parse("?") == -1,
 	      "not equations");
 }
 

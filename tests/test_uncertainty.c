@@ -1,5 +1,5 @@
 /* The uncertainty of the derivatives (docs/uncertainty.md §4):
- * - the run log hook reproduces pmm_analyse_run bit for bit, and the refit
+ * - the run log hook reproduces pmm_analysis_run bit for bit, and the refit
  *   on the fit's own results gives the fit's values;
  * - each input on its own moves the derivatives as a hand calculation says
  *   (on the deep-water conditions of the shipped campaign)
@@ -53,24 +53,24 @@ static void test_run_log(const pmm_campaign *c, const pmm_campaign_fit *f)
 		pmm_error e;
 		pmm_run_log *log = NULL;
 		pmm_run_result a, b;
-		CHECK(pmm_run_log_read(c, &c->run[i], &log, &e) == PMM_OK, "%s", e.text);
-		CHECK(pmm_analyse_run_log(c, &c->run[i], log, NULL, &a, &e) == PMM_OK, "%s", e.text);
-		CHECK(!memcmp(&a, &f->run[i], sizeof a), "run %s: the in-memory analysis is pmm_analyse_run's",
+		CHECK(pmm_analysis_log_read(c, &c->run[i], &log, &e) == PMM_OK, "%s", e.text);
+		CHECK(pmm_analysis_run_log(c, &c->run[i], log, NULL, &a, &e) == PMM_OK, "%s", e.text);
+		CHECK(!memcmp(&a, &f->run[i], sizeof a), "run %s: the in-memory analysis is pmm_analysis_run's",
 		      c->run[i].id);
 		pmm_run_perturbation p = {0};
 		p.omega = f->run[i].omega;
-		CHECK(pmm_analyse_run_log(c, &c->run[i], log, &p, &b, &e) == PMM_OK, "%s", e.text);
+		CHECK(pmm_analysis_run_log(c, &c->run[i], log, &p, &b, &e) == PMM_OK, "%s", e.text);
 		if (pmm_mode_is_dynamic(c->run[i].mode))
 			CHECK(b.Y.in == a.Y.in && b.N.out == a.N.out && b.omega == a.omega,
 			      "run %s: the measured frequency given = searched", c->run[i].id);
-		pmm_run_log_free(log);
+		pmm_analysis_log_free(log);
 	}
 }
 
 static void test_refit(const pmm_campaign *c, const pmm_campaign_fit *f)
 {
 	pmm_campaign_fit_opts o;
-	pmm_campaign_fit_defaults(&o);
+	pmm_campaign_fit_default(&o);
 	pmm_error e;
 	for (size_t k = 0; k < f->ncond; k++) {
 		size_t n = pmm_campaign_fit_ncoef(f, k);
@@ -82,7 +82,7 @@ static void test_refit(const pmm_campaign *c, const pmm_campaign_fit *f)
 		for (int eq = 0; eq < 3; eq++)
 			for (int s = 0; s < fc->nstage[eq]; s++) {
 				const pmm_fit_stage *fs = &fc->stage[eq][s];
-				const pmm_regress_result *r = pmm_fit_stage_result(fs);
+				const pmm_regress_result *r = pmm_campaign_fit_stage_result(fs);
 				for (size_t j = 0, idx = 0; j < fs->design->p; j++)
 					if (fs->chosen[j]) {
 						CHECK_NEAR(b[q], r->coef[idx].value, 1e-9 * fabs(r->coef[idx].value) + 1e-13);
@@ -93,20 +93,20 @@ static void test_refit(const pmm_campaign *c, const pmm_campaign_fit *f)
 		CHECK(q == n, "%zu of %zu", q, n);
 		/* a run changed and put back: the cached rows give the same */
 		pmm_fit_rows *rw = NULL;
-		CHECK(pmm_fit_rows_new(c, &o, f, k, f->run, &rw, &e) == PMM_OK, "%s", e.text);
+		CHECK(pmm_campaign_fit_rows_new(c, &o, f, k, f->run, &rw, &e) == PMM_OK, "%s", e.text);
 		for (size_t i = 0; i < c->nrun; i++)
 			if (!f->run[i].flags && pmm_mode_is_dynamic(f->run[i].mode) &&
-			    pmm_run_in_condition(&f->run[i], fc->h_t, fc->fn)) {
+			    pmm_condition_has_run(&f->run[i], fc->h_T, fc->Fn)) {
 				pmm_run_result r2 = f->run[i];
 				r2.yaw_amp *= 2;
 				r2.motion.sway.a[1] *= 1.5;
-				pmm_fit_rows_update(rw, &r2, i);
-				pmm_fit_rows_restore(rw, i);
+				pmm_campaign_fit_rows_update(rw, &r2, i);
+				pmm_campaign_fit_rows_restore(rw, i);
 				break;
 			}
-		CHECK(pmm_fit_rows_solve(rw, f->run, b2, &e) == PMM_OK, "%s", e.text);
+		CHECK(pmm_campaign_fit_rows_solve(rw, f->run, b2, &e) == PMM_OK, "%s", e.text);
 		CHECK(!memcmp(b, b2, n * sizeof *b), "cached rows = refit, condition %zu", k);
-		pmm_fit_rows_free(rw);
+		pmm_campaign_fit_rows_free(rw);
 		free(b);
 		free(b2);
 	}
@@ -117,9 +117,9 @@ static void test_refit(const pmm_campaign *c, const pmm_campaign_fit *f)
 static pmm_unc_result *run_spec(const pmm_campaign *c, const pmm_unc_spec *sp, size_t ndraws)
 {
 	pmm_campaign_fit_opts fo;
-	pmm_campaign_fit_defaults(&fo);
+	pmm_campaign_fit_default(&fo);
 	pmm_unc_opts o;
-	pmm_unc_opts_defaults(&o);
+	pmm_unc_opts_default(&o);
 	o.ndraws = ndraws;
 	o.nthreads = 2;
 	pmm_unc_result *r = NULL;
@@ -155,7 +155,7 @@ static void test_hand(const pmm_campaign *c)
 	/* every input on its own: each is moved alone by the linear method, so
 	 * one computation with all of them gives each one's contribution */
 	pmm_unc_spec sp;
-	pmm_unc_spec_init(&sp);
+	pmm_unc_spec_default(&sp);
 	sp.in[PMM_UNC_SPEED] = (pmm_unc_input){.set = 1, .u = 0.01, .basis = PMM_UNC_OF_READING};
 	sp.in[PMM_UNC_LPP] = (pmm_unc_input){.set = 1, .u = 0.01, .basis = PMM_UNC_OF_READING};
 	sp.in[PMM_UNC_Y] = (pmm_unc_input){.set = 1, .u = 0.01, .basis = PMM_UNC_OF_READING};
@@ -236,7 +236,7 @@ static void test_hand(const pmm_campaign *c)
 static void test_regression_only(const pmm_campaign *c)
 {
 	pmm_unc_spec sp;
-	pmm_unc_spec_init(&sp);
+	pmm_unc_spec_default(&sp);
 	pmm_unc_result *r = run_spec(c, &sp, 0);
 	if (!r)
 		return;
@@ -284,21 +284,21 @@ static void test_water_and_spec(void)
 {
 	double rho, d;
 	/* UNESCO 1981 / ITTC 7.5-02-01-03: fresh 15 C 999.1026, 20 C 998.2063; sea (35 g/kg) 15 C 1025.9728 */
-	CHECK(pmm_water_density(15, 0, &rho, &d) == PMM_OK, "fresh");
+	CHECK(pmm_unc_water_density(15, 0, &rho, &d) == PMM_OK, "fresh");
 	CHECK_NEAR(rho, 999.1026, 0.01);
 	CHECK_NEAR(d, -0.1510, 0.002);
-	pmm_water_density(20, 0, &rho, NULL);
+	pmm_unc_water_density(20, 0, &rho, NULL);
 	CHECK_NEAR(rho, 998.2063, 0.01);
-	pmm_water_density(15, 35, &rho, &d);
+	pmm_unc_water_density(15, 35, &rho, &d);
 	CHECK_NEAR(rho, 1025.9728, 0.01);
 	double r1, r2;
-	pmm_water_density(14.999, 35, &r1, NULL);
-	pmm_water_density(15.001, 35, &r2, NULL);
+	pmm_unc_water_density(14.999, 35, &r1, NULL);
+	pmm_unc_water_density(15.001, 35, &r2, NULL);
 	CHECK_NEAR(d, (r2 - r1) / 0.002, 1e-5);
-	CHECK(pmm_water_density(45, 0, &rho, NULL) == PMM_ERANGE, "outside the table");
+	CHECK(pmm_unc_water_density(45, 0, &rho, NULL) == PMM_ERANGE, "outside the table");
 
 	pmm_unc_spec s;
-	pmm_unc_spec_init(&s);
+	pmm_unc_spec_default(&s);
 	pmm_error e;
 	CHECK(pmm_unc_spec_set(&s, "Y", "0.25 % of reading, rectangular, per run", "f", 3, &e) == PMM_OK, "%s", e.text);
 	CHECK(s.in[PMM_UNC_Y].basis == PMM_UNC_OF_READING && s.in[PMM_UNC_Y].u == 0.0025 &&
@@ -330,23 +330,23 @@ static void test_water_and_spec(void)
 static void test_repeats(const pmm_campaign *c)
 {
 	pmm_repeat_tol t;
-	pmm_repeat_tol_default(&t);
+	pmm_repeats_tol_default(&t);
 	pmm_run a = c->run[0], b = a;
-	CHECK(pmm_runs_repeat(&a, &b, &t), "a run repeats itself");
+	CHECK(pmm_repeats_match(&a, &b, &t), "a run repeats itself");
 	b.speed *= 1.004;
 	b.drift += 0.05 * DEG;
-	CHECK(pmm_runs_repeat(&a, &b, &t), "within the tolerances");
+	CHECK(pmm_repeats_match(&a, &b, &t), "within the tolerances");
 	b.drift += 0.1 * DEG;
-	CHECK(!pmm_runs_repeat(&a, &b, &t), "drift off by 0.15 deg");
+	CHECK(!pmm_repeats_match(&a, &b, &t), "drift off by 0.15 deg");
 	snprintf(a.repeat, sizeof a.repeat, "p1");
 	snprintf(b.repeat, sizeof b.repeat, "p1");
-	CHECK(pmm_runs_repeat(&a, &b, &t), "marked in the runs list: the mark decides");
+	CHECK(pmm_repeats_match(&a, &b, &t), "marked in the runs list: the mark decides");
 	b = a;
 	snprintf(b.repeat, sizeof b.repeat, "p2");
-	CHECK(!pmm_runs_repeat(&a, &b, &t), "another mark");
+	CHECK(!pmm_repeats_match(&a, &b, &t), "another mark");
 	b.mode = 'B';
 	snprintf(b.repeat, sizeof b.repeat, "p1");
-	CHECK(!pmm_runs_repeat(&a, &b, &t), "a mark across modes");
+	CHECK(!pmm_repeats_match(&a, &b, &t), "a mark across modes");
 	size_t *g = malloc(c->nrun * sizeof *g);
 	CHECK(pmm_repeats_find(c, &t, NULL, g) == 0, "the shipped campaign has no repeats");
 	free(g);
@@ -362,12 +362,12 @@ int main(void)
 	/* the deep-water conditions only: a third of the cost, every mode */
 	size_t keep = 0;
 	for (size_t i = 0; c && i < c->nrun; i++)
-		if (c->run[i].h_t > 10)
+		if (c->run[i].h_T > 10)
 			c->run[keep++] = c->run[i];
 	if (c)
 		c->nrun = keep;
 	pmm_campaign_fit_opts o;
-	pmm_campaign_fit_defaults(&o);
+	pmm_campaign_fit_default(&o);
 	pmm_campaign_fit *f = NULL;
 	CHECK(pmm_campaign_fit_run(c, &o, &f, &e) == PMM_OK, "%s", e.text);
 	if (c && f) {

@@ -43,7 +43,7 @@ static const double truth[2][4] = {{-2000e-5, -1700e-5, 800e-5, -90e-5}, {-900e-
 
 static pmm_model *linear_model(void)
 {
-	pmm_model *m = pmm_model_alloc();
+	pmm_model *m = pmm_model_new();
 	size_t c;
 	pmm_model_add_condition(m, 11.9, 0.0655, PMM_REGIME_AHEAD, &c);
 	pmm_model_set_speed(m, c, U0, PMM_SOURCE_GIVEN, NULL, 0);
@@ -66,11 +66,11 @@ static void list(pmm_synth_list *l, const double *v, size_t n)
 
 static void plan(pmm_synth_plan *p, uint64_t seed)
 {
-	pmm_synth_plan_init(p);
+	pmm_synth_plan_default(p);
 	snprintf(p->name, sizeof p->name, "coverage");
 	p->ship = (pmm_ship){.lpp = 8.125, .beam = 1.325, .draught = 0.545, .mass = 4875.7, .kzz = 2.03125,
 			     .scale = 40};
-	pmm_water_density(T_WATER, 0, &p->ship.rho, NULL);
+	pmm_unc_water_density(T_WATER, 0, &p->ship.rho, NULL);
 	p->all_depths = 1;
 	p->speed = U0;
 	p->rate = 4;
@@ -118,7 +118,7 @@ static double draw(pmm_mc_rng *r, const pmm_unc_input *in)
 
 static void stated(pmm_unc_spec *sp)
 {
-	pmm_unc_spec_init(sp);
+	pmm_unc_spec_default(sp);
 	sp->present = 1;
 	const struct {
 		int id;
@@ -159,9 +159,9 @@ static void test_repeats(const pmm_model *m, pmm_synth_plan *p, const pmm_campai
 	if (!c)
 		return;
 	pmm_unc_spec sp;
-	pmm_unc_spec_init(&sp);
+	pmm_unc_spec_default(&sp);
 	pmm_unc_opts o;
-	pmm_unc_opts_defaults(&o);
+	pmm_unc_opts_default(&o);
 	o.ndraws = 0;
 	pmm_unc_result *r = NULL;
 	CHECK(pmm_uncertainty_run(c, &sp, fo, &o, &r, &e) == PMM_OK, "%s", e.text);
@@ -210,7 +210,7 @@ int main(void)
 	pmm_unc_spec sp;
 	stated(&sp);
 	pmm_campaign_fit_opts fo;
-	pmm_campaign_fit_defaults(&fo);
+	pmm_campaign_fit_default(&fo);
 	fo.sel.method = PMM_SELECT_NONE;
 	pmm_term tx[1], ty[4];
 	pmm_term_parse("0", &tx[0], NULL);
@@ -244,10 +244,10 @@ int main(void)
 		calibrate(c, PMM_CH_SWAY, "y", 1 + draw(&rng, &sp.in[PMM_UNC_SWAY_AMP]));
 		c->ship.mass *= 1 + draw(&rng, &sp.in[PMM_UNC_MASS]);
 		sp.temperature = T_WATER + draw(&rng, &sp.in[PMM_UNC_TEMPERATURE]);
-		pmm_water_density(sp.temperature, 0, &c->ship.rho, NULL);
+		pmm_unc_water_density(sp.temperature, 0, &c->ship.rho, NULL);
 
 		pmm_unc_opts o;
-		pmm_unc_opts_defaults(&o);
+		pmm_unc_opts_default(&o);
 		o.ndraws = rep == 0 ? 200 : 0;
 		pmm_unc_result *r = NULL;
 		st = pmm_uncertainty_run(c, &sp, &fo, &o, &r, &e);

@@ -29,7 +29,7 @@ int pmm_cli_report(const char *cmd, int status, const pmm_error *err)
 	if (err && err->code != PMM_OK)
 		pmm_error_format(err, buf, sizeof buf);
 	else
-		snprintf(buf, sizeof buf, "%s", pmm_strerror(status));
+		snprintf(buf, sizeof buf, "%s", pmm_error_string(status));
 	fprintf(stderr, "pmm %s: %s\n", cmd, buf);
 	switch (status) {
 	case PMM_EINVAL:
@@ -160,7 +160,7 @@ void pmm_cli_run_notes(const char *cmd, const pmm_run_result *res, size_t n)
 		if (res[i].quality[0]) {
 			char flags[160];
 			fprintf(stderr, "pmm %s: run '%s' flagged %s: %s\n", cmd, res[i].id,
-				pmm_flags_text(res[i].flags, flags, sizeof flags), res[i].quality);
+				pmm_analysis_flags_text(res[i].flags, flags, sizeof flags), res[i].quality);
 		}
 	for (size_t i = 0; i < n; i++) {
 		if (!res[i].note[0])

@@ -74,7 +74,7 @@ static void csv_item(const pmm_check_run *cr, const char *item, const char *colu
 	csv_text(r->id);
 	putchar(',');
 	csv_text(r->file);
-	printf(",%c,%.17g,", r->mode, r->h_t);
+	printf(",%c,%.17g,", r->mode, r->h_T);
 	csv_text(item);
 	putchar(',');
 	csv_text(column ? column : "");
@@ -105,7 +105,7 @@ static void csv_report(const pmm_check_report *rep)
 			if (ch->field <= 0 && !ch->derived)
 				continue;
 			char item[48];
-			snprintf(item, sizeof item, "channel %s", pmm_channel_key(id));
+			snprintf(item, sizeof item, "channel %s", pmm_campaign_channel_key(id));
 			csv_item(cr, item, ch->column, ch->unit, ch->unit_from, ch->factor, ch->field, NULL);
 		}
 		if (cr->nrow) {
@@ -123,7 +123,7 @@ static void csv_report(const pmm_check_report *rep)
 		if (cr->analysed) {
 			char flags[160];
 			csv_item(cr, "flags", NULL, NULL, NULL, NAN, (double)cr->flags,
-				 pmm_flags_text(cr->flags, flags, sizeof flags));
+				 pmm_analysis_flags_text(cr->flags, flags, sizeof flags));
 		}
 		for (size_t k = 0; k < cr->nwarning; k++)
 			csv_item(cr, "warning", NULL, NULL, NULL, NAN, NAN, cr->warning[k]);
@@ -150,10 +150,10 @@ static void people_report(const pmm_campaign *c, const pmm_check_report *rep, in
 		if (md) {
 			printf("## run %s: %s\n\n", r->id, verdict);
 			printf("- file: `%s`\n- mode %c (%s), h/T %g, speed %.6g m/s (Fn %.4f)", file, r->mode,
-			       pmm_mode_name(r->mode), r->h_t, r->speed, r->speed / sqrt(G_ACCEL * c->ship.lpp));
+			       pmm_mode_name(r->mode), r->h_T, r->speed, r->speed / sqrt(G_ACCEL * c->ship.lpp));
 		} else {
 			printf("\nrun %s: %s\n  file %s\n  mode %c (%s), h/T %g, speed %.6g m/s (Fn %.4f)", r->id,
-			       verdict, file, r->mode, pmm_mode_name(r->mode), r->h_t, r->speed,
+			       verdict, file, r->mode, pmm_mode_name(r->mode), r->h_T, r->speed,
 			       r->speed / sqrt(G_ACCEL * c->ship.lpp));
 		}
 		if (pmm_mode_is_dynamic(r->mode))
@@ -190,10 +190,10 @@ static void people_report(const pmm_campaign *c, const pmm_check_report *rep, in
 			snprintf(field, sizeof field, ch->derived ? "-" : "%d", ch->field);
 			const char *by = ch->found_by;
 			if (md)
-				printf("| %s | `%s` | %s | %s | %s | %.9g | %s |\n", pmm_channel_key(id), ch->column,
+				printf("| %s | `%s` | %s | %s | %s | %.9g | %s |\n", pmm_campaign_channel_key(id), ch->column,
 				       field, ch->unit, ch->unit_from, ch->factor, by);
 			else
-				printf("  %-14s %-22s %5s  %-8s %-13s %-14.9g %s\n", pmm_channel_key(id), ch->column,
+				printf("  %-14s %-22s %5s  %-8s %-13s %-14.9g %s\n", pmm_campaign_channel_key(id), ch->column,
 				       field, ch->unit, ch->unit_from, ch->factor, by);
 		}
 		if (any && md)
@@ -214,7 +214,7 @@ static void people_report(const pmm_campaign *c, const pmm_check_report *rep, in
 			printf(md ? "- preprocessing: %s\n" : "  preprocessing: %s\n", cr->note);
 		if (cr->analysed) {
 			char flags[160];
-			printf(md ? "- analysis: %s\n" : "  analysis: %s\n", pmm_flags_text(cr->flags, flags, sizeof flags));
+			printf(md ? "- analysis: %s\n" : "  analysis: %s\n", pmm_analysis_flags_text(cr->flags, flags, sizeof flags));
 		}
 		for (size_t k = 0; k < cr->nwarning; k++)
 			printf(md ? "- **warning**: %s\n" : "  warning: %s\n", cr->warning[k]);

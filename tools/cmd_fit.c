@@ -121,7 +121,7 @@ struct opts {
 	pmm_report_opts rep;
 	int rows;            /* 'h' harmonic, 'r' rebuilt, 's' samples */
 	int K;
-	double h_t;          /* NAN: all */
+	double h_T;          /* NAN: all */
 	const char *condition; /* --condition NAME or h/T,Fn: only that one */
 	char *force_in[MAXTERMS], *force_out[MAXTERMS];
 	int nin, nout;
@@ -227,7 +227,7 @@ static int equation_option(int ch, struct opts *o)
 	long k;
 	switch (ch) {
 	case 'e':
-		if ((o->eq = pmm_eq_parse(optarg)) < 0)
+		if ((o->eq = pmm_term_eq_parse(optarg)) < 0)
 			return pmm_cli_usage_error("fit", "unknown equation '%s' (X, Y or N)", optarg);
 		return 0;
 	case 'm':
@@ -242,7 +242,7 @@ static int equation_option(int ch, struct opts *o)
 		o->terms = optarg;
 		return 0;
 	case OPT_HT:
-		if (pmm_cli_parse_double(optarg, &o->h_t) || !(o->h_t > 1))
+		if (pmm_cli_parse_double(optarg, &o->h_T) || !(o->h_T > 1))
 			return pmm_cli_usage_error("fit", "expected h/T > 1, found '%s'", optarg);
 		return 0;
 	case OPT_COND:
@@ -295,7 +295,7 @@ static int io_option(int ch, struct opts *o)
 /* --table: the options that apply to a table fit. */
 static int check_table_args(int argc, struct opts *o)
 {
-	if (o->all || o->eq >= 0 || o->modes[0] || !isnan(o->h_t) || o->output || o->condition)
+	if (o->all || o->eq >= 0 || o->modes[0] || !isnan(o->h_T) || o->output || o->condition)
 		return pmm_cli_usage_error("fit", "--table fits one table: --all, --equation, --mode, --h-t, "
 						  "--condition and --output do not apply");
 	if (!o->response || !o->terms)
@@ -317,7 +317,7 @@ static int check_campaign_args(int argc, const struct opts *o)
 	if (o->all && o->write_rows)
 		return pmm_cli_usage_error("fit", "--write-rows goes with a single-equation fit (--all: "
 						  "-o DIR writes every stage's table)");
-	if (o->condition && !isnan(o->h_t))
+	if (o->condition && !isnan(o->h_T))
 		return pmm_cli_usage_error("fit", "--condition and --h-t both select conditions: give one");
 	if (!o->all && o->eq < 0)
 		return pmm_cli_usage_error("fit", "--equation X, Y or N is required (or --all)");
@@ -374,7 +374,7 @@ static int candidate_terms(const struct opts *o, pmm_term *terms, size_t *p)
 	pmm_error e = {0};
 	*p = 0;
 	if (o->terms) {
-		int st = pmm_terms_parse_list(o->terms, terms, MAXTERMS, p, &e);
+		int st = pmm_structure_parse_terms(o->terms, terms, MAXTERMS, p, &e);
 		if (st != PMM_OK) {
 			fprintf(stderr, "pmm fit: --terms, column %ld: %s\n", e.column, e.text);
 			return PMM_EXIT_USAGE;
@@ -419,7 +419,7 @@ static int term_index(const pmm_design *d, const char *s, const char *what)
 }
 
 struct condition {
-	double h_t, fn;
+	double h_T, Fn;
 	char label[PMM_NAME_MAX + 40]; /* pmm_condition_label */
 	const pmm_campaign *c;
 };
@@ -430,7 +430,7 @@ struct condition {
 
 /* --condition NAME or h/T,Fn: the key of the campaign's condition it
  * names; 0, or PMM_EXIT_USAGE with the campaign's conditions listed. */
-static int resolve_condition(const pmm_campaign *c, const char *arg, double *h_t, double *fn)
+static int resolve_condition(const pmm_campaign *c, const char *arg, double *h_T, double *fn)
 {
 	const char *comma = strchr(arg, ',');
 	const pmm_test_condition *t = NULL;
@@ -448,8 +448,8 @@ static int resolve_condition(const pmm_campaign *c, const char *arg, double *h_t
 				t = &c->cond[k];
 	}
 	if (t && t->nrun) {
-		*h_t = round(t->h_t * 100) / 100;
-		*fn = t->fn;
+		*h_T = round(t->h_T * 100) / 100;
+		*fn = t->Fn;
 		return 0;
 	}
 	fprintf(stderr, "pmm fit: --condition '%s': no such condition with runs in %s; its conditions:", arg,
@@ -458,7 +458,7 @@ static int resolve_condition(const pmm_campaign *c, const char *arg, double *h_t
 		char l[200];
 		if (c->cond[k].nrun)
 			fprintf(stderr, "%s %s", k ? ";" : "",
-				pmm_condition_label(c, round(c->cond[k].h_t * 100) / 100, c->cond[k].fn, l, sizeof l));
+				pmm_condition_label(c, round(c->cond[k].h_T * 100) / 100, c->cond[k].Fn, l, sizeof l));
 	}
 	fprintf(stderr, " (a name, or h/T,Fn as printed)\n");
 	return PMM_EXIT_USAGE;
@@ -466,7 +466,7 @@ static int resolve_condition(const pmm_campaign *c, const char *arg, double *h_t
 
 static int same_condition(const pmm_run_result *r, const struct condition *c)
 {
-	return pmm_run_in_condition(r, c->h_t, c->fn);
+	return pmm_condition_has_run(r, c->h_T, c->Fn);
 }
 
 /* Selects the terms of design d (with the forced terms of o), prints its
@@ -561,18 +561,18 @@ static int fit_condition(const pmm_campaign *c, const pmm_run_result *res, size_
 			 const struct condition *cond, const pmm_term *terms, size_t p,
 			 const struct opts *o)
 {
-	pmm_design *d = pmm_design_alloc(o->eq, terms, p);
+	pmm_design *d = pmm_design_new(o->eq, terms, p);
 	if (!d)
 		return PMM_EXIT_FAIL;
 	pmm_error err = {0};
 	pmm_rows_opts ro;
-	pmm_rows_defaults(&ro);
+	pmm_design_rows_default(&ro);
 	ro.kind = o->rows == 'h' ? PMM_ROWS_HARMONIC : o->rows == 'r' ? PMM_ROWS_REBUILT : PMM_ROWS_SAMPLES;
 	ro.K = o->K;
 	ro.modes = o->modes;
 	size_t nruns = 0;
 	int K_used = 0;
-	int st = pmm_design_add_runs(d, c, res, nres, cond->h_t, cond->fn, &ro, &nruns, &K_used, &err);
+	int st = pmm_design_add_runs(d, c, res, nres, cond->h_T, cond->Fn, &ro, &nruns, &K_used, &err);
 	if (st != PMM_OK) {
 		pmm_design_free(d);
 		return pmm_cli_report("fit", st, &err);
@@ -580,18 +580,18 @@ static int fit_condition(const pmm_campaign *c, const pmm_run_result *res, size_
 	if (K_used && K_used < o->K && o->rows != 's')
 		fprintf(stderr, "pmm fit: %s: runs analysed with %d harmonics: their rows use %d "
 				"(not -k %d)\n", cond->label, K_used, K_used, o->K);
-	const pmm_test_condition *tc = pmm_condition_find(cond->c, cond->h_t, cond->fn);
+	const pmm_test_condition *tc = pmm_condition_find(cond->c, cond->h_T, cond->Fn);
 	char title[400], kn[100], kv[200], h[PMM_REAL_TEXT_MAX], f[PMM_REAL_TEXT_MAX];
 	snprintf(title, sizeof title, "Table 2: equation %c, mode %s, %s%s%sh/T %g, Fn %.4f: %zu runs, %zu rows",
 		 "XYN"[o->eq], o->modes, tc && tc->name[0] ? "condition " : "", tc && tc->name[0] ? tc->name : "",
-		 tc && tc->name[0] ? ", " : "", cond->h_t, cond->fn, nruns, d->n);
+		 tc && tc->name[0] ? ", " : "", cond->h_T, cond->Fn, nruns, d->n);
 	pmm_condition_span span;
-	pmm_condition_span_of(res, nres, cond->h_t, cond->fn, &span);
+	pmm_condition_span_of(res, nres, cond->h_T, cond->Fn, &span);
 	char lacks[400];
 	pmm_condition_lacks(&span, o->eq, terms, p, 1, 1, lacks, sizeof lacks);
 	snprintf(kn, sizeof kn, "equation,modes,h_T,Fn");
-	snprintf(kv, sizeof kv, "%c,%s,%s,%s", "XYN"[o->eq], o->modes, pmm_report_real(h, sizeof h, cond->h_t),
-		 pmm_report_real(f, sizeof f, cond->fn));
+	snprintf(kv, sizeof kv, "%c,%s,%s,%s", "XYN"[o->eq], o->modes, pmm_number_text(h, sizeof h, cond->h_T),
+		 pmm_number_text(f, sizeof f, cond->Fn));
 	const char *rows = o->rows == 'h' ? "steady means and harmonic components"
 			   : o->rows == 'r' ? "rebuilt time rows" : "logged samples";
 	/* the repeat runs among the condition's rows (time rows are not pooled) */
@@ -604,7 +604,7 @@ static int fit_condition(const pmm_campaign *c, const pmm_run_result *res, size_
 		return PMM_EXIT_FAIL;
 	}
 	for (size_t k = 0; k < nres; k++)
-		use[k] = !res[k].flags && pmm_run_in_condition(&res[k], cond->h_t, cond->fn) &&
+		use[k] = !res[k].flags && pmm_condition_has_run(&res[k], cond->h_T, cond->Fn) &&
 			 strchr(o->modes, res[k].mode);
 	int nrep = pmm_repeat_labels(c, res, nres, use, label) > 0;
 	int code = select_and_report(d, c, res, title, rows, kn, kv, lacks, o, nres, nrep ? label : NULL);
@@ -697,7 +697,7 @@ static int write_atomic(const char *path, int (*write)(FILE *, const void *), co
 		st = PMM_EIO;
 	if (st != PMM_OK) {
 		remove(tmp);
-		return pmm_error_set(err, st, path, 0, 0, "cannot write the file (%s)", pmm_strerror(st));
+		return pmm_error_set(err, st, path, 0, 0, "cannot write the file (%s)", pmm_error_string(st));
 	}
 	return PMM_OK;
 }
@@ -714,7 +714,7 @@ static int write_coefficients(FILE *out, const void *ctx)
 {
 	const struct all_out *a = ctx;
 	pmm_report_opts ro;
-	pmm_report_defaults(&ro);
+	pmm_report_default(&ro);
 	ro.format = PMM_REPORT_CSV;
 	return pmm_report_coefficients(out, a->f->model, a->eq, PMM_TABLE_VALUES, &ro);
 }
@@ -723,7 +723,7 @@ static int write_stages(FILE *out, const void *ctx)
 {
 	const struct all_out *a = ctx;
 	pmm_report_opts ro;
-	pmm_report_defaults(&ro);
+	pmm_report_default(&ro);
 	ro.format = PMM_REPORT_CSV;
 	ro.key_names = "equation,h_T,Fn,stage";
 	int st = PMM_OK;
@@ -732,8 +732,8 @@ static int write_stages(FILE *out, const void *ctx)
 			for (int s = 0; s < a->f->cond[k].nstage[eq] && st == PMM_OK; s++) {
 				const pmm_fit_stage *sg = &a->f->cond[k].stage[eq][s];
 				char kv[160], h[PMM_REAL_TEXT_MAX], fn[PMM_REAL_TEXT_MAX];
-				snprintf(kv, sizeof kv, "%c,%s,%s,%s", "XYN"[eq], pmm_report_real(h, sizeof h, a->f->cond[k].h_t),
-					 pmm_report_real(fn, sizeof fn, a->f->cond[k].fn), sg->name);
+				snprintf(kv, sizeof kv, "%c,%s,%s,%s", "XYN"[eq], pmm_number_text(h, sizeof h, a->f->cond[k].h_T),
+					 pmm_number_text(fn, sizeof fn, a->f->cond[k].Fn), sg->name);
 				ro.key_values = kv;
 				if (sg->sel)
 					st = pmm_report_table2(out, sg->design, sg->sel, &ro);
@@ -748,9 +748,9 @@ static int write_left_out(FILE *out, const void *ctx)
 	fputs("run,flags\n", out);
 	for (size_t i = 0; i < a->f->nleft; i++) {
 		char flags[128];
-		pmm_report_put_field(out, a->f->left[i].id);
+		pmm_number_put_field(out, a->f->left[i].id);
 		fputc(',', out);
-		pmm_report_put_field(out, pmm_flags_text(a->f->left[i].flags, flags, sizeof flags));
+		pmm_number_put_field(out, pmm_analysis_flags_text(a->f->left[i].flags, flags, sizeof flags));
 		fputc('\n', out);
 	}
 	return ferror(out) ? PMM_EIO : PMM_OK;
@@ -884,7 +884,7 @@ static void print_conditions(void *user, const pmm_campaign_fit *f)
 static int fit_all(const pmm_campaign *c, const struct opts *o)
 {
 	pmm_campaign_fit_opts fo;
-	pmm_campaign_fit_defaults(&fo);
+	pmm_campaign_fit_default(&fo);
 	fo.procedure = o->procedure;
 	fo.nthreads = o->nthreads;
 	fo.sel = o->sel;
@@ -903,7 +903,7 @@ static int fit_all(const pmm_campaign *c, const struct opts *o)
 			continue;
 		pmm_error e = {0};
 		size_t n;
-		if (pmm_terms_parse_list(o->eq_terms[eq], terms[eq], MAXTERMS, &n, &e) != PMM_OK) {
+		if (pmm_structure_parse_terms(o->eq_terms[eq], terms[eq], MAXTERMS, &n, &e) != PMM_OK) {
 			fprintf(stderr, "pmm fit: --%c-terms, column %ld: %s\n", "xyn"[eq], e.column, e.text);
 			return PMM_EXIT_USAGE;
 		}
@@ -911,7 +911,7 @@ static int fit_all(const pmm_campaign *c, const struct opts *o)
 		fo.nterms[eq] = n;
 	}
 	if (o->condition) {
-		int code = resolve_condition(c, o->condition, &fo.h_t, &fo.fn);
+		int code = resolve_condition(c, o->condition, &fo.h_T, &fo.Fn);
 		if (code)
 			return code;
 		fo.one = 1;
@@ -933,7 +933,7 @@ static int fit_all(const pmm_campaign *c, const struct opts *o)
 	for (size_t i = 0; i < f->nleft; i++) {
 		char flags[128];
 		fprintf(stderr, "pmm fit: run '%s' left out: flagged %s by the harmonic analysis\n", f->left[i].id,
-			pmm_flags_text(f->left[i].flags, flags, sizeof flags));
+			pmm_analysis_flags_text(f->left[i].flags, flags, sizeof flags));
 	}
 	int code = PMM_EXIT_OK;
 	for (int eq = 0; eq < 3 && code == PMM_EXIT_OK; eq++) {
@@ -961,7 +961,7 @@ static int fit_all(const pmm_campaign *c, const struct opts *o)
 				const pmm_fit_stage *sg = &f->cond[k].stage[eq][s];
 				char title[200];
 				snprintf(title, sizeof title, "Table 2: equation %c, %s stage, h/T %g, Fn %.4f, %zu rows",
-					 "XYN"[eq], sg->name, f->cond[k].h_t, f->cond[k].fn, sg->design->n);
+					 "XYN"[eq], sg->name, f->cond[k].h_T, f->cond[k].Fn, sg->design->n);
 				pmm_report_opts r2 = o->rep;
 				r2.title = title;
 				if (pmm_report_table2(stdout, sg->design, sg->sel, &r2) != PMM_OK)
@@ -986,9 +986,9 @@ static int fit_main(int argc, char **argv, struct opts *o);
 
 int cmd_fit(int argc, char **argv)
 {
-	struct opts o = {.eq = -1, .rows = 'h', .K = 1, .h_t = NAN, .nthreads = pmm_online_cores()};
-	pmm_select_defaults(&o.sel);
-	pmm_report_defaults(&o.rep);
+	struct opts o = {.eq = -1, .rows = 'h', .K = 1, .h_T = NAN, .nthreads = pmm_parallel_cores()};
+	pmm_select_default(&o.sel);
+	pmm_report_default(&o.rep);
 	int st = parse_args(argc, argv, &o);
 	if (st != 0)
 		return st < 0 ? pmm_cli_flush_stdout() : st;
@@ -1057,11 +1057,11 @@ static int fit_main(int argc, char **argv, struct opts *op)
 		code = resolve_condition(c, o.condition, &h_one, &fn_one);
 	for (size_t i = 0; code == PMM_EXIT_OK && i < c->nrun; i++) {
 		const pmm_run *r = &c->run[i];
-		want[i] = strchr(o.modes, r->mode) && (isnan(o.h_t) || fabs(r->h_t - o.h_t) <= 0.005);
+		want[i] = strchr(o.modes, r->mode) && (isnan(o.h_T) || fabs(r->h_T - o.h_T) <= 0.005);
 	}
 	if (code == PMM_EXIT_OK) {
 		pmm_run_batch b = {.want = want, .nthreads = o.nthreads, .res = res};
-		if ((st = pmm_analyse_runs(c, &b, &err)) != PMM_OK)
+		if ((st = pmm_analysis_runs(c, &b, &err)) != PMM_OK)
 			code = pmm_cli_report("fit", st, &err);
 		else
 			pmm_cli_run_notes("fit", res, c->nrun);
@@ -1075,13 +1075,13 @@ static int fit_main(int argc, char **argv, struct opts *op)
 		if (res[nres].flags) {
 			char f[128];
 			fprintf(stderr, "pmm fit: run '%s' left out: flagged %s by the harmonic analysis\n",
-				r->id, pmm_flags_text(res[nres].flags, f, sizeof f));
+				r->id, pmm_analysis_flags_text(res[nres].flags, f, sizeof f));
 		}
-		if (!isnan(h_one) && !pmm_run_in_condition(&res[nres], h_one, fn_one))
+		if (!isnan(h_one) && !pmm_condition_has_run(&res[nres], h_one, fn_one))
 			continue;
 		struct condition here = {.c = c};
-		pmm_run_condition(&res[nres], &here.h_t, &here.fn);
-		pmm_condition_label(c, here.h_t, here.fn, here.label, sizeof here.label);
+		pmm_condition_of_run(&res[nres], &here.h_T, &here.Fn);
+		pmm_condition_label(c, here.h_T, here.Fn, here.label, sizeof here.label);
 		size_t k = 0;
 		while (k < ncond && !same_condition(&res[nres], &cond[k]))
 			k++;
@@ -1091,12 +1091,12 @@ static int fit_main(int argc, char **argv, struct opts *op)
 	}
 	if (code == PMM_EXIT_OK && ncond == 0) {
 		fprintf(stderr, "pmm fit: no runs of mode(s) %s%s in %s\n", o.modes,
-			!isnan(o.h_t) ? " at that h/T" : o.condition ? " in that condition" : "", c->path);
+			!isnan(o.h_T) ? " at that h/T" : o.condition ? " in that condition" : "", c->path);
 		code = PMM_EXIT_USAGE;
 	}
 	size_t nleft = 0;
 	for (size_t k = 0; k < ncond && code == PMM_EXIT_OK; k++) {
-		if (pmm_run_condition_regime(res, nres, cond[k].h_t, cond[k].fn) == PMM_REGIME_AHEAD)
+		if (pmm_condition_regime(res, nres, cond[k].h_T, cond[k].Fn) == PMM_REGIME_AHEAD)
 			code = fit_condition(c, res, nres, &cond[k], terms, p, &o);
 		else
 			code = fit_astern(c, res, nres, &cond[k], terms, p, &o);

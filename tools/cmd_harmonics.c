@@ -104,16 +104,16 @@ static void preamble(const pmm_campaign *c, const char *lead)
 static void real(double v)
 {
 	putchar(',');
-	pmm_report_put_real(stdout, v);
+	pmm_number_put(stdout, v);
 }
 
 static void csv_row(const pmm_run_result *r)
 {
 	char flags[128];
 	const pmm_component *cs[3] = {&r->X, &r->Y, &r->N};
-	pmm_report_put_field(stdout, r->id);
+	pmm_number_put_field(stdout, r->id);
 	printf(",%c", r->mode);
-	const double head[] = {r->h_t, r->U, r->fn, r->omega_nominal, r->omega, r->omega_prime, r->periods};
+	const double head[] = {r->h_T, r->U, r->Fn, r->omega_nominal, r->omega, r->omega_prime, r->periods};
 	for (size_t j = 0; j < sizeof head / sizeof head[0]; j++)
 		real(head[j]);
 	printf(",%zu", r->nused);
@@ -140,7 +140,7 @@ static void csv_row(const pmm_run_result *r)
 	real(r->N.snr_estimate);
 	real(fmax(r->Y.higher_share, r->N.higher_share));
 	printf(",%s,", r->inertia_removed ? "removed" : (r->inertia_included ? "included" : "none"));
-	pmm_report_put_field(stdout, pmm_flags_text(r->flags, flags, sizeof flags));
+	pmm_number_put_field(stdout, pmm_analysis_flags_text(r->flags, flags, sizeof flags));
 	putchar('\n');
 }
 
@@ -187,7 +187,7 @@ static void people_table(const pmm_campaign *c, const pmm_run_result *res, size_
 	for (size_t i = 0; i < n; i++) {
 		const pmm_run_result *r = &res[i];
 		char flags[128], mode[2] = {(char)r->mode, 0};
-		double v[] = {r->h_t, r->fn, r->eta, r->omega, r->periods, r->beta / DEG, r->delta / DEG,
+		double v[] = {r->h_T, r->Fn, r->eta, r->omega, r->periods, r->beta / DEG, r->delta / DEG,
 			      r->v_amp, r->r_amp, 1e5 * r->X.mean, 1e5 * r->Y.mean, 1e5 * r->Y.in,
 			      1e5 * r->Y.out, 1e5 * r->N.mean, 1e5 * r->N.in, 1e5 * r->N.out};
 		/* the columns of a dynamic run that a steady one has not */
@@ -207,7 +207,7 @@ static void people_table(const pmm_campaign *c, const pmm_run_result *res, size_
 			else
 				printf(md ? "| %.5g " : " %11.5g", v[j]);
 		}
-		printf(md ? "| %s |\n" : " %11s\n", pmm_flags_text(r->flags, flags, sizeof flags));
+		printf(md ? "| %s |\n" : " %11s\n", pmm_analysis_flags_text(r->flags, flags, sizeof flags));
 	}
 }
 
@@ -254,13 +254,13 @@ static void linear_table(const pmm_campaign *c, const pmm_linear *lin, size_t n,
 		const pmm_linear *l = &lin[i];
 		double v[] = {l->yv, l->yvd, l->nv, l->nvd, l->yr, l->yrd, l->nr, l->nrd};
 		if (fmt == PMM_REPORT_CSV) {
-			pmm_report_put_real(stdout, l->h_t);
-			real(l->fn);
+			pmm_number_put(stdout, l->h_T);
+			real(l->Fn);
 			printf(",%d,%d", l->nsway, l->nyaw);
 			for (int j = 0; j < 8; j++)
 				real(v[j]);
 		} else {
-			printf(fmt == PMM_REPORT_MARKDOWN ? "| %g | %g | %d | %d " : "%10g%10g%10d%10d", l->h_t, l->fn,
+			printf(fmt == PMM_REPORT_MARKDOWN ? "| %g | %g | %d | %d " : "%10g%10g%10d%10d", l->h_T, l->Fn,
 			       l->nsway, l->nyaw);
 			for (int j = 0; j < 8; j++)
 				printf(fmt == PMM_REPORT_MARKDOWN ? "| %.5g " : "%10.5g", 1e5 * v[j]);
@@ -317,7 +317,7 @@ static int parse_args(int argc, char **argv, struct opts *o)
 
 int cmd_harmonics(int argc, char **argv)
 {
-	struct opts o = {.fmt = PMM_REPORT_CSV, .nthreads = pmm_online_cores()};
+	struct opts o = {.fmt = PMM_REPORT_CSV, .nthreads = pmm_parallel_cores()};
 	o.only = calloc((size_t)argc, sizeof *o.only);
 	if (!o.only)
 		return PMM_EXIT_FAIL;
@@ -355,7 +355,7 @@ int cmd_harmonics(int argc, char **argv)
 		for (size_t i = 0; i < c->nrun; i++)
 			want[i] = (unsigned char)selected(&o, c->run[i].id);
 		pmm_run_batch b = {want, o.nthreads, o.keep_going, res, status, errs};
-		st = pmm_analyse_runs(c, &b, &err);
+		st = pmm_analysis_runs(c, &b, &err);
 		/* the failures in run order, as a serial loop would report them;
 		 * without --keep-going only the first */
 		for (size_t i = 0; i < c->nrun && (o.keep_going || !failed); i++) {
@@ -379,7 +379,7 @@ int cmd_harmonics(int argc, char **argv)
 		if (o.linear) {
 			pmm_linear lin[64];
 			size_t nlin = 0;
-			if (pmm_linear_quicklook(res, n, lin, 64, &nlin) != PMM_OK) {
+			if (pmm_analysis_quicklook(res, n, lin, 64, &nlin) != PMM_OK) {
 				fprintf(stderr, "pmm harmonics: more than 64 conditions for --linear\n");
 				exit_code = PMM_EXIT_USAGE;
 			} else {

@@ -308,7 +308,7 @@ int cmd_identify(int argc, char **argv)
 	size_t nobs = 0, cond = 0;
 	double h_T = o.have_depth ? o.depth : NAN;
 	for (int k = 0; !code && k < o.nrecords; k++) {
-		if ((st = pmm_record_read(o.records[k], &rec[k], &err)))
+		if ((st = pmm_replay_record_read(o.records[k], &rec[k], &err)))
 			code = pmm_cli_report("identify", st, &err);
 		else if (isnan(h_T))
 			h_T = rec[k]->h_T;
@@ -401,7 +401,7 @@ int cmd_identify(int argc, char **argv)
 	pmm_identify_result_free(&r);
 	pmm_model_free(out);
 	for (int k = 0; k < o.nrecords; k++)
-		pmm_record_free(rec[k]);
+		pmm_replay_record_free(rec[k]);
 	free(rec);
 	free(obs);
 	pmm_trials_free(trials);

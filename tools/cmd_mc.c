@@ -180,7 +180,7 @@ int pmm_cli_fit_campaign(const char *cmd, const char *path, int procedure, int n
 	if (st)
 		return pmm_cli_report(cmd, st, &err);
 	pmm_campaign_fit_opts fo;
-	pmm_campaign_fit_defaults(&fo);
+	pmm_campaign_fit_default(&fo);
 	fo.procedure = procedure;
 	fo.nthreads = nthreads;
 	st = pmm_campaign_fit_run(*c, &fo, f, &err);
@@ -262,19 +262,19 @@ static void rows(const struct opts *o, double ht, const pmm_mc_result *r)
 		for (size_t j = 0; j < M->nmeasure; j++) {
 			const pmm_mc_stat *s = &M->stat[j];
 			if (o->fmt == PMM_REPORT_CSV) {
-				pmm_report_put_real(stdout, ht);
+				pmm_number_put(stdout, ht);
 				printf(",%s,", k);
-				pmm_report_put_field(stdout, s->name);
+				pmm_number_put_field(stdout, s->name);
 				printf(",%s", s->unit);
 				const double v[] = {s->nominal, s->mean, s->sd, s->q025, s->q975};
 				for (int q = 0; q < 5; q++) {
 					putchar(',');
-					pmm_report_put_real(stdout, v[q]);
+					pmm_number_put(stdout, v[q]);
 				}
 				printf(",%zu", s->n);
 				for (int q = 0; q < 5; q++) {
 					putchar(',');
-					pmm_report_put_real(stdout, s->length ? v[q] / r->L : NAN);
+					pmm_number_put(stdout, s->length ? v[q] / r->L : NAN);
 				}
 				putchar('\n');
 			} else {
@@ -345,11 +345,11 @@ static int write_values(FILE *f, double ht, const pmm_mc_result *r)
 		kind_label(&M->man, k, sizeof k);
 		for (size_t i = 0; i < r->ndraws; i++)
 			for (size_t j = 0; j < M->nmeasure; j++) {
-				pmm_report_put_real(f, ht);
+				pmm_number_put(f, ht);
 				fprintf(f, ",%s,%zu,", k, i);
-				pmm_report_put_field(f, M->stat[j].name);
+				pmm_number_put_field(f, M->stat[j].name);
 				fprintf(f, ",%s,", M->stat[j].unit);
-				pmm_report_put_real(f, M->values[i * M->nmeasure + j]);
+				pmm_number_put(f, M->values[i * M->nmeasure + j]);
 				fputc('\n', f);
 			}
 	}
@@ -370,7 +370,7 @@ static int one_condition(const struct opts *o, const pmm_campaign *c, const pmm_
 	pmm_mc_opts mo = o->mc;
 	char what[64], srcnote[400];
 	snprintf(srcnote, sizeof srcnote, "%s", pmm_mc_source_note(src));
-	snprintf(what, sizeof what, "h/T %g", f->cond[k].h_t);
+	snprintf(what, sizeof what, "h/T %g", f->cond[k].h_T);
 	struct progress p = {now(), 0, what, 0};
 	if (!o->quiet && mo.ndraws >= 200) {
 		mo.progress = show_progress;
@@ -394,11 +394,11 @@ static int one_condition(const struct opts *o, const pmm_campaign *c, const pmm_
 	}
 	if (st)
 		return pmm_cli_report("mc", st, &err);
-	rows(o, f->cond[k].h_t, r);
-	notes(o, f->cond[k].h_t, r);
+	rows(o, f->cond[k].h_T, r);
+	notes(o, f->cond[k].h_T, r);
 	if (srcnote[0])
-		note(o, "h/T %g: %s\n", f->cond[k].h_t, srcnote);
-	if (vf && write_values(vf, f->cond[k].h_t, r))
+		note(o, "h/T %g: %s\n", f->cond[k].h_T, srcnote);
+	if (vf && write_values(vf, f->cond[k].h_T, r))
 		st = -1;
 	pmm_mc_result_free(r);
 	if (st) {
@@ -434,11 +434,11 @@ static int measurement(const struct opts *o, const pmm_campaign *c, pmm_unc_resu
 	pmm_unc_spec sp = c->uncertainty;
 	int st = o->inputs ? pmm_unc_spec_read(o->inputs, &sp, &err) : PMM_OK;
 	pmm_campaign_fit_opts fo;
-	pmm_campaign_fit_defaults(&fo);
+	pmm_campaign_fit_default(&fo);
 	fo.procedure = o->procedure;
 	fo.nthreads = o->mc.nthreads;
 	pmm_unc_opts uo;
-	pmm_unc_opts_defaults(&uo);
+	pmm_unc_opts_default(&uo);
 	uo.ndraws = 0;
 	uo.nthreads = o->mc.nthreads;
 	if (st == PMM_OK)
@@ -451,8 +451,8 @@ int cmd_mc(int argc, char **argv)
 	struct opts o;
 	memset(&o, 0, sizeof o);
 	o.fmt = PMM_REPORT_CSV;
-	pmm_mc_defaults(&o.mc);
-	o.mc.nthreads = pmm_online_cores();
+	pmm_mc_default(&o.mc);
+	o.mc.nthreads = pmm_parallel_cores();
 	int st = parse_args(argc, argv, &o);
 	if (st)
 		return st < 0 ? pmm_cli_flush_stdout() : st;
@@ -481,7 +481,7 @@ int cmd_mc(int argc, char **argv)
 	for (size_t k = 0; !st && k < f->ncond; k++) {
 		/* an astern block is an overlay, sailed with its ahead condition */
 		if (f->cond[k].regime == PMM_REGIME_ASTERN ||
-		    (o.have_depth && fabs(f->cond[k].h_t - o.depth) > 1e-6))
+		    (o.have_depth && fabs(f->cond[k].h_T - o.depth) > 1e-6))
 			continue;
 		st = one_condition(&o, c, f, k, vf, ur);
 		done++;

@@ -166,7 +166,7 @@ static int check_output_name(const struct common *c)
 
 static int parse_equation(const char *arg, unsigned *mask)
 {
-	int e = pmm_eq_parse(arg);
+	int e = pmm_term_eq_parse(arg);
 	if (e < 0)
 		return pmm_cli_usage_error("plot", "unknown equation '%s' (X, Y or N)", arg);
 	*mask |= 1u << e;

@@ -237,7 +237,7 @@ int cmd_replay(int argc, char **argv)
 	pmm_error err;
 	if ((st = pmm_model_read(o.model, &m, &err)))
 		return pmm_cli_report("replay", st, &err);
-	if ((st = pmm_record_read(o.record, &rec, &err))) {
+	if ((st = pmm_replay_record_read(o.record, &rec, &err))) {
 		pmm_model_free(m);
 		return pmm_cli_report("replay", st, &err);
 	}
@@ -256,7 +256,7 @@ int cmd_replay(int argc, char **argv)
 		header(&o, rec, &in, lead);
 		pmm_cli_range_warnings("replay", o.record, &r.sim);
 		if (st) {
-			fprintf(stderr, "pmm replay: %s: %s\n", o.record, r.sim.message[0] ? r.sim.message : pmm_strerror(st));
+			fprintf(stderr, "pmm replay: %s: %s\n", o.record, r.sim.message[0] ? r.sim.message : pmm_error_string(st));
 			printf("%sINCOMPLETE: %s\n", lead, r.sim.message);
 			code = st == PMM_ENOMEM || st == PMM_EINVAL ? PMM_EXIT_USAGE : PMM_EXIT_FAIL;
 		}
@@ -274,7 +274,7 @@ int cmd_replay(int argc, char **argv)
 	int wr = pmm_cli_flush_stdout();
 	pmm_replay_free(&r);
 	pmm_sim_ship_free(ship);
-	pmm_record_free(rec);
+	pmm_replay_record_free(rec);
 	pmm_model_free(m);
 	return code ? code : wr;
 }

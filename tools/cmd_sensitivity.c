@@ -59,7 +59,7 @@ static int parse_list(const char *opt, const char *arg, int param, struct opts *
 			return pmm_cli_usage_error("sensitivity", "%s: at most %d values", opt, MAXV);
 		double v;
 		if (param == PMM_SENS_ETA) {
-			int d = pmm_eta_definition_parse(t);
+			int d = pmm_sensitivity_eta_parse(t);
 			if (d < 0)
 				return pmm_cli_usage_error("sensitivity", "--eta: '%s': default, rate-speed, rate or rate-total", t);
 			v = d;
@@ -151,7 +151,7 @@ static void value_text(const pmm_sensitivity_point *p, char *buf, size_t size)
 	if (p->param == PMM_SENS_BASE)
 		snprintf(buf, size, "as in the model");
 	else if (p->param == PMM_SENS_ETA)
-		snprintf(buf, size, "%s", pmm_eta_definition_text((int)p->value));
+		snprintf(buf, size, "%s", pmm_sensitivity_eta_text((int)p->value));
 	else
 		snprintf(buf, size, "%g", p->value);
 }
@@ -191,13 +191,13 @@ static void point_row(const struct opts *o, double ht, const pmm_sensitivity_poi
 		}
 	const char *pn = pmm_sensitivity_param_name(p->param);
 	if (o->fmt == PMM_REPORT_CSV) {
-		pmm_report_put_real(stdout, ht);
+		pmm_number_put(stdout, ht);
 		printf(",%s,", pn);
-		pmm_report_put_field(stdout, v);
+		pmm_number_put_field(stdout, v);
 		putchar(',');
-		pmm_report_put_real(stdout, p->Iz);
+		pmm_number_put(stdout, p->Iz);
 		putchar(',');
-		pmm_report_put_real(stdout, p->xG);
+		pmm_number_put(stdout, p->xG);
 	}
 	else if (o->fmt == PMM_REPORT_MARKDOWN)
 		printf("| %g | %s | %s | %.6g | %g |", ht, pn, v, p->Iz, p->xG);
@@ -211,7 +211,7 @@ static void point_row(const struct opts *o, double ht, const pmm_sensitivity_poi
 			x /= p->L;
 		if (o->fmt == PMM_REPORT_CSV) {
 			putchar(',');
-			pmm_report_put_real(stdout, isfinite(x) ? x : NAN);
+			pmm_number_put(stdout, isfinite(x) ? x : NAN);
 		}
 		else if (o->fmt == PMM_REPORT_MARKDOWN)
 			isfinite(x) ? printf(" %.4g |", x) : printf(" - |");
@@ -220,7 +220,7 @@ static void point_row(const struct opts *o, double ht, const pmm_sensitivity_poi
 	}
 	if (o->fmt == PMM_REPORT_CSV) {
 		putchar(',');
-		pmm_report_put_field(stdout, note);
+		pmm_number_put_field(stdout, note);
 		putchar('\n');
 	}
 	else if (o->fmt == PMM_REPORT_MARKDOWN)

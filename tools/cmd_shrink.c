@@ -121,7 +121,7 @@ static void manoeuvres(struct opts *o, const pmm_shrink_condition *s, const pmm_
 	const size_t cond[NMODEL] = {sel_cond, 0, 0, 0};
 	pmm_report_format fmt = out != stdout ? PMM_REPORT_CSV : o->ro.format;
 	if (fmt != PMM_REPORT_CSV)
-		printf("h/T %g: manoeuvres of each model (full scale, defaults of pmm sim); lengths in L\n", s->h_t);
+		printf("h/T %g: manoeuvres of each model (full scale, defaults of pmm sim); lengths in L\n", s->h_T);
 	if (fmt == PMM_REPORT_CSV && !o->man_started)
 		fprintf(out, "h_T,manoeuvre,measure,unit,selected,OLS all terms,ridge,tsvd\n");
 	o->man_started = 1;
@@ -150,11 +150,11 @@ static void manoeuvres(struct opts *o, const pmm_shrink_condition *s, const pmm_
 			const char *kn = kinds[k] == PMM_SIM_TURN ? "turn 35" : "zigzag 20/20";
 			const char *u = length ? "L" : q < 6 ? "deg" : "s";
 			if (fmt == PMM_REPORT_CSV) {
-				pmm_report_put_real(out, s->h_t);
+				pmm_number_put(out, s->h_T);
 				fprintf(out, ",%s,%s,%s", kn, keep[q], u);
 				for (int i = 0; i < NMODEL; i++) {
 					fputc(',', out);
-					pmm_report_put_real(out, isfinite(v[i]) ? v[i] : NAN);
+					pmm_number_put(out, isfinite(v[i]) ? v[i] : NAN);
 				}
 				fputc('\n', out);
 			} else
@@ -182,11 +182,11 @@ static int one_condition(struct opts *o, const pmm_campaign *c, const pmm_campai
 	if (st)
 		return pmm_cli_report("remedies", st, &err);
 	char title[80];
-	snprintf(title, sizeof title, "h/T %g, Fn %.4f", s->h_t, s->fn);
+	snprintf(title, sizeof title, "h/T %g, Fn %.4f", s->h_T, s->Fn);
 	pmm_report_opts ro = o->ro;
 	ro.title = title;
 	char kv[80], h[PMM_REAL_TEXT_MAX], fn[PMM_REAL_TEXT_MAX];
-	snprintf(kv, sizeof kv, "%s,%s", pmm_report_real(h, sizeof h, s->h_t), pmm_report_real(fn, sizeof fn, s->fn));
+	snprintf(kv, sizeof kv, "%s,%s", pmm_number_text(h, sizeof h, s->h_T), pmm_number_text(fn, sizeof fn, s->Fn));
 	ro.key_names = "h_T,Fn";
 	ro.key_values = kv;
 	for (size_t i = 0; i < s->nstage; i++) {
@@ -205,13 +205,13 @@ int cmd_remedies(int argc, char **argv)
 {
 	struct opts o;
 	memset(&o, 0, sizeof o);
-	pmm_report_defaults(&o.ro);
+	pmm_report_default(&o.ro);
 	int st = parse_args(argc, argv, &o);
 	if (st)
 		return st < 0 ? pmm_cli_flush_stdout() : st;
 	pmm_campaign *c;
 	pmm_campaign_fit *f;
-	if ((st = pmm_cli_fit_campaign("remedies", o.campaign, o.procedure, pmm_online_cores(), &c, &f)))
+	if ((st = pmm_cli_fit_campaign("remedies", o.campaign, o.procedure, pmm_parallel_cores(), &c, &f)))
 		return st;
 	if (o.ro.format != PMM_REPORT_CSV)
 		printf("pmm %s remedies: campaign %s, %s procedure; ridge penalty on unit-length columns, chosen by "
@@ -228,7 +228,7 @@ int cmd_remedies(int argc, char **argv)
 	for (size_t k = 0; !st && k < f->ncond; k++) {
 		/* an astern block is an overlay, sailed with its ahead condition */
 		if (f->cond[k].regime == PMM_REGIME_ASTERN ||
-		    (o.have_depth && fabs(f->cond[k].h_t - o.depth) > 1e-6))
+		    (o.have_depth && fabs(f->cond[k].h_T - o.depth) > 1e-6))
 			continue;
 		st = one_condition(&o, c, f, k);
 		done++;

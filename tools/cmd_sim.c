@@ -298,17 +298,17 @@ static void measures_rows(const struct opts *o, const pmm_sim_result *r, int sid
 		const char *mark = pmm_cli_range_mark(r, m->outside);
 		if (o->fmt == PMM_REPORT_CSV) {
 			printf("%s,%s,", k, side_name(side));
-			pmm_report_put_real(stdout, o->m.rudder);
+			pmm_number_put(stdout, o->m.rudder);
 			putchar(',');
-			pmm_report_put_real(stdout, o->m.psi);
+			pmm_number_put(stdout, o->m.psi);
 			putchar(',');
-			pmm_report_put_field(stdout, m->name);
+			pmm_number_put_field(stdout, m->name);
 			putchar(',');
-			pmm_report_put_real(stdout, m->value);
+			pmm_number_put(stdout, m->value);
 			putchar(',');
-			pmm_report_put_field(stdout, m->unit);
+			pmm_number_put_field(stdout, m->unit);
 			putchar(',');
-			pmm_report_put_real(stdout, L);
+			pmm_number_put(stdout, L);
 			printf(",%s\n", mark);
 		} else if (o->fmt == PMM_REPORT_MARKDOWN) {
 			printf("| %s | %s | %s | %.5g | %s | ", k, side_name(side), m->name, m->value, m->unit);
@@ -331,7 +331,7 @@ static void reals(const double *v, size_t n)
 	for (size_t i = 0; i < n; i++) {
 		if (i)
 			putchar(',');
-		pmm_report_put_real(stdout, v[i]);
+		pmm_number_put(stdout, v[i]);
 	}
 	putchar('\n');
 }
@@ -348,9 +348,9 @@ static void sample_row(const pmm_sim_sample *s, double L)
 static void keys(const struct opts *o, const pmm_sim_result *r, int side)
 {
 	printf("%s,", side_name(side));
-	pmm_report_put_real(stdout, o->h_T);
+	pmm_number_put(stdout, o->h_T);
 	putchar(',');
-	pmm_report_put_real(stdout, r->L);
+	pmm_number_put(stdout, r->L);
 	putchar(',');
 }
 
@@ -388,7 +388,7 @@ static void series_out(const struct opts *o, const pmm_sim_result *r, int side, 
 			const double v[] = {p->delta * 180 / M_PI, p->rp, p->U / PMM_SIM_KNOT, p->beta * 180 / M_PI};
 			keys(o, r, side);
 			for (int j = 0; j < 4; j++) {
-				pmm_report_put_real(stdout, v[j]);
+				pmm_number_put(stdout, v[j]);
 				putchar(',');
 			}
 			printf("%d,%d,%s\n", p->branch, p->steady, pmm_cli_range_mark(r, p->outside));
@@ -422,7 +422,7 @@ static int run_sides(struct opts *o, const pmm_sim_ship *ship, const char *lead)
 		if (r.message[0] && csv && !st)
 			fprintf(stderr, "pmm sim: note: %s: %s\n", side_name(sides[i]), r.message);
 		if (st) {
-			fprintf(stderr, "pmm sim: %s: %s\n", what, r.message[0] ? r.message : pmm_strerror(st));
+			fprintf(stderr, "pmm sim: %s: %s\n", what, r.message[0] ? r.message : pmm_error_string(st));
 			code = st == PMM_ERANGE || st == PMM_EINVAL ? PMM_EXIT_USAGE : PMM_EXIT_FAIL;
 		}
 		pmm_sim_result_free(&r);
@@ -448,13 +448,13 @@ static int imo_table(struct opts *o, const pmm_sim_ship *ship, const char *lead)
 		const char *v = r->pass < 0 ? "not evaluated" : r->pass ? "pass" : "FAIL";
 		if (o->fmt == PMM_REPORT_CSV)
 		{
-			pmm_report_put_field(stdout, r->criterion);
+			pmm_number_put_field(stdout, r->criterion);
 			putchar(',');
-			pmm_report_put_real(stdout, r->value);
+			pmm_number_put(stdout, r->value);
 			putchar(',');
-			pmm_report_put_real(stdout, r->limit);
+			pmm_number_put(stdout, r->limit);
 			printf(",%s,%s,", r->unit, v);
-			pmm_report_put_field(stdout, r->note);
+			pmm_number_put_field(stdout, r->note);
 			putchar('\n');
 		}
 		else if (o->fmt == PMM_REPORT_MARKDOWN)
@@ -465,7 +465,7 @@ static int imo_table(struct opts *o, const pmm_sim_ship *ship, const char *lead)
 			       r->note);
 	}
 	if (st) {
-		fprintf(stderr, "pmm sim imo: %s\n", pmm_strerror(st));
+		fprintf(stderr, "pmm sim imo: %s\n", pmm_error_string(st));
 		return PMM_EXIT_FAIL;
 	}
 	return PMM_EXIT_OK;
@@ -488,7 +488,7 @@ static int linear_out(const struct opts *o, const pmm_sim_ship *ship, const char
 	for (int i = 0; i < 9; i++) {
 		if (csv) {
 			printf("%s,", names[i]);
-			pmm_report_put_real(stdout, v[i]);
+			pmm_number_put(stdout, v[i]);
 			putchar('\n');
 		} else {
 			printf(o->fmt == PMM_REPORT_MARKDOWN ? "| %s | %.6g |\n" : "%-10s %14.6g\n", names[i], v[i]);

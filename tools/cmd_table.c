@@ -40,7 +40,7 @@ static const char usage_text[] =
 struct opts {
 	const char *model, *output;
 	int eq, show; /* eq: -1 for all three */
-	double h_t, fn;
+	double h_T, Fn;
 	pmm_report_opts ro;
 };
 
@@ -56,7 +56,7 @@ static int parse_args(int argc, char **argv, struct opts *o)
 	while ((ch = getopt_long(argc, argv, "e:f:o:h", longopts, NULL)) != -1) {
 		switch (ch) {
 		case 'e':
-			if ((o->eq = pmm_eq_parse(optarg)) < 0)
+			if ((o->eq = pmm_term_eq_parse(optarg)) < 0)
 				return pmm_cli_usage_error("table", "unknown equation '%s' (X, Y or N)", optarg);
 			break;
 		case 's':
@@ -68,11 +68,11 @@ static int parse_args(int argc, char **argv, struct opts *o)
 				return PMM_EXIT_USAGE;
 			break;
 		case 'H':
-			if (pmm_cli_parse_double(optarg, &o->h_t) || !(o->h_t > 1))
+			if (pmm_cli_parse_double(optarg, &o->h_T) || !(o->h_T > 1))
 				return pmm_cli_usage_error("table", "expected h/T > 1, found '%s'", optarg);
 			break;
 		case 'F':
-			if (pmm_cli_parse_double(optarg, &o->fn) || !(o->fn > 0))
+			if (pmm_cli_parse_double(optarg, &o->Fn) || !(o->Fn > 0))
 				return pmm_cli_usage_error("table", "expected a Froude number > 0, found '%s'", optarg);
 			break;
 		case 'o':
@@ -87,7 +87,7 @@ static int parse_args(int argc, char **argv, struct opts *o)
 	}
 	if (optind != argc - 1)
 		return pmm_cli_usage_error("table", "expected one MODEL file");
-	if (o->output && isnan(o->h_t))
+	if (o->output && isnan(o->h_T))
 		return pmm_cli_usage_error("table", "--output goes with --h-t");
 	o->model = argv[optind];
 	return 0;
@@ -100,20 +100,20 @@ static int interpolate(const struct opts *o, pmm_model **m, char *note, size_t s
 	pmm_error err = {0};
 	pmm_interp_depth info;
 	pmm_model *r;
-	int st = pmm_model_interpolate_depth(*m, o->h_t, o->fn, &r, &info, &err);
+	int st = pmm_interp_model_depth(*m, o->h_T, o->Fn, &r, &info, &err);
 	if (st != PMM_OK)
 		return pmm_cli_report("table", st, &err);
 	if (info.astern == PMM_INTERP_ASTERN_MISSING)
-		fprintf(stderr, "pmm table: warning: no astern block at h/T %g: %s\n", o->h_t, info.astern_note);
+		fprintf(stderr, "pmm table: warning: no astern block at h/T %g: %s\n", o->h_T, info.astern_note);
 	else if (info.astern == PMM_INTERP_ASTERN_DONE && info.astern_outside && !info.outside)
-		fprintf(stderr, "pmm table: warning: the astern block is extrapolated to h/T %g\n", o->h_t);
+		fprintf(stderr, "pmm table: warning: the astern block is extrapolated to h/T %g\n", o->h_T);
 	if (info.outside)
 		fprintf(stderr, "pmm table: warning: h/T %g is outside the tested depths: the model is "
-				"extrapolated linearly in T/h\n", o->h_t);
+				"extrapolated linearly in T/h\n", o->h_T);
 	pmm_model_free(*m);
 	*m = r;
 	snprintf(note, size, "pmm %s table: %s interpolated to h/T %g (linear in T/h)%s", pmm_version(), o->model,
-		 o->h_t, info.outside ? ", EXTRAPOLATED" : "");
+		 o->h_T, info.outside ? ", EXTRAPOLATED" : "");
 	return PMM_EXIT_OK;
 }
 
@@ -159,8 +159,8 @@ static int print_tables(const pmm_model *m, const struct opts *o, const char *no
 
 int cmd_table(int argc, char **argv)
 {
-	struct opts o = {.eq = -1, .show = PMM_TABLE_VALUES, .h_t = NAN, .fn = NAN};
-	pmm_report_defaults(&o.ro);
+	struct opts o = {.eq = -1, .show = PMM_TABLE_VALUES, .h_T = NAN, .Fn = NAN};
+	pmm_report_default(&o.ro);
 	int code = parse_args(argc, argv, &o);
 	if (code)
 		return code < 0 ? pmm_cli_flush_stdout() : code;
@@ -171,7 +171,7 @@ int cmd_table(int argc, char **argv)
 		return pmm_cli_report("table", st, &err);
 	char note[300];
 	snprintf(note, sizeof note, "pmm %s table of %s; prime system (SNAME)", pmm_version(), o.model);
-	if (!isnan(o.h_t)) {
+	if (!isnan(o.h_T)) {
 		if ((code = interpolate(&o, &m, note, sizeof note)) == PMM_EXIT_OK && o.output)
 			code = write_model(m, o.output);
 		if (code != PMM_EXIT_OK) {

@@ -156,7 +156,7 @@ static void csv_derivatives(const pmm_unc_result *r)
 		const pmm_fit_condition *fc = &r->fit->cond[u->cond];
 		char t[PMM_TERM_TEXT_MAX];
 		pmm_term_string(&u->term, t, sizeof t);
-		printf("%g,%.4f,%c,%s,%s,%.17g,%.17g", fc->h_t, fc->fn, "XYN"[u->eq], t, u->stage, u->value, u->fit_se);
+		printf("%g,%.4f,%c,%s,%s,%.17g,%.17g", fc->h_T, fc->Fn, "XYN"[u->eq], t, u->stage, u->value, u->fit_se);
 		for (int s = 0; s < PMM_UNC_COUNT; s++)
 			printf(",%.17g", u->contrib[s]);
 		printf(",%.17g,%.17g,%.17g,%s,%.17g,%g,%.17g,%.17g,%zu", u->bias, u->per_run, u->precision,
@@ -182,7 +182,7 @@ static void csv_runs(const pmm_campaign *c, const pmm_unc_result *r)
 		for (int q = 0; q < PMM_UNC_NCOMP; q++) {
 			if (!dyn && q % 3)
 				continue;
-			printf("%s,%c,%g,%c,%s,%.17g", run->id, run->mode, run->h_t, "XYN"[q / 3], comp_part[q % 3],
+			printf("%s,%c,%g,%c,%s,%.17g", run->id, run->mode, run->h_T, "XYN"[q / 3], comp_part[q % 3],
 			       ur->value[q]);
 			for (int s = 0; s < PMM_UNC_COUNT; s++)
 				printf(",%.17g", ur->contrib[q][s]);
@@ -238,13 +238,13 @@ static void table_derivatives(const struct style *st, const pmm_unc_spec *sp, co
 	const char *pct = st == &tex_style ? "\\%" : "%";
 	char b[128];
 	if (st == &tex_style) {
-		printf("\n%% h/T %g, Fn %.4f: values and uncertainties x 1e5\n\\begin{tabular}{l", fc->h_t, fc->fn);
+		printf("\n%% h/T %g, Fn %.4f: values and uncertainties x 1e5\n\\begin{tabular}{l", fc->h_T, fc->Fn);
 		for (int i = 1; i < ncols_deriv(sp, mc); i++)
 			putchar('r');
 		printf("}\n\\hline\n");
 	} else {
 		printf("\n%sh/T %g, Fn %.4f (%s): values and uncertainties x 1e5, precision from the %s\n\n",
-		       st == &md_style ? "**" : "", fc->h_t, fc->fn, fc->regime == PMM_REGIME_ASTERN ? "astern" : "ahead",
+		       st == &md_style ? "**" : "", fc->h_T, fc->Fn, fc->regime == PMM_REGIME_ASTERN ? "astern" : "ahead",
 		       r->precision_method == PMM_UNC_PREC_REPEATS ? "repeat runs" : "regression");
 		if (st == &md_style)
 			printf("\n");
@@ -430,8 +430,8 @@ int cmd_uncertainty(int argc, char **argv)
 	struct opts o;
 	memset(&o, 0, sizeof o);
 	o.fmt = PMM_REPORT_TEXT;
-	pmm_unc_opts_defaults(&o.u);
-	o.u.nthreads = pmm_online_cores();
+	pmm_unc_opts_default(&o.u);
+	o.u.nthreads = pmm_parallel_cores();
 	int st = parse_args(argc, argv, &o);
 	if (st)
 		return st < 0 ? pmm_cli_flush_stdout() : st;
@@ -446,7 +446,7 @@ int cmd_uncertainty(int argc, char **argv)
 		return pmm_cli_report("uncertainty", st, &err);
 	}
 	pmm_campaign_fit_opts fo;
-	pmm_campaign_fit_defaults(&fo);
+	pmm_campaign_fit_default(&fo);
 	fo.procedure = o.procedure;
 	fo.nthreads = o.u.nthreads;
 	if (!o.quiet && o.u.ndraws >= 100)
@@ -465,7 +465,7 @@ int cmd_uncertainty(int argc, char **argv)
 	int rc = 0;
 	if (o.plot) {
 		pmm_plot *p = NULL;
-		st = pmm_plot_uncertainty(r, &p, &err);
+		st = pmm_uncertainty_plot(r, &p, &err);
 		if (st == PMM_OK)
 			st = pmm_plot_write(p, o.plot, &err);
 		pmm_plot_free(p);

@@ -112,7 +112,7 @@ static void header(const struct opts *o, const pmm_model *m)
 static void cell(pmm_report_format fmt, double v, int width)
 {
 	if (fmt == PMM_REPORT_CSV) {
-		pmm_report_put_real(stdout, v);
+		pmm_number_put(stdout, v);
 		printf(",");
 	} else if (fmt == PMM_REPORT_MARKDOWN) {
 		printf(isnan(v) ? "| - " : "| %.4g ", v);
@@ -139,14 +139,14 @@ static void row(const struct opts *o, const pmm_trial *t, int sailed, double pre
 		printf("%s,", side);
 		cell(o->fmt, t->rudder, 0);
 		cell(o->fmt, t->psi, 0);
-		pmm_report_put_field(stdout, t->measure);
+		pmm_number_put_field(stdout, t->measure);
 		printf(",%s,", t->unit);
 		cell(o->fmt, pred, 0);
 		cell(o->fmt, t->trial, 0);
 		cell(o->fmt, diff, 0);
 		cell(o->fmt, t->paper, 0);
 		cell(o->fmt, t->paper - t->trial, 0);
-		pmm_report_put_field(stdout, status);
+		pmm_number_put_field(stdout, status);
 		printf("\n");
 	} else if (o->fmt == PMM_REPORT_MARKDOWN) {
 		printf("| %s | %g | %g | %s | %s | %s ", man, t->h_T, t->speed_kn, side, t->measure, t->unit);
@@ -213,12 +213,12 @@ static void one_side(const struct opts *o, const pmm_model *m, const pmm_trial *
 	pmm_sim_ship_info in;
 	pmm_sim_ship_get_info(ship, &in);
 	pmm_sim_manoeuvre man;
-	pmm_trial_manoeuvre(t, &in, &man);
+	pmm_trials_manoeuvre(t, &in, &man);
 	man.side = side;
 	pmm_sim_result r;
 	pmm_sim_result_init(&r);
 	st = pmm_sim_run(ship, &o->cfg, &man, &r);
-	out->pred = pmm_trial_predicted(t, &r);
+	out->pred = pmm_trials_predicted(t, &r);
 	int outside = 0;
 	for (size_t i = 0; i < r.nmeasure; i++)
 		if (!strcmp(r.measure[i].name, t->measure))
@@ -230,7 +230,7 @@ static void one_side(const struct opts *o, const pmm_model *m, const pmm_trial *
 	out->code = PMM_EXIT_OK;
 	if (st) {
 		snprintf(out->status, sizeof out->status, "FAILED: %.280s",
-			 r.message[0] ? r.message : pmm_strerror(st));
+			 r.message[0] ? r.message : pmm_error_string(st));
 		fprintf(stderr, "pmm verify: %s:%ld: %s\n", o->trials, t->line, out->status);
 		out->code = st == PMM_ERANGE ? PMM_EXIT_USAGE : PMM_EXIT_FAIL;
 	} else if (isnan(out->pred)) {

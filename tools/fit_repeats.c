@@ -105,7 +105,7 @@ int pmm_fit_print_campaign_repeats(FILE *out, const pmm_campaign *c, const pmm_c
 	for (size_t k = 0; st == PMM_OK && k < f->ncond; k++) {
 		const pmm_fit_condition *fc = &f->cond[k];
 		for (size_t i = 0; i < n; i++)
-			use[i] = !f->run[i].flags && pmm_run_in_condition(&f->run[i], fc->h_t, fc->fn);
+			use[i] = !f->run[i].flags && pmm_condition_has_run(&f->run[i], fc->h_T, fc->Fn);
 		if (pmm_repeat_labels(c, f->run, n, use, label) == 0)
 			continue;
 		const char *title = fc->label;

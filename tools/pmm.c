@@ -35,7 +35,7 @@ static void usage(FILE *f)
 
 int main(int argc, char **argv)
 {
-	pmm_gsl_quiet();
+	pmm_error_gsl_quiet();
 	/* A file-size limit (ulimit -f) is then a write error (EFBIG) that every
 	 * writer reports and cleans up after, not a kill that leaves a .tmp. */
 	signal(SIGXFSZ, SIG_IGN);

@@ -46,7 +46,7 @@ enum {
 };
 
 /* Writes the names of the set flags ("frequency|snr") into buf, or "ok". */
-char *pmm_flags_text(unsigned flags, char *buf, size_t size);
+char *pmm_analysis_flags_text(unsigned flags, char *buf, size_t size);
 
 /* One force or moment coefficient of a run, prime system. For steady runs
  * in = out = 0 and sd is the standard deviation over the window; for dynamic
@@ -65,11 +65,11 @@ typedef struct pmm_component {
 typedef struct pmm_run_result {
 	char id[PMM_NAME_MAX];
 	int mode;
-	double h_t;
+	double h_T;
 	size_t cond;         /* its test condition: an index into the campaign's cond */
 	double cond_h_t, cond_fn; /* the condition's key (pmm/condition.h); cond_fn = 0: none */
 	double U;            /* mean carriage speed, m/s */
-	double fn;           /* Froude number U / sqrt(g Lpp) */
+	double Fn;           /* Froude number U / sqrt(g Lpp) */
 	size_t nsamples;     /* in the file */
 	size_t nused;        /* in the analysis window */
 	double t0, t1;       /* window, s */
@@ -111,13 +111,13 @@ typedef struct pmm_run_result {
  * pmm_series_read), time stamps not increasing, gaps in the sampling, a
  * missing channel, a motion that does not match the declared mode, too short
  * a record. err says file, line and what was expected. */
-int pmm_analyse_run(const pmm_campaign *c, const pmm_run *r, pmm_run_result *out,
+int pmm_analysis_run(const pmm_campaign *c, const pmm_run *r, pmm_run_result *out,
 		    pmm_error *err);
 
 #define PMM_RUN_NOT_ANALYSED 1
 
 /* Several runs of a campaign analysed at once, on POSIX threads: the runs
- * are independent, so the results are those of pmm_analyse_run run by run,
+ * are independent, so the results are those of pmm_analysis_run run by run,
  * bit for bit, whatever the number of threads. */
 typedef struct pmm_run_batch {
 	const unsigned char *want; /* NULL: every run; else want[i] != 0 selects run i */
@@ -134,7 +134,7 @@ typedef struct pmm_run_batch {
  * keep_going the batch stops as a serial loop would: every selected run
  * before the first failing one is analysed, later ones may not be (status
  * PMM_RUN_NOT_ANALYSED). PMM_ENOMEM and PMM_ERANGE (too many threads) are the batch's own. */
-int pmm_analyse_runs(const pmm_campaign *c, pmm_run_batch *b, pmm_error *err);
+int pmm_analysis_runs(const pmm_campaign *c, pmm_run_batch *b, pmm_error *err);
 
 /* Called for every sample of the analysis window with its time (s), its
  * prime-system state (pmm_kinematics_state's convention; kinematics from the
@@ -142,18 +142,18 @@ int pmm_analyse_runs(const pmm_campaign *c, pmm_run_batch *b, pmm_error *err);
  * when the campaign says so). */
 typedef void (*pmm_sample_fn)(void *user, double t, const pmm_state *s, const double f[3]);
 
-/* pmm_analyse_run, and then fn for every sample of the window. */
-int pmm_analyse_run_samples(const pmm_campaign *c, const pmm_run *r, pmm_run_result *out,
+/* pmm_analysis_run, and then fn for every sample of the window. */
+int pmm_analysis_run_samples(const pmm_campaign *c, const pmm_run *r, pmm_run_result *out,
 			    pmm_sample_fn fn, void *user, pmm_error *err);
 
 /* ---- a run analysed again with perturbed inputs (the uncertainty's
  * propagation, lib/uncertainty.c) ---- */
 
-/* A run's channels read once, in SI (opaque; pmm_run_log_free). */
+/* A run's channels read once, in SI (opaque; pmm_analysis_log_free). */
 typedef struct pmm_run_log pmm_run_log;
 
-int pmm_run_log_read(const pmm_campaign *c, const pmm_run *r, pmm_run_log **out, pmm_error *err);
-void pmm_run_log_free(pmm_run_log *l);
+int pmm_analysis_log_read(const pmm_campaign *c, const pmm_run *r, pmm_run_log **out, pmm_error *err);
+void pmm_analysis_log_free(pmm_run_log *l);
 
 /* Errors laid on a run's inputs. Zero-initialised: none. */
 typedef struct pmm_run_perturbation {
@@ -168,10 +168,10 @@ typedef struct pmm_run_perturbation {
 				      * does not see a gain, an offset or a delay) */
 } pmm_run_perturbation;
 
-/* pmm_analyse_run on the channels of log (read from run r of c), with the
+/* pmm_analysis_run on the channels of log (read from run r of c), with the
  * perturbation p laid on them (NULL: none; then the result equals
- * pmm_analyse_run's bit for bit). The log is read only: threads may share it. */
-int pmm_analyse_run_log(const pmm_campaign *c, const pmm_run *r, const pmm_run_log *log,
+ * pmm_analysis_run's bit for bit). The log is read only: threads may share it. */
+int pmm_analysis_run_log(const pmm_campaign *c, const pmm_run *r, const pmm_run_log *log,
 			const pmm_run_perturbation *p, pmm_run_result *out, pmm_error *err);
 
 /* The test condition of a run and the runs of a condition: pmm/condition.h. */
@@ -184,7 +184,7 @@ int pmm_analyse_run_log(const pmm_campaign *c, const pmm_run *r, const pmm_run_l
  * When the forces include the inertia the values are Y'v. - m', Y'r - m',
  * N'r. - I'z etc.; `inertia_included` says so. Runs with flags are skipped. */
 typedef struct pmm_linear {
-	double h_t, fn;
+	double h_T, Fn;
 	int nsway, nyaw;
 	double yv, yvd, nv, nvd;  /* NAN when no pure-sway run */
 	double yr, yrd, nr, nrd;  /* NAN when no pure-yaw run */
@@ -192,7 +192,7 @@ typedef struct pmm_linear {
 } pmm_linear;
 
 /* Fills lin[0..*nlin) (at most maxlin conditions) from results res[0..n). */
-int pmm_linear_quicklook(const pmm_run_result *res, size_t n, pmm_linear *lin, size_t maxlin,
+int pmm_analysis_quicklook(const pmm_run_result *res, size_t n, pmm_linear *lin, size_t maxlin,
 			 size_t *nlin);
 
 #endif

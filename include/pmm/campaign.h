@@ -51,9 +51,9 @@ typedef enum pmm_channel_id {
 } pmm_channel_id;
 
 /* The INI key of a channel ("time", "speed", "sway", ...). */
-const char *pmm_channel_key(pmm_channel_id id);
+const char *pmm_campaign_channel_key(pmm_channel_id id);
 /* The physical quantity of a channel (its units). */
-pmm_dimension pmm_channel_quantity(pmm_channel_id id);
+pmm_dimension pmm_campaign_channel_quantity(pmm_channel_id id);
 
 /* Where a channel is found in a run log and how to convert it to SI:
  * value_SI = raw * factor, where factor = unit factor * user factor. */
@@ -151,11 +151,11 @@ typedef struct pmm_run_table {
  * (pmm/condition.h). */
 typedef struct pmm_test_condition {
 	char name[PMM_NAME_MAX];     /* the section's NAME; "" for a condition the reader formed */
-	double h_t;                  /* water depth / draught */
+	double h_T;                  /* water depth / draught */
 	double speed;                /* U0, the reference speed, m/s */
 	double propeller_rate;       /* n0, rps, the rate at U0 (eta = 1); NAN when not given */
 	int pool;                    /* runs at other speeds enter through eta = (n/n0)(U0/U) */
-	double fn;                   /* the condition's key: U0 / sqrt(g Lpp), to 1e-4 */
+	double Fn;                   /* the condition's key: U0 / sqrt(g Lpp), to 1e-4 */
 	size_t nrun;                 /* its runs */
 	long line;                   /* the line of its section (0: formed by the reader) */
 } pmm_test_condition;
@@ -172,7 +172,7 @@ typedef struct pmm_run {
 	char id[PMM_NAME_MAX];
 	char file[PMM_PATH_MAX];     /* resolved path of the run log */
 	int mode;                    /* 'A'..'H' (pmm/mode.h) */
-	double h_t;                  /* water depth / draught */
+	double h_T;                  /* water depth / draught */
 	double speed;                /* nominal carriage speed, m/s */
 	double drift;                /* drift angle beta, rad (static or mean) */
 	double rudder;               /* rudder angle, rad */
@@ -238,6 +238,6 @@ int pmm_run_is_table(const pmm_run *r);
 const pmm_run *pmm_campaign_find_run(const pmm_campaign *c, const char *id);
 
 /* Default analysis settings for a model of length lpp. */
-void pmm_analysis_defaults(pmm_analysis_opts *a, double lpp);
+void pmm_campaign_analysis_default(pmm_analysis_opts *a, double lpp);
 
 #endif

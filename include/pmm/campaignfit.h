@@ -41,16 +41,16 @@ typedef struct pmm_campaign_fit_opts {
 	int K[3];                   /* harmonics of the dynamic rows per equation (2, 3, 3) */
 	int nthreads;               /* threads for the analysis of the runs, 1..PMM_MAX_THREADS
 				     * (default 1; the result does not depend on it) */
-	int one;                    /* fit only the condition keyed (h_t, fn) (pmm_condition_find
+	int one;                    /* fit only the condition keyed (h_T, fn) (pmm_condition_find
 				     * resolves a name) */
-	double h_t, fn;
+	double h_T, Fn;
 	/* called once the conditions are formed, before any fit (NULL: none);
 	 * f holds the runs and the conditions with their spans, no stage yet */
 	void (*formed)(void *user, const struct pmm_campaign_fit *f);
 	void *user;
 } pmm_campaign_fit_opts;
 
-void pmm_campaign_fit_defaults(pmm_campaign_fit_opts *o);
+void pmm_campaign_fit_default(pmm_campaign_fit_opts *o);
 
 /* One regression of the procedure. */
 typedef struct pmm_fit_stage {
@@ -67,7 +67,7 @@ typedef struct pmm_fit_stage {
 /* The chosen model's fit of a stage (the joint stage's sparse one, else the
  * selection's chosen step): its coefficients in the order of the chosen
  * columns. Borrowed. */
-const pmm_regress_result *pmm_fit_stage_result(const pmm_fit_stage *s);
+const pmm_regress_result *pmm_campaign_fit_stage_result(const pmm_fit_stage *s);
 
 /* What a condition holds, over its unflagged runs: the runs per mode and
  * the range of the measured mean speed U (m/s), of eta, of the drift angle
@@ -82,14 +82,14 @@ typedef struct pmm_condition_span {
 } pmm_condition_span;
 
 typedef struct pmm_fit_condition {
-	double h_t, fn, U;          /* the key (pmm/condition.h) and the mean measured speed */
+	double h_T, Fn, U;          /* the key (pmm/condition.h) and the mean measured speed */
 	char name[PMM_NAME_MAX];    /* the [condition NAME], "" for a condition formed from runs */
 	char label[PMM_NAME_MAX + 40]; /* for messages (pmm_condition_label) */
 	double U0, n0;              /* its reference speed and propeller rate (NAN: none) */
 	pmm_condition_span span;
 	int regime;                 /* PMM_REGIME_AHEAD, or PMM_REGIME_ASTERN when every run of
 				     * the condition has eta < 0 (propeller reversed;
-				     * pmm_run_condition_regime): then only X is fitted, on its
+				     * pmm_condition_regime): then only X is fitted, on its
 				     * terms in eta alone (X'0, X'eta, X'eta eta of eq. (5)), and
 				     * the model gets an astern overlay */
 	size_t nruns;
@@ -107,9 +107,9 @@ typedef struct pmm_fit_condition {
 	size_t model_index;         /* condition index in the model; (size_t)-1 when left out */
 } pmm_fit_condition;
 
-/* The span of condition (h_t, fn) over res[0..n) (its flagged runs only
+/* The span of condition (h_T, fn) over res[0..n) (its flagged runs only
  * counted). */
-void pmm_condition_span_of(const pmm_run_result *res, size_t n, double h_t, double fn, pmm_condition_span *s);
+void pmm_condition_span_of(const pmm_run_result *res, size_t n, double h_T, double fn, pmm_condition_span *s);
 
 /* What a stage of equation eq over terms[0..p) lacks, for its note: the
  * condition's runs per mode and the modes without runs that identify one of
@@ -168,17 +168,17 @@ int pmm_campaign_fit_refit(const pmm_campaign *c, const pmm_campaign_fit_opts *o
 /* The same refit for many evaluations: the rows of condition cond kept per
  * run (the harmonic components of every term its stages use), so that after
  * run i's result changed only run i's terms are computed again
- * (pmm_fit_rows_update) and put back (pmm_fit_rows_restore, to the results
- * the rows were made from); pmm_fit_rows_solve then gives what
+ * (pmm_campaign_fit_rows_update) and put back (pmm_campaign_fit_rows_restore, to the results
+ * the rows were made from); pmm_campaign_fit_rows_solve then gives what
  * pmm_campaign_fit_refit gives on the same results, bit for bit. The object
  * holds c, o and f borrowed; one object per thread. */
 typedef struct pmm_fit_rows pmm_fit_rows;
-int pmm_fit_rows_new(const pmm_campaign *c, const pmm_campaign_fit_opts *o, const pmm_campaign_fit *f,
+int pmm_campaign_fit_rows_new(const pmm_campaign *c, const pmm_campaign_fit_opts *o, const pmm_campaign_fit *f,
 		     size_t cond, const pmm_run_result *res, pmm_fit_rows **out, pmm_error *err);
-void pmm_fit_rows_free(pmm_fit_rows *rw);
-int pmm_fit_rows_update(pmm_fit_rows *rw, const pmm_run_result *r, size_t run);
-void pmm_fit_rows_restore(pmm_fit_rows *rw, size_t run);
-int pmm_fit_rows_solve(const pmm_fit_rows *rw, const pmm_run_result *res, double *coef, pmm_error *err);
+void pmm_campaign_fit_rows_free(pmm_fit_rows *rw);
+int pmm_campaign_fit_rows_update(pmm_fit_rows *rw, const pmm_run_result *r, size_t run);
+void pmm_campaign_fit_rows_restore(pmm_fit_rows *rw, size_t run);
+int pmm_campaign_fit_rows_solve(const pmm_fit_rows *rw, const pmm_run_result *res, double *coef, pmm_error *err);
 
 /* The analysis of every run of c, as the campaign fit made it and keeps it
  * (fit->run, c->nrun results by run index); NULL, with err set, when fit is

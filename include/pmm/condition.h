@@ -49,25 +49,25 @@ int pmm_conditions_form(pmm_campaign *c, pmm_error *err);
 int pmm_run_condition_apply(const pmm_campaign *c, const pmm_run *r, pmm_run_result *res,
 			    int check_speed, pmm_error *err);
 
-/* The key (h/T, Fn) of a run's condition (*h_t, *fn), and whether a run
+/* The key (h/T, Fn) of a run's condition (*h_T, *fn), and whether a run
  * belongs to the condition so keyed. A result that carries no condition
  * (cond_fn == 0: built by hand, or read back from a table) is keyed on its
  * own h/T to 0.01 and measured Fn to 1e-4. */
-void pmm_run_condition(const pmm_run_result *r, double *h_t, double *fn);
-int pmm_run_in_condition(const pmm_run_result *r, double h_t, double fn);
+void pmm_condition_of_run(const pmm_run_result *r, double *h_T, double *fn);
+int pmm_condition_has_run(const pmm_run_result *r, double h_T, double fn);
 
-/* The condition of campaign c keyed (h_t, fn), or NULL. */
-const pmm_test_condition *pmm_condition_find(const pmm_campaign *c, double h_t, double fn);
+/* The condition of campaign c keyed (h_T, fn), or NULL. */
+const pmm_test_condition *pmm_condition_find(const pmm_campaign *c, double h_T, double fn);
 
 /* The condition's name for messages and titles: "NAME (h/T 1.5, Fn 0.0655)"
  * for a named condition, "h/T 1.5 Fn 0.0655" for one the reader formed (c
  * may be NULL). Returns buf. */
-char *pmm_condition_label(const pmm_campaign *c, double h_t, double fn, char *buf, size_t size);
+char *pmm_condition_label(const pmm_campaign *c, double h_T, double fn, char *buf, size_t size);
 
-/* The regime of condition (h_t, fn) among res[0..n): PMM_REGIME_ASTERN
+/* The regime of condition (h_T, fn) among res[0..n): PMM_REGIME_ASTERN
  * when it has unflagged runs and all of them have eta < 0 (propeller
  * reversed: the astern block), else PMM_REGIME_AHEAD. One rule for pmm fit
  * and the campaign fit. */
-int pmm_run_condition_regime(const pmm_run_result *res, size_t n, double h_t, double fn);
+int pmm_condition_regime(const pmm_run_result *res, size_t n, double h_T, double fn);
 
 #endif

@@ -2,7 +2,7 @@
  *
  * For one equation (X, Y or N) and a list of terms of the term algebra, the
  * observations of runs become rows: one column per term, the response the
- * measured X', Y' or N' (prime system, as pmm_analyse_run gives them).
+ * measured X', Y' or N' (prime system, as pmm_analysis_run gives them).
  * Three kinds of rows (docs/design-matrices.md):
  * - steady rows (modes A, B, and the mean of any run): one row per run, the
  *   terms at the run's mean state against the mean force;
@@ -56,7 +56,7 @@ typedef struct pmm_design {
 
 /* A new, empty design for equation eq and terms[0..p). Returns NULL when out
  * of memory or p == 0. Free with pmm_design_free. */
-pmm_design *pmm_design_alloc(int eq, const pmm_term *terms, size_t p);
+pmm_design *pmm_design_new(int eq, const pmm_term *terms, size_t p);
 void pmm_design_free(pmm_design *d);
 
 /* The prime-system state of a run at time t (s) of its fitted motion (for
@@ -79,7 +79,7 @@ int pmm_design_add_rebuilt(pmm_design *d, const pmm_run_result *r, int run_index
 			   int npp);
 
 /* Time rows from the log itself: re-reads and re-analyses run r of campaign
- * c (pmm_analyse_run_samples) and adds one row per sample of the analysis
+ * c (pmm_analysis_run_samples) and adds one row per sample of the analysis
  * window. res receives the run's result. */
 int pmm_design_add_samples(pmm_design *d, const pmm_campaign *c, const pmm_run *r,
 			   int run_index, pmm_run_result *res, pmm_error *err);
@@ -108,12 +108,12 @@ typedef struct pmm_rows_opts {
 
 /* Defaults: harmonic rows, K 1, 32 instants per cycle, every mode, steady
  * and dynamic runs. */
-void pmm_rows_defaults(pmm_rows_opts *o);
+void pmm_design_rows_default(pmm_rows_opts *o);
 
 /* The one way regression rows are built from analysed runs (pmm fit and the
  * campaign fit both use it): adds to d the rows of every run res[i] (i <
- * nres) that is not flagged, lies in the condition (h_t, fn)
- * (pmm_run_in_condition) and passes o's filters; the rows carry i as their
+ * nres) that is not flagged, lies in the condition (h_T, fn)
+ * (pmm_condition_has_run) and passes o's filters; the rows carry i as their
  * run index. Campaign c is needed for PMM_ROWS_SAMPLES (it re-reads the
  * logs) and may be NULL otherwise. *nruns (if not NULL) receives the number
  * of runs whose rows were added, *K_used (if not NULL) the smallest number of
@@ -122,7 +122,7 @@ void pmm_rows_defaults(pmm_rows_opts *o);
  * PMM_ENOMEM, or a reading error of PMM_ROWS_SAMPLES, always with err
  * filled. */
 int pmm_design_add_runs(pmm_design *d, const pmm_campaign *c, const pmm_run_result *res, size_t nres,
-			double h_t, double fn, const pmm_rows_opts *o, size_t *nruns, int *K_used,
+			double h_T, double fn, const pmm_rows_opts *o, size_t *nruns, int *K_used,
 			pmm_error *err);
 
 /* Longest table column name pmm_design_read_table accepts, with its NUL. */

@@ -39,7 +39,7 @@ typedef struct pmm_error {
 } pmm_error;
 
 /* A short constant text for a status code; never NULL. */
-const char *pmm_strerror(int code);
+const char *pmm_error_string(int code);
 
 /* Clears a record (code PMM_OK, empty strings). err may be NULL. */
 void pmm_error_clear(pmm_error *err);
@@ -60,6 +60,6 @@ char *pmm_error_format(const pmm_error *err, char *buf, size_t size);
  * only the first call sets the handler (a program that installs its own
  * GSL handler afterwards keeps it). Exposed for programs that call GSL
  * themselves. */
-void pmm_gsl_quiet(void);
+void pmm_error_gsl_quiet(void);
 
 #endif

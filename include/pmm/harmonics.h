@@ -43,18 +43,18 @@ typedef struct pmm_fourier {
 } pmm_fourier;
 
 /* Amplitude sqrt(a_k^2 + b_k^2) of harmonic k; NaN unless 1 <= k <= f->K. */
-double pmm_fourier_amplitude(const pmm_fourier *f, int k);
+double pmm_harmonics_amplitude(const pmm_fourier *f, int k);
 
 /* Evaluates the series, its first and its second time derivative at t
  * (any of the outputs may be NULL; all are NaN if f is NULL or f->K is out of
  * range). Harmonics above f->K are ignored. */
-void pmm_fourier_eval(const pmm_fourier *f, double t, double *x, double *dxdt,
+void pmm_harmonics_eval(const pmm_fourier *f, double t, double *x, double *dxdt,
 		      double *d2xdt2);
 
 /* The same at the phase given by its cosine and sine, c1 = cos(omega (t -
  * t0)), s1 = sin(omega (t - t0)): for callers that step the phase by
  * rotation along evenly spaced samples instead of calling cos and sin. */
-void pmm_fourier_eval_phase(const pmm_fourier *f, double c1, double s1, double *x, double *dxdt,
+void pmm_harmonics_eval_phase(const pmm_fourier *f, double c1, double s1, double *x, double *dxdt,
 			    double *d2xdt2);
 
 /* Moves the time origin to t0_new: harmonic k is rotated by the angle
@@ -63,7 +63,7 @@ void pmm_fourier_eval_phase(const pmm_fourier *f, double c1, double s1, double *
  * for uniform samples over whole periods (equal, uncorrelated errors) and an
  * approximation otherwise: for exact SEs about another origin, refit with
  * that t0 (the fit rotates with the full covariance). */
-void pmm_fourier_shift(pmm_fourier *f, double t0_new);
+void pmm_harmonics_shift(pmm_fourier *f, double t0_new);
 
 /* Fits nch channels x[c][i], i in [0, n), sharing times t[i], with K
  * harmonics of omega about the origin t0. out[c] receives each fit.
@@ -78,7 +78,7 @@ void pmm_fourier_shift(pmm_fourier *f, double t0_new);
  * period still passes). On error the contents of out[] are unspecified (it is
  * used as workspace). Uses no heap memory (O(K^2) stack); makes two passes
  * over the data; does not use GSL. See docs/harmonic-fit.md. */
-int pmm_harmonic_fit(const double *t, size_t n, const double *const *x,
+int pmm_harmonics_fit(const double *t, size_t n, const double *const *x,
 		     size_t nch, double omega, double t0, int K,
 		     pmm_fourier *out);
 
@@ -95,7 +95,7 @@ int pmm_harmonic_fit(const double *t, size_t n, const double *const *x,
  * of the range (a range that excludes the true frequency by more than the
  * main lobe may still hold a side-lobe minimum inside: check the fit's snr);
  * PMM_ESINGULAR from the fits. */
-int pmm_harmonic_estimate_omega(const double *t, size_t n, const double *x,
+int pmm_harmonics_estimate_omega(const double *t, size_t n, const double *x,
 				double omega0, double rel_range, int K,
 				double *omega);
 
@@ -119,7 +119,7 @@ int pmm_harmonic_estimate_omega(const double *t, size_t n, const double *x,
  * increasing, n < 2, omega <= 0, skip_periods < 0 or not finite, K out of
  * range); PMM_EDATA when less than one period (or fewer than 2K+2 samples)
  * remains. */
-int pmm_harmonic_window(const double *t, size_t n, double omega,
+int pmm_harmonics_window(const double *t, size_t n, double omega,
 			double skip_periods, int whole_periods, int K,
 			size_t *i0, size_t *i1, double *periods);
 

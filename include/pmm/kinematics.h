@@ -66,11 +66,11 @@ void pmm_kinematics_state(const pmm_motion *m, double t, double U, double lpp, d
 void pmm_kinematics_at_phase(const pmm_motion *m, double c1, double s1, pmm_kin *k);
 
 /* The rigid-body forces of the model for kinematics k (see above). */
-void pmm_rigid_body(const pmm_ship *ship, const pmm_kin *k, double *x, double *y, double *n);
+void pmm_kinematics_rigid_body(const pmm_ship *ship, const pmm_kin *k, double *x, double *y, double *n);
 
 /* Converts the Fourier series of a velocity into that of its position
  * (integration term by term; the mean position is set to 0 and the mean
  * velocity, which would make the position grow, is returned in *drift). */
-void pmm_fourier_integrate(const pmm_fourier *vel, pmm_fourier *pos, double *drift);
+void pmm_kinematics_integrate(const pmm_fourier *vel, pmm_fourier *pos, double *drift);
 
 #endif

@@ -174,7 +174,7 @@ typedef struct pmm_mc_opts {
 
 /* Defaults: 1000 draws, seed 1, one thread, pmm_sim_config_default, the
  * 35 deg starboard turning circle and the 20/20 zig-zag. */
-void pmm_mc_defaults(pmm_mc_opts *o);
+void pmm_mc_default(pmm_mc_opts *o);
 
 /* Outcome of one manoeuvre over all draws. */
 typedef struct pmm_mc_manoeuvre {

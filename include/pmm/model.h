@@ -124,7 +124,7 @@ typedef struct pmm_model pmm_model;
 
 /* A new empty model (no conditions, no ship data); NULL if out of memory.
  * The caller owns it and frees it with pmm_model_free (NULL is a no-op). */
-pmm_model *pmm_model_alloc(void);
+pmm_model *pmm_model_new(void);
 void pmm_model_free(pmm_model *m);
 
 /* Ship data; value must be finite and > 0. note may be NULL (copied). */

@@ -14,18 +14,18 @@
  * digits with an optional point, optional exponent; surrounding blanks are
  * allowed. Returns 0 and stores a correctly rounded double, or -1 for
  * anything else, including empty fields, "nan", "inf" and overflow. */
-int pmm_parse_number(const char *s, size_t len, double *out);
+int pmm_number_parse(const char *s, size_t len, double *out);
 /* The same with the decimal mark dec ('.' or ','). */
-int pmm_parse_number_dec(const char *s, size_t len, char dec, double *out);
+int pmm_number_parse_dec(const char *s, size_t len, char dec, double *out);
 
 /* Scans one number of that form starting exactly at p (no leading blanks)
  * and not beyond end; returns the position just after it, or NULL. */
-const char *pmm_scan_number(const char *p, const char *end, double *out);
-const char *pmm_scan_number_dec(const char *p, const char *end, char dec, double *out);
+const char *pmm_number_scan(const char *p, const char *end, double *out);
+const char *pmm_number_scan_dec(const char *p, const char *end, char dec, double *out);
 
 /* ---- writing: the numbers of every data file pmm writes (lib/numtext.c) ---- */
 
-/* Longest text pmm_report_real writes, with its NUL. */
+/* Longest text pmm_number_text writes, with its NUL. */
 #define PMM_REAL_TEXT_MAX 32
 
 /* Writes v into buf as the shortest text that strtod reads back to the same
@@ -35,14 +35,14 @@ const char *pmm_scan_number_dec(const char *p, const char *end, char dec, double
  * string (a missing value, NA to pandas and R), infinities as "Inf" and
  * "-Inf" (what pandas and R read as infinities). Returns buf; size is at
  * least PMM_REAL_TEXT_MAX. */
-char *pmm_report_real(char *buf, size_t size, double v);
+char *pmm_number_text(char *buf, size_t size, double v);
 
-/* Writes pmm_report_real's text of v to f. Returns what fputs returns. */
-int pmm_report_put_real(FILE *f, double v);
+/* Writes pmm_number_text's text of v to f. Returns what fputs returns. */
+int pmm_number_put(FILE *f, double v);
 
 /* Writes s to f as one CSV field (RFC 4180): as it is when it holds no comma,
  * quote, newline or leading/trailing space, else in double quotes with its
  * quotes doubled. */
-int pmm_report_put_field(FILE *f, const char *s);
+int pmm_number_put_field(FILE *f, const char *s);
 
 #endif

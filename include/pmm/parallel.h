@@ -9,6 +9,6 @@
 
 /* The online cores of this machine, 1..PMM_MAX_THREADS: the default of the
  * CLI's --threads. */
-int pmm_online_cores(void);
+int pmm_parallel_cores(void);
 
 #endif

@@ -66,7 +66,7 @@ typedef struct pmm_plot pmm_plot;
 /* A new figure of rows x cols panels (1..8 each, at most PMM_PLOT_MAX_PANELS),
  * numbered row by row from 0 at the top left. NULL if out of memory or the
  * shape is bad. */
-pmm_plot *pmm_plot_alloc(int rows, int cols);
+pmm_plot *pmm_plot_new(int rows, int cols);
 void pmm_plot_free(pmm_plot *p);
 
 /* The figure's title (NULL or "" for none); its size (64..8000 each). */

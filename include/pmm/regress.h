@@ -266,7 +266,7 @@ typedef enum pmm_regress_rss_method {
 
 /* X row-major n x p, y n values, borrowed. Codes: PMM_EINVAL, PMM_EDATA
  * (non-finite values, n == 0), PMM_ENOMEM, PMM_EFAILED. */
-int pmm_regress_ws_alloc(const double *X, const double *y, size_t n, size_t p,
+int pmm_regress_ws_new(const double *X, const double *y, size_t n, size_t p,
 			 pmm_regress_ws **out);
 
 /* Releases a workspace; NULL is a no-op. */

@@ -11,7 +11,7 @@
 #include <pmm/campaign.h>
 
 typedef struct pmm_repeat_tol {
-	double h_t;         /* absolute, default 0.01 (the condition's rounding) */
+	double h_T;         /* absolute, default 0.01 (the condition's rounding) */
 	double speed;       /* relative, default 0.005 */
 	double angle;       /* drift and rudder, rad, default 0.1 deg */
 	double eta;         /* absolute, default 0.005 */
@@ -19,13 +19,13 @@ typedef struct pmm_repeat_tol {
 	double frequency;   /* relative, default 0.005; also a rotating arm's yaw rate (H) */
 } pmm_repeat_tol;
 
-void pmm_repeat_tol_default(pmm_repeat_tol *t);
+void pmm_repeats_tol_default(pmm_repeat_tol *t);
 
 /* Non-zero when runs a and b repeat one another: the same mode and depth,
  * and either the same repeat mark of the runs list (pmm_run.repeat; a
  * marked run repeats only runs with its mark) or, when neither is marked,
  * their nominal set values within the tolerances. */
-int pmm_runs_repeat(const pmm_run *a, const pmm_run *b, const pmm_repeat_tol *t);
+int pmm_repeats_match(const pmm_run *a, const pmm_run *b, const pmm_repeat_tol *t);
 
 /* Groups the runs of c: group[i] (c->nrun entries) is the index of the first
  * run of run i's group, i itself for the first run of a group and for a run

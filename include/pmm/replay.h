@@ -12,8 +12,8 @@
  * r (rad/s), psi (rad, heading, + to starboard), x, y (m, earth axes).
  * Unmapped channels are looked for under their default names in SI units.
  *
- * Ownership: pmm_record_read gives a record the caller frees with
- * pmm_record_free; pmm_replay_run fills a pmm_replay the caller frees with
+ * Ownership: pmm_replay_record_read gives a record the caller frees with
+ * pmm_replay_record_free; pmm_replay_run fills a pmm_replay the caller frees with
  * pmm_replay_free (both NULL-safe). */
 #ifndef PMM_REPLAY_H
 #define PMM_REPLAY_H
@@ -48,15 +48,15 @@ typedef struct pmm_record {
 
 /* The key of a channel in "# channel KEY = ..." lines ("time", "rudder",
  * "propeller", "rate", "u", "v", "r", "psi", "x", "y"). */
-const char *pmm_record_channel_key(int ch);
+const char *pmm_replay_record_channel_key(int ch);
 
 /* Reads path. Errors (err: file, line, column, what was expected): PMM_EIO,
  * PMM_EPARSE (a bad metadata line, unit or number), PMM_ENOTFOUND (time or
  * rudder missing, a mapped column missing), PMM_EDATA (fewer than 2 rows,
  * time not increasing, no u to start from, both or neither propeller and
  * rate ... see docs/replay.md), PMM_ENOMEM. */
-int pmm_record_read(const char *path, pmm_record **out, pmm_error *err);
-void pmm_record_free(pmm_record *r);
+int pmm_replay_record_read(const char *path, pmm_record **out, pmm_error *err);
+void pmm_replay_record_free(pmm_record *r);
 
 /* Error measures of one quantity between two histories: RMS and largest
  * absolute difference (predicted - measured), and the mean (bias); NaN when

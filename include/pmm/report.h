@@ -45,7 +45,7 @@ typedef struct pmm_report_opts {
 	int no_header;
 } pmm_report_opts;
 
-void pmm_report_defaults(pmm_report_opts *o);
+void pmm_report_default(pmm_report_opts *o);
 
 /* Writes the report of selection sel on design d to f. Returns PMM_OK or
  * PMM_EIO when the stream fails.

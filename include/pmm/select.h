@@ -77,7 +77,7 @@ typedef struct pmm_select_opts {
 /* Fills o with the defaults: method BACKWARD, criterion BIC, alpha 0.05,
  * p_enter 0.05, p_remove 0.10, hierarchy off, parity on, nothing forced,
  * intercept_col -1, best_per_size 3, max_steps 1000, max_size 0 (all). */
-void pmm_select_defaults(pmm_select_opts *o);
+void pmm_select_default(pmm_select_opts *o);
 
 /* One model visited: which columns, its fit, and why the search moved on.
  * fit->coef[] lists the columns in (in[j] != 0) in increasing column order.

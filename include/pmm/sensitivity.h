@@ -34,16 +34,16 @@ enum pmm_eta_definition {
 };
 
 /* "(n/n0)(U0/u)", "n/n0", "(n/n0)(U0/U)"; "?" for an unknown value. */
-const char *pmm_eta_definition_text(int def);
+const char *pmm_sensitivity_eta_text(int def);
 /* "default" or "rate-speed", "rate", "rate-total"; -1 if unknown. */
-int pmm_eta_definition_parse(const char *s);
+int pmm_sensitivity_eta_parse(const char *s);
 /* "radius of gyration k/L", "x'G", "rudder rate", "eta definition". */
 const char *pmm_sensitivity_param_name(int param);
 
 /* pmm_sim_run with another definition of eta (turn, zig-zag and straight
  * runs only: PMM_EINVAL for the others; PMM_ETA_RATE_SPEED is pmm_sim_run
  * itself). Histories record the simulator's own eta. */
-int pmm_sim_run_eta(const pmm_sim_ship *s, const pmm_sim_config *cfg,
+int pmm_sensitivity_run_eta(const pmm_sim_ship *s, const pmm_sim_config *cfg,
 		    const pmm_sim_manoeuvre *m, int eta_def, pmm_sim_result *res);
 
 #define PMM_SENS_MAX_MANOEUVRES 8

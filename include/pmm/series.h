@@ -80,16 +80,16 @@ void pmm_series_header_info_free(pmm_series_header_info *info);
 /* Splits a header field "Fy [N]", "Fy (N)" or "Fy/N" into the name "Fy"
  * and the unit "N" (both trimmed, into the buffers given). Returns 1 when a
  * unit was found, 0 when the field is a bare name (copied to name). */
-int pmm_header_split(const char *field, char *name, size_t namesize, char *unit,
+int pmm_series_header_split(const char *field, char *name, size_t namesize, char *unit,
 		     size_t unitsize);
 
 /* The column number N of a column reference "#N" (N >= 1), else 0. */
-long pmm_column_number(const char *name);
+long pmm_series_column_number(const char *name);
 
 /* Writes s into buf for a message, with invisible characters shown: bytes
  * outside printable ASCII as \xHH, a tab as \t, and quotes around the text so
  * that leading and trailing blanks show. Returns buf. */
-char *pmm_text_visible(const char *s, char *buf, size_t size);
+char *pmm_series_text_visible(const char *s, char *buf, size_t size);
 
 /* Reads only the header row of path: *names (caller frees with
  * pmm_series_names_free) receives the nfield column names. */

@@ -90,7 +90,7 @@ typedef struct pmm_shrink_stage {
 } pmm_shrink_stage;
 
 typedef struct pmm_shrink_condition {
-	double h_t, fn;
+	double h_T, Fn;
 	size_t nstage;
 	pmm_shrink_stage stage[6];
 	pmm_model *model[PMM_SHRINK_METHODS]; /* condition 0: the fit's condition

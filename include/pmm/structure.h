@@ -44,6 +44,6 @@ const char *pmm_structure_text(int eq, int mode);
 /* Parses a space- or comma-separated term list ("v vn v|v|"). Returns PMM_OK
  * or the parse error of the first bad term, with err's column pointing into
  * the whole list. */
-int pmm_terms_parse_list(const char *list, pmm_term *out, size_t max, size_t *n, pmm_error *err);
+int pmm_structure_parse_terms(const char *list, pmm_term *out, size_t max, size_t *n, pmm_error *err);
 
 #endif

@@ -167,7 +167,7 @@ typedef struct pmm_synth_grid {
 } pmm_synth_grid;
 
 /* The whole plan. A plain struct: build it in code (after
- * pmm_synth_plan_init) or read it from a file. */
+ * pmm_synth_plan_default) or read it from a file. */
 typedef struct pmm_synth_plan {
 	char name[PMM_NAME_MAX];
 	char description[PMM_SYNTH_TEXT_MAX];
@@ -202,7 +202,7 @@ typedef struct pmm_synth_plan {
  * rate 10 Hz, static_duration 20 s, frequency NAN, periods 3,
  * transient_periods 1, tail_periods 0.1, include_inertia 1, seed 1,
  * digits 0, no noise, no offsets, no grids. */
-void pmm_synth_plan_init(pmm_synth_plan *p);
+void pmm_synth_plan_default(pmm_synth_plan *p);
 
 /* The physical quantity of a logged channel (pmm_channel_id): time, speed,
  * length, angle, propeller rate, force, moment, or none (eta). */

@@ -73,8 +73,8 @@ enum pmm_equation {
 
 /* "X", "Y", "N" for PMM_EQ_X.. ("?" otherwise), and back: the equation
  * named by s exactly, -1 for any other text. */
-const char *pmm_eq_name(int eq);
-int pmm_eq_parse(const char *s);
+const char *pmm_term_eq_name(int eq);
+int pmm_term_eq_parse(const char *s);
 
 /* Output styles of pmm_term_format(), shown for the term `dn` in Y:
  *   CANON     dn              the term string (never a prefix)
@@ -150,6 +150,6 @@ int pmm_term_accel_degree(const pmm_term *t);
 double pmm_term_value(const pmm_term *t, const pmm_state *s);
 
 /* The 13 factor values of s in enum pmm_factor order (x[PMM_F_AV] = |v| ...). */
-void pmm_state_factors(const pmm_state *s, double x[PMM_F_COUNT]);
+void pmm_term_state_factors(const pmm_state *s, double x[PMM_F_COUNT]);
 
 #endif

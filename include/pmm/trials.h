@@ -53,11 +53,11 @@ void pmm_trials_free(pmm_trials *t);
  * A trial whose side is not stated (0) gets the default side (starboard):
  * the caller that wants both sets m->side itself. Returns PMM_OK or
  * PMM_EINVAL. */
-int pmm_trial_manoeuvre(const pmm_trial *t, const pmm_sim_ship_info *info,
+int pmm_trials_manoeuvre(const pmm_trial *t, const pmm_sim_ship_info *info,
 			pmm_sim_manoeuvre *m);
 
 /* The prediction of t's measure in t's unit from r (m -> L when the unit
  * is L); NaN when the result lacks the measure or the units disagree. */
-double pmm_trial_predicted(const pmm_trial *t, const pmm_sim_result *r);
+double pmm_trials_predicted(const pmm_trial *t, const pmm_sim_result *r);
 
 #endif

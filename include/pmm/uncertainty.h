@@ -37,7 +37,7 @@ typedef struct pmm_unc_opts {
 	void *user;
 } pmm_unc_opts;
 
-void pmm_unc_opts_defaults(pmm_unc_opts *o);
+void pmm_unc_opts_default(pmm_unc_opts *o);
 
 /* Per-run harmonic components, in this order: X' mean, in, out, Y' ..., N' ... */
 #define PMM_UNC_NCOMP 9
@@ -114,7 +114,7 @@ void pmm_unc_result_free(pmm_unc_result *r);
  * all runs and the precision carry. *out is the caller's (pmm_plot_free;
  * write it with pmm_plot_write). */
 struct pmm_plot;
-int pmm_plot_uncertainty(const pmm_unc_result *r, struct pmm_plot **out, pmm_error *err);
+int pmm_uncertainty_plot(const pmm_unc_result *r, struct pmm_plot **out, pmm_error *err);
 
 int pmm_unc_to_mc_source(const pmm_unc_result *r, size_t cond, pmm_mc_source *s, pmm_error *err);
 

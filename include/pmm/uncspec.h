@@ -70,7 +70,7 @@ const char *pmm_unc_name(pmm_unc_id id);
 const char *pmm_unc_unit(pmm_unc_id id, double *scale);
 
 /* An empty spec: nothing stated, fresh water, 35 g/kg, no temperature. */
-void pmm_unc_spec_init(pmm_unc_spec *s);
+void pmm_unc_spec_default(pmm_unc_spec *s);
 
 /* One key = value of an [uncertainty] section, read from path at line (for
  * the messages). Returns PMM_OK or PMM_EPARSE with err saying which key,
@@ -95,6 +95,6 @@ int pmm_unc_spec_read(const char *path, pmm_unc_spec *s, pmm_error *err);
  * tables of fresh and sea water properties (7.5-02-01-03) tabulate.
  * *drho_dt (may be NULL) receives d rho / d t, kg/m^3/K. PMM_OK, or
  * PMM_ERANGE outside 0..40 deg C or 0..42 g/kg. */
-int pmm_water_density(double t, double salinity, double *rho, double *drho_dt);
+int pmm_unc_water_density(double t, double salinity, double *rho, double *drho_dt);
 
 #endif

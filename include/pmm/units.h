@@ -26,17 +26,17 @@ typedef enum pmm_dimension {
 } pmm_dimension;
 
 /* The SI unit name of a quantity ("m", "rad/s", ...). */
-const char *pmm_unit_si(pmm_dimension q);
+const char *pmm_units_si(pmm_dimension q);
 
 /* The quantity's name for messages ("length", "angle", ...). */
-const char *pmm_dimension_name(pmm_dimension q);
+const char *pmm_units_dimension_name(pmm_dimension q);
 
 /* Looks up unit for quantity q: *factor is what a value in that unit is
  * multiplied by to give SI. Returns PMM_OK or PMM_ENOTFOUND. */
-int pmm_unit_factor(pmm_dimension q, const char *unit, double *factor);
+int pmm_units_factor(pmm_dimension q, const char *unit, double *factor);
 
 /* Writes the accepted unit names of q, comma-separated, into buf (for
  * messages). Returns buf. */
-char *pmm_unit_list(pmm_dimension q, char *buf, size_t size);
+char *pmm_units_list(pmm_dimension q, char *buf, size_t size);
 
 #endif

@@ -23,8 +23,8 @@ int main(void)
 		return 1;
 	}
 	char b0[PMM_REAL_TEXT_MAX], b1[PMM_REAL_TEXT_MAX];
-	printf("pmm %s: intercept %s slope %s\n", pmm_version(), pmm_report_real(b0, sizeof b0, r->coef[0].value),
-	       pmm_report_real(b1, sizeof b1, r->coef[1].value));
+	printf("pmm %s: intercept %s slope %s\n", pmm_version(), pmm_number_text(b0, sizeof b0, r->coef[0].value),
+	       pmm_number_text(b1, sizeof b1, r->coef[1].value));
 	const int good = fabs(r->coef[0].value - 1) < 1e-12 && fabs(r->coef[1].value - 2) < 1e-12;
 	pmm_regress_result_free(r);
 	return good ? 0 : 1;
