@@ -14,7 +14,8 @@
 
 #include "analysis_quality.h"
 #include "runread.h"
-#include "runtable.h"
+#include "analysis_read.h"
+#include "analysis_table.h"
 
 #include <math.h>
 #include <stdio.h>

@@ -7,7 +7,7 @@
  * by the same expressions as a log's window means, and its standard
  * deviations give the standard errors of the means when the sample count is
  * known. */
-#include "runtable.h"
+#include "analysis_table.h"
 
 #include <pmm/condition.h>
 #include <pmm/mode.h>

@@ -14,7 +14,6 @@
 #include "runtable.h"
 
 #include <pmm/campaign.h>
-#include <pmm/condition.h>
 #include <pmm/units.h>
 
 #include <ctype.h>
@@ -1304,7 +1303,7 @@ int pmm_campaign_read(const char *path, pmm_campaign **out, pmm_error *err)
 		c->channel[i].factor = 1.0;
 	pmm_campaign_analysis_default(&c->analysis, 1.0);
 	pmm_unc_spec_default(&c->uncertainty);
-	pmm_condition_opts_defaults(&c->conditions);
+	pmm_campaign_conditions_default(&c->conditions);
 	snprintf(c->uncertainty.path, sizeof c->uncertainty.path, "%s", path);
 	struct parse p = {.c = c, .path = path, .err = err, .status = PMM_OK,
 			  .analysis_lpp_pending = 1};
@@ -1329,7 +1328,7 @@ int pmm_campaign_read(const char *path, pmm_campaign **out, pmm_error *err)
 	if (st == PMM_OK)
 		resolve_zero(c, c->pre.zero, sizeof c->pre.zero);
 	if (st == PMM_OK)
-		st = pmm_conditions_form(c, err);
+		st = pmm_campaign_conditions_form(c, err);
 	for (size_t i = 0; st == PMM_OK && i < c->nrun; i++) {
 		pmm_run *r = &c->run[i];
 		merge_logs(&c->logs, r);

@@ -710,11 +710,11 @@ static int analyse_all(const pmm_campaign *c, const pmm_campaign_fit_opts *o, pm
 		pmm_fit_condition *fc = &f->cond[k];
 		fc->U /= (double)fc->nruns;
 		fc->regime = pmm_condition_regime(res, c->nrun, fc->h_T, fc->Fn);
-		const pmm_test_condition *t = pmm_condition_find(c, fc->h_T, fc->Fn);
+		const pmm_test_condition *t = pmm_campaign_condition_find(c, fc->h_T, fc->Fn);
 		snprintf(fc->name, sizeof fc->name, "%s", t ? t->name : "");
 		fc->U0 = t ? t->speed : fc->U;
 		fc->n0 = t ? t->propeller_rate : NAN;
-		pmm_condition_label(c, fc->h_T, fc->Fn, fc->label, sizeof fc->label);
+		pmm_campaign_condition_label(c, fc->h_T, fc->Fn, fc->label, sizeof fc->label);
 		pmm_condition_span_of(res, c->nrun, fc->h_T, fc->Fn, &fc->span);
 	}
 	if (one && f->ncond == 0)

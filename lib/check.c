@@ -6,7 +6,7 @@
 #include <pmm/check.h>
 
 #include "channelmap.h"
-#include "runread.h"
+#include "analysis_read.h"
 
 #include <math.h>
 #include <stdio.h>

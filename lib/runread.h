@@ -3,7 +3,6 @@
 #ifndef PMM_RUNREAD_H
 #define PMM_RUNREAD_H
 
-#include <pmm/analysis.h>
 #include <pmm/campaign.h>
 #include <pmm/series.h>
 
@@ -44,11 +43,6 @@ void pmm_lowpass_zero_phase(double *x, size_t n, double fc, double fs, double *w
 int pmm_run_check_time(const pmm_campaign *c, const pmm_run *r, const pmm_series *s,
 		       const double *t, double *jitter, double *median_step, pmm_error *err);
 
-/* The analysis of run r on its channels s, read by pmm_run_read_channels
- * (pmm_analysis_run without the reading; s is changed: the inertia is added
- * to the forces of a dynamic run). For the dry run's verdict. */
-int pmm_run_analyse_read(const pmm_campaign *c, const pmm_run *r, pmm_series *s,
-			 const struct columns *cols, pmm_run_result *res, pmm_error *err);
 
 #pragma GCC visibility pop
 

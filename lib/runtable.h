@@ -7,7 +7,6 @@
 #ifndef PMM_RUNTABLE_H
 #define PMM_RUNTABLE_H
 
-#include <pmm/analysis.h>
 #include <pmm/campaign.h>
 
 #pragma GCC visibility push(hidden)
@@ -34,11 +33,6 @@ int pmm_run_table_header(const char *key, const char *unit, char *msg, size_t ms
  * column. */
 int pmm_run_table_finish(pmm_run *r, pmm_error *err);
 
-/* The analysis of a table run: the result pmm_analysis_run gives for a
- * constant log of the same means (pert as in pmm_analysis_run_log, NULL:
- * none). res has been started (id, mode, h_T, lpp, rho). */
-int pmm_analyse_table_run(const pmm_campaign *c, const pmm_run *r, const pmm_run_perturbation *pert,
-			  pmm_run_result *res, pmm_error *err);
 
 #pragma GCC visibility pop
 

@@ -73,7 +73,7 @@ static void test_grouping(int reverse)
 	/* the conditions in the order of their first run */
 	CHECK(c->run[0].cond == 0, "the first run's condition comes first");
 	char label[200];
-	pmm_condition_label(c, 10, t->Fn, label, sizeof label);
+	pmm_campaign_condition_label(c, 10, t->Fn, label, sizeof label);
 	CHECK(!strcmp(label, "h/T 10 Fn 0.2258"), "label '%s'", label);
 	pmm_campaign_free(c);
 }
@@ -121,7 +121,7 @@ static void test_named(void)
 	      "message: %s", err.text);
 	CHECK(pmm_run_condition_apply(c, p, &res, 0, &err) == PMM_OK, "unchecked (a perturbed analysis)");
 	char label[200];
-	pmm_condition_label(c, 10, c->cond[0].Fn, label, sizeof label);
+	pmm_campaign_condition_label(c, 10, c->cond[0].Fn, label, sizeof label);
 	CHECK(!strcmp(label, "deep (h/T 10, Fn 0.2258)"), "label '%s'", label);
 	pmm_campaign_free(c);
 }

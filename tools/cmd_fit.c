@@ -420,7 +420,7 @@ static int term_index(const pmm_design *d, const char *s, const char *what)
 
 struct condition {
 	double h_T, Fn;
-	char label[PMM_NAME_MAX + 40]; /* pmm_condition_label */
+	char label[PMM_NAME_MAX + 40]; /* pmm_campaign_condition_label */
 	const pmm_campaign *c;
 };
 
@@ -441,7 +441,7 @@ static int resolve_condition(const pmm_campaign *c, const char *arg, double *h_T
 		if (pmm_cli_parse_double(a, &h) || pmm_cli_parse_double(comma + 1, &f))
 			return pmm_cli_usage_error("fit", "--condition '%s': expected a name or h/T,Fn (e.g. 1.5,0.0655)",
 						   arg);
-		t = pmm_condition_find(c, round(h * 100) / 100, round(f * 1e4) / 1e4);
+		t = pmm_campaign_condition_find(c, round(h * 100) / 100, round(f * 1e4) / 1e4);
 	} else {
 		for (size_t k = 0; !t && k < c->ncond; k++)
 			if (!strcmp(c->cond[k].name, arg))
@@ -458,7 +458,7 @@ static int resolve_condition(const pmm_campaign *c, const char *arg, double *h_T
 		char l[200];
 		if (c->cond[k].nrun)
 			fprintf(stderr, "%s %s", k ? ";" : "",
-				pmm_condition_label(c, round(c->cond[k].h_T * 100) / 100, c->cond[k].Fn, l, sizeof l));
+				pmm_campaign_condition_label(c, round(c->cond[k].h_T * 100) / 100, c->cond[k].Fn, l, sizeof l));
 	}
 	fprintf(stderr, " (a name, or h/T,Fn as printed)\n");
 	return PMM_EXIT_USAGE;
@@ -580,7 +580,7 @@ static int fit_condition(const pmm_campaign *c, const pmm_run_result *res, size_
 	if (K_used && K_used < o->K && o->rows != 's')
 		fprintf(stderr, "pmm fit: %s: runs analysed with %d harmonics: their rows use %d "
 				"(not -k %d)\n", cond->label, K_used, K_used, o->K);
-	const pmm_test_condition *tc = pmm_condition_find(cond->c, cond->h_T, cond->Fn);
+	const pmm_test_condition *tc = pmm_campaign_condition_find(cond->c, cond->h_T, cond->Fn);
 	char title[400], kn[100], kv[200], h[PMM_REAL_TEXT_MAX], f[PMM_REAL_TEXT_MAX];
 	snprintf(title, sizeof title, "Table 2: equation %c, mode %s, %s%s%sh/T %g, Fn %.4f: %zu runs, %zu rows",
 		 "XYN"[o->eq], o->modes, tc && tc->name[0] ? "condition " : "", tc && tc->name[0] ? tc->name : "",
@@ -1081,7 +1081,7 @@ static int fit_main(int argc, char **argv, struct opts *op)
 			continue;
 		struct condition here = {.c = c};
 		pmm_condition_of_run(&res[nres], &here.h_T, &here.Fn);
-		pmm_condition_label(c, here.h_T, here.Fn, here.label, sizeof here.label);
+		pmm_campaign_condition_label(c, here.h_T, here.Fn, here.label, sizeof here.label);
 		size_t k = 0;
 		while (k < ncond && !same_condition(&res[nres], &cond[k]))
 			k++;

@@ -219,7 +219,7 @@ typedef struct pmm_campaign {
 	pmm_unc_spec uncertainty;    /* [uncertainty] (pmm/uncspec.h); present = 0 without one */
 	pmm_condition_opts conditions; /* [conditions] */
 	size_t ncond;                /* the test conditions: the named ones in file order, then */
-	pmm_test_condition *cond;    /* those the reader formed (pmm_conditions_form) */
+	pmm_test_condition *cond;    /* those the reader formed (pmm_campaign_conditions_form) */
 } pmm_campaign;
 
 /* Reads a campaign file (and the runs CSV it names). On success *out is a new
@@ -239,5 +239,34 @@ const pmm_run *pmm_campaign_find_run(const pmm_campaign *c, const char *id);
 
 /* Default analysis settings for a model of length lpp. */
 void pmm_campaign_analysis_default(pmm_analysis_opts *a, double lpp);
+
+/* ---- test conditions (docs/campaign-format.md, "Test conditions"; the
+ * rules on analysed runs are pmm/condition.h's) ---- */
+
+#define PMM_CONDITION_SPEED_TOLERANCE 0.02
+#define PMM_CONDITION_GROUP_TOLERANCE 0.01
+
+/* Sets the default tolerances. */
+void pmm_campaign_conditions_default(pmm_condition_opts *o);
+
+/* Forms the conditions of campaign c (pmm_campaign_read calls it once the
+ * runs are read): checks the named conditions (c->cond[0..c->ncond)), puts
+ * every run in one (runs of a named condition take its h_T and speed when
+ * they give none), appends the conditions formed from the other runs, and
+ * sets each run's cond. Runs without a positive speed or h_T > 1 are left
+ * for the campaign's own checks. Errors (PMM_EDATA, with file and line): an
+ * unknown condition name, a run whose depth or speed contradicts its named
+ * condition (speed: unless pool = yes), pool = yes without a propeller_rate,
+ * two conditions with one key, a run giving both eta and propeller_rate in a
+ * condition with n0. */
+int pmm_campaign_conditions_form(pmm_campaign *c, pmm_error *err);
+
+/* The condition of campaign c keyed (h_T, fn), or NULL. */
+const pmm_test_condition *pmm_campaign_condition_find(const pmm_campaign *c, double h_T, double fn);
+
+/* The condition's name for messages and titles: "NAME (h/T 1.5, Fn 0.0655)"
+ * for a named condition, "h/T 1.5 Fn 0.0655" for one the reader formed (c
+ * may be NULL). Returns buf. */
+char *pmm_campaign_condition_label(const pmm_campaign *c, double h_T, double fn, char *buf, size_t size);
 
 #endif

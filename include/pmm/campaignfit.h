@@ -41,7 +41,7 @@ typedef struct pmm_campaign_fit_opts {
 	int K[3];                   /* harmonics of the dynamic rows per equation (2, 3, 3) */
 	int nthreads;               /* threads for the analysis of the runs, 1..PMM_MAX_THREADS
 				     * (default 1; the result does not depend on it) */
-	int one;                    /* fit only the condition keyed (h_T, fn) (pmm_condition_find
+	int one;                    /* fit only the condition keyed (h_T, fn) (pmm_campaign_condition_find
 				     * resolves a name) */
 	double h_T, Fn;
 	/* called once the conditions are formed, before any fit (NULL: none);
@@ -84,7 +84,7 @@ typedef struct pmm_condition_span {
 typedef struct pmm_fit_condition {
 	double h_T, Fn, U;          /* the key (pmm/condition.h) and the mean measured speed */
 	char name[PMM_NAME_MAX];    /* the [condition NAME], "" for a condition formed from runs */
-	char label[PMM_NAME_MAX + 40]; /* for messages (pmm_condition_label) */
+	char label[PMM_NAME_MAX + 40]; /* for messages (pmm_campaign_condition_label) */
 	double U0, n0;              /* its reference speed and propeller rate (NAN: none) */
 	pmm_condition_span span;
 	int regime;                 /* PMM_REGIME_AHEAD, or PMM_REGIME_ASTERN when every run of

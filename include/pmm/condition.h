@@ -21,23 +21,6 @@
 #include <pmm/analysis.h>
 #include <stddef.h>
 
-#define PMM_CONDITION_SPEED_TOLERANCE 0.02
-#define PMM_CONDITION_GROUP_TOLERANCE 0.01
-
-/* Sets the default tolerances. */
-void pmm_condition_opts_defaults(pmm_condition_opts *o);
-
-/* Forms the conditions of campaign c (pmm_campaign_read calls it once the
- * runs are read): checks the named conditions (c->cond[0..c->ncond)), puts
- * every run in one (runs of a named condition take its h_T and speed when
- * they give none), appends the conditions formed from the other runs, and
- * sets each run's cond. Runs without a positive speed or h_T > 1 are left
- * for the campaign's own checks. Errors (PMM_EDATA, with file and line): an
- * unknown condition name, a run whose depth or speed contradicts its named
- * condition (speed: unless pool = yes), pool = yes without a propeller_rate,
- * two conditions with one key, a run giving both eta and propeller_rate in a
- * condition with n0. */
-int pmm_conditions_form(pmm_campaign *c, pmm_error *err);
 
 /* The condition of run r of campaign c put on its analysis res (the run
  * analysis calls it): res->cond, cond_h_t and cond_fn; res->prop_rate the
@@ -56,13 +39,6 @@ int pmm_run_condition_apply(const pmm_campaign *c, const pmm_run *r, pmm_run_res
 void pmm_condition_of_run(const pmm_run_result *r, double *h_T, double *fn);
 int pmm_condition_has_run(const pmm_run_result *r, double h_T, double fn);
 
-/* The condition of campaign c keyed (h_T, fn), or NULL. */
-const pmm_test_condition *pmm_condition_find(const pmm_campaign *c, double h_T, double fn);
-
-/* The condition's name for messages and titles: "NAME (h/T 1.5, Fn 0.0655)"
- * for a named condition, "h/T 1.5 Fn 0.0655" for one the reader formed (c
- * may be NULL). Returns buf. */
-char *pmm_condition_label(const pmm_campaign *c, double h_T, double fn, char *buf, size_t size);
 
 /* The regime of condition (h_T, fn) among res[0..n): PMM_REGIME_ASTERN
  * when it has unflagged runs and all of them have eta < 0 (propeller
