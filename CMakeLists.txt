@@ -73,14 +73,24 @@ configure_file(include/pmm/version.h.in ${CMAKE_BINARY_DIR}/include/pmm/version.
 # shared libpmm.so.MAJOR (versioned SONAME) for other programs; the private
 # headers in lib/ mark their functions hidden, so that the shared library
 # exports only what include/pmm/ declares (tests/symbols.sh checks it).
-file(GLOB PMM_LIB_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/lib/*.c)
+file(GLOB_RECURSE PMM_LIB_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/lib/*.c)
+# lib/<module>/: each folder is a private include path, so a module names a
+# private header by its file name ("textio.h"); tests/includes.sh checks
+# that it names only those its module may use (tests/includes.map)
+file(GLOB PMM_LIB_MODULES LIST_DIRECTORIES true ${CMAKE_SOURCE_DIR}/lib/*)
+set(PMM_PRIVATE_INCLUDE_DIRS "")
+foreach(dir ${PMM_LIB_MODULES})
+  if(IS_DIRECTORY ${dir})
+    list(APPEND PMM_PRIVATE_INCLUDE_DIRS ${dir})
+  endif()
+endforeach()
 set(PMM_DEPS PkgConfig::GSL PkgConfig::INIH PkgConfig::PLPLOT
   ${CSV_LIBRARY} ${SPQR_LIBRARY} ${CHOLMOD_LIBRARY} ${SSCONFIG_LIBRARY} Threads::Threads m)
 add_library(pmm_objects OBJECT ${PMM_LIB_SOURCES})
 set_target_properties(pmm_objects PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(pmm_objects PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include>
   $<BUILD_INTERFACE:${CMAKE_BINARY_DIR}/include>
-  PRIVATE ${CMAKE_SOURCE_DIR}/lib ${CSV_INCLUDE_DIR} ${SPQR_INCLUDE_DIR})
+  PRIVATE ${PMM_PRIVATE_INCLUDE_DIRS} ${CSV_INCLUDE_DIR} ${SPQR_INCLUDE_DIR})
 target_link_libraries(pmm_objects PRIVATE PkgConfig::GSL PkgConfig::INIH PkgConfig::PLPLOT)
 add_library(pmm STATIC $<TARGET_OBJECTS:pmm_objects>)
 target_include_directories(pmm PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include>

@@ -19,12 +19,12 @@ OUT      ?= $(ROOT)/build-fuzz
 SAN      := -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer
 PKGS     := gsl inih plplot
 CFLAGS   := -std=c11 -O1 -g -Wall -Wextra -Wno-unused-parameter -D_DEFAULT_SOURCE -DPMM_SERIES_BLOCK=4096 \
-            -I$(ROOT)/include -I$(OUT)/include -I$(ROOT)/lib -I/usr/include/suitesparse \
+            -I$(ROOT)/include -I$(OUT)/include $(patsubst %/,-I%,$(wildcard $(ROOT)/lib/*/)) -I/usr/include/suitesparse \
             $(shell pkg-config --cflags $(PKGS))
 LIBS     := $(shell pkg-config --libs $(PKGS)) -lcsv -lspqr -lcholmod -lsuitesparseconfig -lm
 
 HARNESSES := series campaign runs model trials term plan
-LIB_SRC   := $(filter-out $(ROOT)/lib/plot%.c,$(wildcard $(ROOT)/lib/*.c))
+LIB_SRC   := $(filter-out $(ROOT)/lib/plot/%.c,$(wildcard $(ROOT)/lib/*/*.c))
 LIB_OBJ   := $(patsubst $(ROOT)/lib/%.c,$(OUT)/lib/%.o,$(LIB_SRC))
 VERSION   := $(shell sed -n '/^project/s/.* VERSION \([0-9.]*\).*/\1/p' $(ROOT)/CMakeLists.txt)
 
@@ -41,7 +41,7 @@ $(OUT)/include/pmm/version.h: $(ROOT)/include/pmm/version.h.in $(ROOT)/CMakeList
 	    -e "s/@PROJECT_VERSION_PATCH@/$$3/" -e "s/@PROJECT_VERSION@/$(VERSION)/" $< > $@
 
 $(OUT)/lib/%.o: $(ROOT)/lib/%.c $(OUT)/include/pmm/version.h $(ROOT)/fuzz/Makefile \
-		$(wildcard $(ROOT)/include/pmm/*.h $(ROOT)/lib/*.h)
+		$(wildcard $(ROOT)/include/pmm/*.h $(ROOT)/lib/*/*.h)
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS) $(SAN) -fsanitize=fuzzer-no-link -c $< -o $@
 

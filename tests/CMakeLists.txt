@@ -6,7 +6,7 @@ file(GLOB PMM_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.c)
 foreach(src ${PMM_UNIT_TESTS})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
-  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/lib)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PMM_PRIVATE_INCLUDE_DIRS})
   target_link_libraries(${name} PRIVATE pmm)
   target_compile_definitions(${name} PRIVATE PMM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   add_test(NAME ${name} COMMAND ${name} WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
@@ -56,3 +56,7 @@ target_include_directories(gen_simman PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(gen_simman PRIVATE pmm)
 add_test(NAME simman_data COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/simman_data.sh
   $<TARGET_FILE:gen_simman> ${CMAKE_SOURCE_DIR})
+
+# Each lib/<module>/ includes only the headers of the modules it may use
+# (tests/includes.map, the directions of docs/architecture.md).
+add_test(NAME includes COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/includes.sh ${CMAKE_SOURCE_DIR})
