@@ -41,7 +41,7 @@ static inline void fuzz_check_campaign(const pmm_campaign *c)
 	FUZZ_ASSERT(c->nrun > 0 && c->run, "no runs");
 	for (size_t i = 0; i < c->nrun; i++) {
 		const pmm_run *r = &c->run[i];
-		FUZZ_ASSERT(r->mode >= 'A' && r->mode <= 'F', "mode %d", r->mode);
+		FUZZ_ASSERT(pmm_mode_find(r->mode) != NULL, "mode %d is not in the mode table", r->mode);
 		FUZZ_ASSERT(memchr(r->file, '\0', sizeof r->file), "file not terminated");
 		/* a run has a log, or is a steady-force table row (steady, all
 		 * three forces given, finite, and sds not negative) */
