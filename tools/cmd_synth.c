@@ -191,7 +191,8 @@ int cmd_synth(int argc, char **argv)
 	catch_stop_signals(saved, 0);
 	st = pmm_synth_write_until(model, base_name(model_path), plan, o.out, stop_requested, NULL, &sum,
 				   &err);
-	catch_stop_signals(saved, 1);
+	/* the handlers stay until the exit: a signal after the swap (the new
+	 * campaign is whole) must not end the program with a signal's status */
 	int code = PMM_EXIT_OK;
 	if (st != PMM_OK) {
 		code = pmm_cli_report("synth", st, &err);
@@ -203,7 +204,9 @@ int cmd_synth(int argc, char **argv)
 	pmm_synth_plan_free(plan);
 	pmm_model_free(model);
 	int wr = pmm_cli_flush_stdout();
-	if (stop_signal && st != PMM_OK)  /* a signal after the swap stopped nothing */
+	if (stop_signal && st != PMM_OK) {  /* a signal after the swap stopped nothing */
+		catch_stop_signals(saved, 1);
 		raise(stop_signal);
+	}
 	return code ? code : wr;
 }
