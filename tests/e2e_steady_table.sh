@@ -60,5 +60,16 @@ check "fit: the Y'v of the all-log fit" '[ "$rc" -eq 0 ]'
 rc=$?
 check "plot fit drift: exit $rc" '[ "$rc" -eq 0 ] && [ -s "$T/drift.svg" ]'
 
+# the same runs list as a decimal-comma spreadsheet export (BOM, semicolons,
+# decimal commas, CRLF): the same harmonics and the same fit, byte for byte
+X=$SRC/testdata/steady-table-excel/campaign.ini
+"$PMM" harmonics "$X" >"$T/hx.csv" 2>"$T/hx.err"
+rc=$?
+check "harmonics of the spreadsheet export: exit $rc ($(head -c 300 "$T/hx.err"))" '[ "$rc" -eq 0 ]'
+check "harmonics of the spreadsheet export: the same table" 'cmp -s "$T/h.csv" "$T/hx.csv"'
+"$PMM" fit --all "$C" >"$T/all" 2>/dev/null
+"$PMM" fit --all "$X" >"$T/allx" 2>/dev/null
+check "fit --all of the spreadsheet export: the same Tables 3-5" 'cmp -s "$T/all" "$T/allx"'
+
 echo "$pass passed, $fails failed"
 [ "$fails" -eq 0 ]

@@ -1086,6 +1086,35 @@ static int unknown_runs_column(struct parse *p, long line, char **field, size_t 
 			     pmm_series_text_visible(key, vis, sizeof vis), near, near, near, found, run_keys);
 }
 
+/* A runs-list cell written with a decimal comma, as a semicolon-separated
+ * spreadsheet export writes numbers ("0,5848", "-16,0013 deg", "1,2e-3"):
+ * the comma becomes a point. Only a cell that is a number with one comma
+ * between digits (and an optional exponent and unit after it) changes, so
+ * file names, notes and marks stay as written. */
+static void decimal_comma(char *s)
+{
+	char *q = s;
+	if (*q == '+' || *q == '-')
+		q++;
+	if (!isdigit((unsigned char)*q))
+		return;
+	while (isdigit((unsigned char)*q))
+		q++;
+	if (*q != ',' || !isdigit((unsigned char)q[1]))
+		return;
+	char *comma = q++;
+	while (isdigit((unsigned char)*q))
+		q++;
+	if ((*q == 'e' || *q == 'E') && (isdigit((unsigned char)q[1]) ||
+					 ((q[1] == '+' || q[1] == '-') && isdigit((unsigned char)q[2])))) {
+		q += 2;
+		while (isdigit((unsigned char)*q))
+			q++;
+	}
+	if (*q == '\0' || *q == ' ')
+		*comma = '.';
+}
+
 static int runs_row(void *user, long line, char **field, size_t n)
 {
 	struct runs_csv *rc = user;
@@ -1150,6 +1179,7 @@ static int runs_row(void *user, long line, char **field, size_t n)
 			continue;
 		if (!*field[j] && strcmp(rc->key[j], "mode"))
 			continue;  /* an empty cell keeps the default (an empty file: a table row) */
+		decimal_comma(field[j]);
 		if (run_set(r, p->c->dir, rc->key[j], field[j], rc->unit[j], msg, sizeof msg) != 0)
 			return pmm_error_set(p->err, PMM_EPARSE, p->path, line, (long)j + 1, "column '%s': %s",
 					     rc->key[j], msg);
