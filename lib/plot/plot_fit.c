@@ -327,12 +327,31 @@ static int collect_runs(pmm_plot_table *t, struct fit *f, pmm_plot_fit_info *inf
 
 /* ---- the model ---- */
 
+/* The model condition of group G: the ahead condition of its h/T and Fn
+ * (within 0.05); else, for a speed series pooled into one condition
+ * through eta (docs/campaign-format.md, "Test conditions"), the one ahead
+ * condition of its depth whose tested eta range holds the group's eta. */
+static int group_condition(const pmm_model *m, const struct group *G, size_t *idx)
+{
+	if (pmm_model_find(m, G->h_T, G->Fn, PMM_REGIME_AHEAD, 0.05, idx) == PMM_OK)
+		return PMM_OK;
+	size_t n = 0;
+	const pmm_condition *c;
+	for (size_t i = 0; (c = pmm_model_condition(m, i)) != NULL; i++) {
+		const pmm_range *eta = &c->range[PMM_RANGE_ETA];
+		if (c->regime == PMM_REGIME_AHEAD && fabs(c->h_T - G->h_T) < 0.005 && eta->lo <= G->eta &&
+		    G->eta <= eta->hi && n++ == 0)
+			*idx = i;
+	}
+	return n == 1 ? PMM_OK : PMM_ENOTFOUND;
+}
+
 static int attach_models(struct fit *f, const pmm_model *m, pmm_plot_fit_info *info)
 {
 	for (size_t g = 0; g < f->ngroup; g++) {
 		struct group *G = &f->group[g];
 		size_t idx;
-		if (!m || pmm_model_find(m, G->h_T, G->Fn, PMM_REGIME_AHEAD, 0.05, &idx) != PMM_OK) {
+		if (!m || group_condition(m, G, &idx) != PMM_OK) {
 			if (info->no_model++ == 0)
 				info->no_model_h_T = G->h_T;
 			continue;
