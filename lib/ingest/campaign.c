@@ -1088,30 +1088,17 @@ static int unknown_runs_column(struct parse *p, long line, char **field, size_t 
 
 /* A runs-list cell written with a decimal comma, as a semicolon-separated
  * spreadsheet export writes numbers ("0,5848", "-16,0013 deg", "1,2e-3"):
- * the comma becomes a point. Only a cell that is a number with one comma
- * between digits (and an optional exponent and unit after it) changes, so
- * file names, notes and marks stay as written. */
+ * the comma becomes a point. Only a cell that the number parser reads as
+ * one number with its comma between digits (and a unit after a blank) changes,
+ * so file names, notes and marks stay as written. */
 static void decimal_comma(char *s)
 {
-	char *q = s;
-	if (*q == '+' || *q == '-')
-		q++;
-	if (!isdigit((unsigned char)*q))
+	char *comma = strchr(s, ',');
+	if (!comma || comma == s || !isdigit((unsigned char)comma[-1]) || !isdigit((unsigned char)comma[1]))
 		return;
-	while (isdigit((unsigned char)*q))
-		q++;
-	if (*q != ',' || !isdigit((unsigned char)q[1]))
-		return;
-	char *comma = q++;
-	while (isdigit((unsigned char)*q))
-		q++;
-	if ((*q == 'e' || *q == 'E') && (isdigit((unsigned char)q[1]) ||
-					 ((q[1] == '+' || q[1] == '-') && isdigit((unsigned char)q[2])))) {
-		q += 2;
-		while (isdigit((unsigned char)*q))
-			q++;
-	}
-	if (*q == '\0' || *q == ' ')
+	double v;
+	const char *after = pmm_number_scan_dec(s, s + strlen(s), ',', &v);
+	if (after && after > comma && (*after == '\0' || *after == ' '))
 		*comma = '.';
 }
 
