@@ -159,13 +159,11 @@ static int analyse_steady(const pmm_campaign *c, const pmm_run *r, const pmm_ser
 	if (md && md->varied == PMM_VARIED_YAW_RATE) {
 		/* a steady turn: the measured mean yaw rate, else the nominal; the
 		 * model's inertia in it is the centripetal part of the rigid-body
-		 * forces, pmm_kinematics_rigid_body at the steady state, as in yaw runs */
+		 * forces (pmm_steady_turn_inertia, analysis_table.h) */
 		res->motion.yaw_rate_const = safe_mean(t, channel(s, cols, PMM_CH_YAW_RATE), i0, n, r->yaw_rate);
 		if (c->remove_inertia) {
-			pmm_kin k;
 			double fr[3];
-			pmm_kinematics_at(&res->motion, 0.0, &k);
-			pmm_kinematics_rigid_body(&c->ship, &k, &fr[0], &fr[1], &fr[2]);
+			pmm_steady_turn_inertia(c, &res->motion, fr);
 			const int ids[3] = {PMM_CH_X, PMM_CH_Y, PMM_CH_N};
 			for (int j = 0; j < 3; j++) {
 				double *x = channel(s, cols, ids[j]);

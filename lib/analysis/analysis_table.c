@@ -36,6 +36,16 @@ static void table_component(pmm_component *c, double mean, double sd, double sam
 	c->trend_significant = 0;
 }
 
+void pmm_steady_turn_inertia(const pmm_campaign *c, const pmm_motion *m, double fr[3])
+{
+	fr[0] = fr[1] = fr[2] = 0;
+	if (!c->remove_inertia)
+		return;
+	pmm_kin k;
+	pmm_kinematics_at(m, 0.0, &k);
+	pmm_kinematics_rigid_body(&c->ship, &k, &fr[0], &fr[1], &fr[2]);
+}
+
 int pmm_analyse_table_run(const pmm_campaign *c, const pmm_run *r, const pmm_run_perturbation *p,
 			  pmm_run_result *res, pmm_error *err)
 {
@@ -71,14 +81,10 @@ int pmm_analyse_table_run(const pmm_campaign *c, const pmm_run *r, const pmm_run
 	const pmm_ship *sh = &c->ship;
 	const double q = 0.5 * sh->rho * U * U;
 	const double fscale = 1.0 / (q * sh->lpp * sh->lpp), mscale = fscale / sh->lpp;
-	/* the model's inertia in a steady turn: the centripetal part of the
-	 * rigid-body forces, added back as lib/analysis.c does to a log */
+	/* the model's inertia in a steady turn, added back as to a log */
 	double rigid[3] = {0, 0, 0};
-	if (turn && c->remove_inertia) {
-		pmm_kin k;
-		pmm_kinematics_at(&res->motion, 0.0, &k);
-		pmm_kinematics_rigid_body(&c->ship, &k, &rigid[0], &rigid[1], &rigid[2]);
-	}
+	if (turn)
+		pmm_steady_turn_inertia(c, &res->motion, rigid);
 	res->r_amp = res->motion.yaw_rate_const * sh->lpp / U;
 	pmm_component *comp[3] = {&res->X, &res->Y, &res->N};
 	for (int k = 0; k < 3; k++) {

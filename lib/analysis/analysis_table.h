@@ -15,6 +15,14 @@
 int pmm_analyse_table_run(const pmm_campaign *c, const pmm_run *r, const pmm_run_perturbation *pert,
 			  pmm_run_result *res, pmm_error *err);
 
+/* The model's inertia in the forces of a steady turn (a rotating-arm run,
+ * motion m with its yaw_rate_const): when campaign c removes the inertia,
+ * the centripetal part of the rigid-body forces at the steady state,
+ * pmm_kinematics_rigid_body as for yaw runs, in fr (N, N, N m), to be added
+ * to the measured forces; else zeros. One rule for a log (lib/analysis.c)
+ * and a table row. */
+void pmm_steady_turn_inertia(const pmm_campaign *c, const pmm_motion *m, double fr[3]);
+
 #pragma GCC visibility pop
 
 #endif
