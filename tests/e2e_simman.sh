@@ -110,7 +110,8 @@ done
 
 # 5. the fit plots of the pooled speed series: the rudder runs at 0.6 U0
 # (eta 1.67) get the pooled condition's curves, not "test points only"
-eta_slow=$(awk -F, 'NR > 1 && $2 == "B" && (m == "" || $4 < m) { m = $4; e = $13 } END { print e }' "$T/h.csv")
+eta_slow=$(awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; next }
+	$c["mode"] == "B" && (m == "" || $c["U [m/s]"] < m) { m = $c["U [m/s]"]; e = $c["eta"] } END { print e }' "$T/h.csv")
 "$PMM" plot fit rudder -m "$T/default.csv" --eta "$eta_slow" -o "$T/rudder-slow.svg" "$T/h.csv" \
 	>/dev/null 2>"$T/plot.err" || fail "plot fit rudder --eta $eta_slow exits $?: $(cat "$T/plot.err")"
 grep -q "test points only" "$T/plot.err" &&
