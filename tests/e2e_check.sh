@@ -4,13 +4,8 @@
 # 2), each naming its cause, the warning-only run warns and the clean run is
 # ok; the csv and markdown forms carry the same items.
 # Usage: sh e2e_check.sh PMM_BINARY SOURCE_DIR
-set -u
-PMM=$1
-SRC=$2
-T=$(mktemp -d "${TMPDIR:-/tmp}/pmm-e2e-check.XXXXXX") || exit 1
-trap 'rm -rf "$T"' EXIT INT TERM
-pass=0 fails=0
-check() { if eval "$2"; then pass=$((pass + 1)); else echo "FAIL: $1" >&2; fails=$((fails + 1)); fi; }
+. "$(dirname "$0")/e2e-lib.sh"
+e2e_begin "$@"
 
 "$PMM" check "$SRC/testdata/esso-osaka/campaign/campaign.ini" >"$T/ship" 2>"$T/ship.err"
 rc=$?
@@ -46,5 +41,4 @@ check "markdown: channel table" 'grep -q "^| channel | column | field |" "$T/fiv
 rc=$?
 check "bad format: exit $rc" '[ "$rc" -eq 2 ]'
 
-echo "$pass passed, $fails failed"
-[ "$fails" -eq 0 ]
+e2e_end

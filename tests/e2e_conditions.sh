@@ -14,26 +14,9 @@
 #   eta = (n/n0)(U0/U) (checked against eta computed by hand from the logs) and
 #   recovers the model's X'0, X'eta, X'eta eta, Y'delta, Y'delta eta.
 # Usage: sh e2e_conditions.sh PMM_BINARY SOURCE_DIR
-set -u
-PMM=$1
-SRC=$2
+. "$(dirname "$0")/e2e-lib.sh"
+e2e_begin "$@"
 D=$SRC/testdata/conditions
-T=$(mktemp -d "${TMPDIR:-/tmp}/pmm-e2e-cond.XXXXXX") || exit 1
-trap 'rm -rf "$T"' EXIT INT TERM
-pass=0 fails=0
-ok() { pass=$((pass + 1)); }
-fail() { echo "FAIL: $*" >&2; fails=$((fails + 1)); }
-
-# expect CODE TEXT DESCRIPTION COMMAND...: exit code and a text in stderr
-expect() {
-	want=$1 text=$2 what=$3
-	shift 3
-	"$@" >"$T/out" 2>"$T/err"
-	got=$?
-	if [ "$got" -ne "$want" ]; then fail "$what: exit $got, expected $want: $(cat "$T/err")"; return; fi
-	if [ -n "$text" ] && ! grep -qF -- "$text" "$T/err"; then fail "$what: stderr lacks '$text': $(cat "$T/err")"; return; fi
-	ok
-}
 TERMS="--select none --format csv"
 fit_all() { "$PMM" fit --all "$@" --x-terms "0 vv dd" --y-terms "v vvv d" --n-terms "v vvv d" $TERMS; }
 
@@ -150,5 +133,4 @@ cp "$D/pooled/campaign.ini" "$T/nopool/campaign.ini"
 expect 2 "run 'A1': unknown condition 'serie' (the campaign's [condition NAME] sections: series)" \
 	"unknown condition" "$PMM" harmonics "$T/nopool/campaign.ini"
 
-echo "e2e_conditions: $pass passed, $fails failed"
-[ "$fails" -eq 0 ]
+e2e_end

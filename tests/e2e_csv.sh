@@ -5,11 +5,8 @@
 # (tests/csv_check.py says what each check compares). Needs the Debian
 # packages python3-pandas and r-base-core (scripts/deps.sh installs them).
 # Run as: sh e2e_csv.sh PMM_BINARY SOURCE_DIR
-set -u
-PMM=$1
-SRC=$2
-T=$(mktemp -d "${TMPDIR:-/tmp}/e2e_csv.XXXXXX")
-trap 'rm -rf "$T"' EXIT
+. "$(dirname "$0")/e2e-lib.sh"
+e2e_begin "$@"
 PY=/usr/bin/python3
 [ -x "$PY" ] || PY=python3
 if ! "$PY" -c 'import pandas' 2>/dev/null || ! command -v Rscript >/dev/null; then
@@ -20,11 +17,10 @@ C=$SRC/testdata/esso-osaka/campaign/campaign.ini
 M=$SRC/testdata/esso-osaka/models/esso-osaka-exchanged.csv
 TR=$SRC/testdata/esso-osaka/trials.csv
 SIX="v vn v|v| v|v|n vnn vvv"
-fail=0
 run() { # output, command...
 	out=$1
 	shift
-	"$@" >"$T/$out" 2>"$T/err" || { echo "FAIL: $*: $(cat "$T/err")"; fail=1; }
+	"$@" >"$T/$out" 2>"$T/err" && ok || fail "$*: $(cat "$T/err")"
 }
 run harmonics.csv "$PMM" harmonics "$C"
 run harmonics.txt "$PMM" harmonics -f text "$C"
@@ -54,7 +50,7 @@ run sensitivity.txt "$PMM" sensitivity -d 11.9 --iz-k 0.22,0.28 -q -f text "$M"
 run remedies.csv "$PMM" remedies -d 11.9 -f csv --manoeuvres-csv "$T/remedies-manoeuvres.csv" "$C"
 # no CSV output opens with a comment line, none holds two tables
 for f in "$T"/*.csv "$T"/all/*.csv; do
-	if head -n 1 "$f" | grep -q '^#' || grep -q '^$' "$f"; then echo "FAIL: $f is not one table"; fail=1; fi
+	if head -n 1 "$f" | grep -q '^#' || grep -q '^$' "$f"; then fail "$f is not one table"; else ok; fi
 done
-"$PY" "$SRC/tests/csv_check.py" "$T" || fail=1
-exit $fail
+"$PY" "$SRC/tests/csv_check.py" "$T" && ok || fail "the CSV outputs read back (tests/csv_check.py, above)"
+e2e_end

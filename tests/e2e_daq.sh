@@ -8,13 +8,9 @@
 # noise-free, from the derivatives) agree with each other to 1e-9 and with
 # the noisy reference log within 5 of its standard errors.
 # Usage: sh e2e_daq.sh PMM_BINARY SOURCE_DIR
-set -u
-PMM=$1
-D=$2/testdata/daq
-T=$(mktemp -d "${TMPDIR:-/tmp}/pmm-e2e-daq.XXXXXX") || exit 1
-trap 'rm -rf "$T"' EXIT INT TERM
-pass=0 fails=0
-check() { if eval "$2"; then pass=$((pass + 1)); else echo "FAIL: $1" >&2; fails=$((fails + 1)); fi; }
+. "$(dirname "$0")/e2e-lib.sh"
+e2e_begin "$@"
+D=$SRC/testdata/daq
 
 for f in reference a-carriage b-excel d-gauges e-cycle f-fourier; do
 	"$PMM" check "$D/$f.ini" >"$T/$f.check" 2>&1
@@ -54,5 +50,4 @@ check "units from the header" 'grep -q "Y  *Y \[N\]  *6  N  *header" "$T/b-excel
 check "byte-order mark seen" 'grep -q "semicolon-separated, decimal comma, UTF-8 byte-order mark" "$T/b-excel.check"'
 check "columns by number" 'grep -q "header none (columns by number), whitespace-separated" "$T/a-carriage.check"'
 
-echo "$pass passed, $fails failed"
-[ "$fails" -eq 0 ]
+e2e_end

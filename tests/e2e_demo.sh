@@ -4,13 +4,8 @@
 # case ends at model 4; Tables 3-5; the 20/20 zig-zag trial values; the
 # pictures exist and are SVG with axis labels); the time it took is printed.
 # Usage: sh e2e_demo.sh PMM_BINARY SOURCE_DIR
-set -u
-PMM=$1
-SRC=$2
-T=$(mktemp -d "${TMPDIR:-/tmp}/pmm-e2e-demo.XXXXXX") || exit 1
-trap 'rm -rf "$T"' EXIT INT TERM
-pass=0 fails=0
-check() { if eval "$2"; then pass=$((pass + 1)); else echo "FAIL: $1" >&2; fails=$((fails + 1)); fi; }
+. "$(dirname "$0")/e2e-lib.sh"
+e2e_begin "$@"
 
 start=$(date +%s)
 sh "$SRC/scripts/demo.sh" "$PMM" "$T/demo" 2>"$T/log"
@@ -46,5 +41,4 @@ if command -v xmllint >/dev/null 2>&1; then
 	check "figures are well-formed XML" 'xmllint --noout "$T"/demo/fig/*.svg'
 fi
 check "track axes labelled" 'grep -q "pmm-xlabel" "$T/demo/fig/turns.svg" && grep -q "pmm-ylabel" "$T/demo/fig/turns.svg"'
-echo "$pass passed, $fails failed"
-[ "$fails" -eq 0 ]
+e2e_end

@@ -11,14 +11,8 @@
 # leave vn out by hand. The shipped campaign, whose drift runs are at three
 # etas, keeps both terms and has no such note.
 # Usage: sh e2e_eta_alias.sh PMM_BINARY SOURCE_DIR
-set -u
-PMM=$1
-SRC=$2
-T=$(mktemp -d "${TMPDIR:-/tmp}/pmm-e2e-eta.XXXXXX") || exit 1
-trap 'rm -rf "$T"' EXIT INT TERM
-pass=0 fails=0
-ok() { pass=$((pass + 1)); }
-fail() { echo "FAIL: $*" >&2; fails=$((fails + 1)); }
+. "$(dirname "$0")/e2e-lib.sh"
+e2e_begin "$@"
 has() { # has FILE TEXT WHAT: a fixed text in a file
 	if grep -qF -- "$2" "$1"; then ok; else fail "$3: '$2' not in: $(cat "$1")"; fi
 }
@@ -85,5 +79,4 @@ hasnt "$T/e.txt" "not determined" "shipped campaign, Y"
 hasnt "$T/e.txt" "eta constant" "shipped campaign, Y"
 grep -q "^ *[0-9]*< .*-" "$T/e.txt" && ok || fail "shipped campaign: no chosen model"
 
-echo "e2e_eta_alias: $pass passed, $fails failed"
-[ "$fails" -eq 0 ]
+e2e_end

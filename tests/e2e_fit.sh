@@ -8,25 +8,8 @@
 # model 4's three terms, each with |t| > tT. Then `pmm fit` on the shipped
 # campaign for the same case, `--all`, and its bad-input refusals.
 # Usage: sh e2e_fit.sh PMM_BINARY SOURCE_DIR
-set -u
-PMM=$1
-SRC=$2
-T=$(mktemp -d "${TMPDIR:-/tmp}/pmm-e2e-fit.XXXXXX") || exit 1
-trap 'rm -rf "$T"' EXIT INT TERM
-pass=0 fails=0
-ok() { pass=$((pass + 1)); }
-fail() { echo "FAIL: $*" >&2; fails=$((fails + 1)); }
-
-# expect CODE TEXT DESCRIPTION COMMAND...: exit code and a text in stderr
-expect() {
-	want=$1 text=$2 what=$3
-	shift 3
-	"$@" >"$T/out" 2>"$T/err"
-	got=$?
-	if [ "$got" -ne "$want" ]; then fail "$what: exit $got, expected $want: $(cat "$T/err")"; return; fi
-	if [ -n "$text" ] && ! grep -qF -- "$text" "$T/err"; then fail "$what: stderr lacks '$text': $(cat "$T/err")"; return; fi
-	ok
-}
+. "$(dirname "$0")/e2e-lib.sh"
+e2e_begin "$@"
 
 SIX="v vn v|v| v|v|n vnn vvv"
 "$PMM" synth "$SRC/testdata/table2/model-4.csv" "$SRC/testdata/table2/plan.ini" -o "$T/c" -q || fail "synth"
@@ -112,7 +95,7 @@ grep -q "model written to $T/mx.csv (3 conditions)" "$T/err" && ok || fail "--x-
 
 # forces that still include the model's inertia cannot make a model file: the
 # first such run in run order is named, whatever the threads
-cp -r "$SRC/testdata/esso-osaka/campaign" "$T/inertia"
+shipped_campaign "$T/inertia"
 sed 's/^\[campaign\]$/[campaign]\nremove_inertia = no/' "$SRC/testdata/esso-osaka/campaign/campaign.ini" >"$T/inertia/campaign.ini"
 for j in 1 2; do
 	expect 2 "run 'h11.9-C01': the forces include the model's inertia" "inertia included, -j $j" \
@@ -181,10 +164,9 @@ expect 2 "bad.csv:3:2: column 'y': expected a finite number, found 'abc'" "--tab
 "$PMM" fit "$C" -e N -m C --h-t 1.5 -k 5 >"$T/k5.txt" 2>"$T/err" && grep -q "Table 2" "$T/k5.txt" &&
 	grep -q "their rows use 3 (not -k 5)" "$T/err" && ! grep -q "invalid argument" "$T/err" && ok ||
 	fail "fit -k 5: $(cat "$T/err")"
-mkdir -p "$T/big" && cp -r "$SRC/testdata/esso-osaka/campaign/." "$T/big/"
+shipped_campaign "$T/big"
 awk -F, '/^#/ { print; next } !c { for (j = 1; j <= NF; j++) if ($j == "X") c = j; print; next } { $c = "1e308" } 1' OFS=, "$T/big/runs/h1.2-A01.csv" >"$T/big/a" && mv "$T/big/a" "$T/big/runs/h1.2-A01.csv"
 expect 2 "h1.2-A01.csv: run 'h1.2-A01': X' is not finite" "fit --all, a force of 1e308" "$PMM" fit --all "$T/big/campaign.ini"
 expect 2 "h1.2-A01.csv: run 'h1.2-A01': X' is not finite" "fit -e X, a force of 1e308" "$PMM" fit "$T/big/campaign.ini" -e X -m A
 
-echo "$pass passed, $fails failed"
-[ "$fails" -eq 0 ]
+e2e_end

@@ -8,17 +8,10 @@
 # runs are kept (82 of 246): the test runs six commands over the campaign, and
 # CI runs it under valgrind too. The original campaign gives no note.
 # Usage: sh e2e_lognotes.sh PMM_BINARY SOURCE_DIR
-set -u
-PMM=$1
-SRC=$2
-T=$(mktemp -d "${TMPDIR:-/tmp}/pmm-e2e-lognotes.XXXXXX") || exit 1
-trap 'rm -rf "$T"' EXIT INT TERM
-pass=0 fails=0
-check() { if eval "$2"; then pass=$((pass + 1)); else echo "FAIL: $1" >&2; fails=$((fails + 1)); fi; }
+. "$(dirname "$0")/e2e-lib.sh"
+e2e_begin "$@"
 
-cp -r "$SRC/testdata/esso-osaka/campaign" "$T/c" || exit 1
-grep -v '^h1\.[25]-' "$T/c/runs.csv" >"$T/x" && mv "$T/x" "$T/c/runs.csv"
-rm -f "$T"/c/runs/h1.2-*.csv "$T"/c/runs/h1.5-*.csv
+shipped_campaign "$T/c" deep
 n=0
 for f in "$T"/c/runs/*.csv; do
 	sed '2s/^time,U,y,psi,/TIME,U,y,PSI,/' "$f" >"$T/x" && mv "$T/x" "$f"
@@ -59,5 +52,4 @@ check "check names the match" 'grep -q "matched ignoring case" "$T/check.out"'
 "$PMM" harmonics "$SRC/testdata/esso-osaka/campaign/campaign.ini" >"$T/out" 2>"$T/plain.err"
 check "no note on the original campaign" '! grep -q "note: " "$T/plain.err"'
 
-echo "$pass passed, $fails failed"
-[ "$fails" -eq 0 ]
+e2e_end

@@ -4,13 +4,8 @@
 # parameters x 2 measures = 18) and labelled axes in every panel; a table that
 # is not a sensitivity table is refused with exit 2.
 # Usage: sh e2e_plot_sensitivity.sh PMM_BINARY SOURCE_DIR
-set -u
-PMM=$1
-SRC=$2
-T=$(mktemp -d "${TMPDIR:-/tmp}/pmm-e2e-sens.XXXXXX") || exit 1
-trap 'rm -rf "$T"' EXIT INT TERM
-pass=0 fails=0
-check() { if eval "$2"; then pass=$((pass + 1)); else echo "FAIL: $1" >&2; fails=$((fails + 1)); fi; }
+. "$(dirname "$0")/e2e-lib.sh"
+e2e_begin "$@"
 "$PMM" sensitivity "$SRC/testdata/esso-osaka/models/esso-osaka-exchanged.csv" -f csv >"$T/s.csv" 2>"$T/err"
 check "sensitivity table ($(cat "$T/err"))" '[ -s "$T/s.csv" ]'
 "$PMM" plot sensitivity "$T/s.csv" -o "$T/s.svg" 2>"$T/err"
@@ -24,5 +19,4 @@ printf 'h/T,x\n1.5,2\n' >"$T/bad.csv"
 rc=$?
 check "not a sensitivity table: exit 2 ($rc)" '[ "$rc" -eq 2 ] && grep -q "not a .pmm sensitivity" "$T/err"'
 check "no figure left for bad input" '[ ! -e "$T/bad.svg" ]'
-echo "$pass passed, $fails failed"
-[ "$fails" -eq 0 ]
+e2e_end

@@ -6,13 +6,8 @@
 # faulty run, names the channel, the time and the value on stderr, and leaves
 # the clean runs ok; `pmm check` shows the same flags and warns.
 # Usage: sh e2e_quality.sh PMM_BINARY SOURCE_DIR
-set -u
-PMM=$1
-SRC=$2
-T=$(mktemp -d "${TMPDIR:-/tmp}/pmm-e2e-quality.XXXXXX") || exit 1
-trap 'rm -rf "$T"' EXIT INT TERM
-pass=0 fails=0
-check() { if eval "$2"; then pass=$((pass + 1)); else echo "FAIL: $1" >&2; fails=$((fails + 1)); fi; }
+. "$(dirname "$0")/e2e-lib.sh"
+e2e_begin "$@"
 flag() { grep -v '^#' "$T/h.csv" | awk -F, -v id="$1" '$1 == id {print $NF}'; }
 
 C=$SRC/testdata/check/broken-channels/campaign.ini
@@ -46,5 +41,4 @@ rc=$?
 check "check refuses a rudder in a static drift run: exit $rc" '[ "$rc" -eq 2 ]'
 check "check names mode G" 'grep -q "problem: .*its logged rudder angle is 10 deg on average.*mode G" "$T/r.txt"'
 
-echo "$pass passed, $fails failed"
-[ "$fails" -eq 0 ]
+e2e_end

@@ -21,20 +21,12 @@
 # modes G and H and repeats: it lives in tests/pending/ until they are
 # merged (the e2e_*.sh glob of tests/CMakeLists.txt does not look here).
 # Usage: sh e2e_simman.sh PMM_BINARY SOURCE_DIR
-set -u
-PMM=$1
-SRC=$2
+. "$(dirname "$0")/e2e-lib.sh"
+e2e_begin "$@"
 D=$(cd "$SRC/testdata/simman-like" && pwd) || exit 1
 C=$D/campaign.ini
 TOL=$D/tolerances.csv
 CMP=$(cd "$SRC/tests" && pwd)/simman_compare.awk
-T=$(mktemp -d "${TMPDIR:-/tmp}/pmm-e2e-simman.XXXXXX") || exit 1
-trap 'rm -rf "$T"' EXIT INT TERM
-fails=0
-fail() {
-	echo "FAIL: $*" >&2
-	fails=$((fails + 1))
-}
 
 # the candidate terms: eq. (5)'s (docs/campaign-fit.md) with the drift-rudder
 # cross terms of mode G; d|d| left out, because beside d and ddd it is a
@@ -46,36 +38,36 @@ nrun=$(awk -F, '!/^#/ && !h { h = 1; next } !/^#/' "$D/runs.csv" | wc -l)
 nlog=$(awk -F, '!/^#/ && !h { h = 1; next } !/^#/ && $2 != ""' "$D/runs.csv" | wc -l)
 
 # 1. the dry run and the analysis: every run accepted, none flagged
-"$PMM" check "$C" >"$T/check.out" 2>"$T/check.err" || fail "pmm check exits $?: $(tail -5 "$T/check.err")"
-"$PMM" harmonics -f csv "$C" >"$T/h.csv" 2>"$T/h.err" || fail "pmm harmonics exits $?: $(tail -5 "$T/h.err")"
+"$PMM" check "$C" >"$T/check.out" 2>"$T/check.err" && ok || fail "pmm check exits $?: $(tail -5 "$T/check.err")"
+"$PMM" harmonics -f csv "$C" >"$T/h.csv" 2>"$T/h.err" && ok || fail "pmm harmonics exits $?: $(tail -5 "$T/h.err")"
 awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; next } { print $c["run"] "," $c["flags"] }' "$T/h.csv" >"$T/flags"
 nh=$(wc -l <"$T/flags")
-[ "$nh" -ge "$nlog" ] || fail "pmm harmonics lists $nh runs, the campaign logs $nlog"
+[ "$nh" -ge "$nlog" ] && ok || fail "pmm harmonics lists $nh runs, the campaign logs $nlog"
 bad=$(awk -F, '$2 != "ok"' "$T/flags" | head -5)
-[ -z "$bad" ] || fail "flagged runs in a clean campaign: $bad"
+[ -z "$bad" ] && ok || fail "flagged runs in a clean campaign: $bad"
 
 # condition_count MODEL: the number of condition rows of a model file
 condition_count() { awk -F, '$1 == "condition"' "$1" | wc -l; }
 
 # 2. the default fit, as a user runs it: one condition, Tables 3-5
-"$PMM" fit --all -o "$T/default.csv" "$C" >"$T/default.out" 2>"$T/default.err" ||
+"$PMM" fit --all -o "$T/default.csv" "$C" >"$T/default.out" 2>"$T/default.err" && ok ||
 	fail "pmm fit --all exits $?: $(tail -5 "$T/default.err")"
 if [ -f "$T/default.csv" ]; then
 	n=$(condition_count "$T/default.csv")
-	[ "$n" -eq 1 ] || fail "pmm fit --all formed $n conditions, expected one: $(awk -F, '$1 == "condition" { printf "h/T %s Fn %s %s; ", $2, $3, $4 }' "$T/default.csv")"
+	[ "$n" -eq 1 ] && ok || fail "pmm fit --all formed $n conditions, expected one: $(awk -F, '$1 == "condition" { printf "h/T %s Fn %s %s; ", $2, $3, $4 }' "$T/default.csv")"
 fi
 for t in "Table 3" "Table 4" "Table 5"; do
-	grep -q "$t" "$T/default.out" || fail "pmm fit --all prints no $t"
+	grep -q "$t" "$T/default.out" && ok || fail "pmm fit --all prints no $t"
 done
-cat "$T/default.out" "$T/default.err" | grep -q "deep" || fail "pmm fit --all never names the condition 'deep'"
+cat "$T/default.out" "$T/default.err" | grep -q "deep" && ok || fail "pmm fit --all never names the condition 'deep'"
 
 # 3. recovery of the known model, joint and sequential, on the explicit candidates
 for proc in joint sequential; do
 	M=$T/$proc.csv
 	"$PMM" fit --all --procedure $proc --x-terms "$XT" --y-terms "$YT" --n-terms "$YT" -o "$M" "$C" \
-		>"$T/$proc.out" 2>"$T/$proc.err" || { fail "pmm fit --all --procedure $proc exits $?: $(tail -5 "$T/$proc.err")"; continue; }
+		>"$T/$proc.out" 2>"$T/$proc.err" && ok || { fail "pmm fit --all --procedure $proc exits $?: $(tail -5 "$T/$proc.err")"; continue; }
 	n=$(condition_count "$M")
-	[ "$n" -eq 1 ] || { fail "$proc: $n conditions formed, expected one"; continue; }
+	[ "$n" -eq 1 ] && ok || { fail "$proc: $n conditions formed, expected one"; continue; }
 	# the condition's reference speed is the declared U0, and its tested
 	# range spans the pooled speed series and the arm's yaw rates
 	awk -F, '
@@ -90,22 +82,22 @@ for proc in joint sequential; do
 			if (!("beta_max" in r) || r["beta_max"] < 0.52 || r["beta_min"] > -0.52) {
 				print "drift range [" r["beta_min"] ", " r["beta_max"] "] rad, expected +-30 deg"; bad = 1 }
 			exit bad
-		}' "$M" >"$T/$proc.range" || fail "$proc: $(cat "$T/$proc.range")"
+		}' "$M" >"$T/$proc.range" && ok || fail "$proc: $(cat "$T/$proc.range")"
 	awk -F, '($1 == "X" || $1 == "Y" || $1 == "N") { print $1 "," $5 "," $6 "," $7 }' "$M" >"$T/$proc.est"
 	echo "== $proc procedure"
 	awk -F, -v fit=full -f "$CMP" "$TOL" "$T/$proc.est" >"$T/$proc.cmp"
 	rc=$?
 	cat "$T/$proc.cmp"
-	[ $rc -eq 0 ] || fail "$proc: the known model is not recovered within its tolerances (above)"
+	[ $rc -eq 0 ] && ok || fail "$proc: the known model is not recovered within its tolerances (above)"
 done
 
 # 4. the repeats' scatter is reported: every marked group is named, with the
 # word "repeat", in what check, harmonics or fit --all say
 cat "$T/check.out" "$T/check.err" "$T/h.err" "$T/default.out" "$T/default.err" >"$T/all.txt"
-grep -qi "repeat" "$T/all.txt" || fail "no output mentions the repeat runs"
+grep -qi "repeat" "$T/all.txt" && ok || fail "no output mentions the repeat runs"
 for g in $(awk -F, '!/^#/ && !h { for (i = 1; i <= NF; i++) if ($i == "repeat") c = i; h = 1; next }
 		!/^#/ && $c != "" { print $c }' "$D/runs.csv" | sort -u); do
-	grep -qF -- "$g" "$T/all.txt" || fail "the repeat group '$g' (marked in runs.csv) is not reported"
+	grep -qF -- "$g" "$T/all.txt" && ok || fail "the repeat group '$g' (marked in runs.csv) is not reported"
 done
 
 # 5. the fit plots of the pooled speed series: the rudder runs at 0.6 U0
@@ -113,12 +105,9 @@ done
 eta_slow=$(awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; next }
 	$c["mode"] == "B" && (m == "" || $c["U [m/s]"] < m) { m = $c["U [m/s]"]; e = $c["eta"] } END { print e }' "$T/h.csv")
 "$PMM" plot fit rudder -m "$T/default.csv" --eta "$eta_slow" -o "$T/rudder-slow.svg" "$T/h.csv" \
-	>/dev/null 2>"$T/plot.err" || fail "plot fit rudder --eta $eta_slow exits $?: $(cat "$T/plot.err")"
+	>/dev/null 2>"$T/plot.err" && ok || fail "plot fit rudder --eta $eta_slow exits $?: $(cat "$T/plot.err")"
 grep -q "test points only" "$T/plot.err" &&
-	fail "plot fit rudder at eta $eta_slow: the pooled condition's curves are missing: $(cat "$T/plot.err")"
+	fail "plot fit rudder at eta $eta_slow: the pooled condition's curves are missing: $(cat "$T/plot.err")" || ok
 
-if [ $fails -ne 0 ]; then
-	echo "$fails failure(s)"
-	exit 1
-fi
-echo "ok: $nrun runs ($nlog logged) form one condition; the known model recovered within its tolerances by both procedures"
+[ "$fails" -eq 0 ] && echo "$nrun runs ($nlog logged) form one condition; the known model recovered within its tolerances by both procedures"
+e2e_end

@@ -11,17 +11,9 @@
 # +-0.5 % speed scatter), which is issue 14's first complaint and is checked
 # by the full-campaign test, not here.
 # Usage: sh e2e_simman_static.sh PMM_BINARY SOURCE_DIR
-set -u
-PMM=$1
-SRC=$2
+. "$(dirname "$0")/e2e-lib.sh"
+e2e_begin "$@"
 D=$(cd "$SRC/testdata/simman-like" && pwd) || exit 1
-T=$(mktemp -d "${TMPDIR:-/tmp}/pmm-e2e-simman-static.XXXXXX") || exit 1
-trap 'rm -rf "$T"' EXIT INT TERM
-fails=0
-fail() {
-	echo "FAIL: $*" >&2
-	fails=$((fails + 1))
-}
 
 # the approach speed of the known model
 U0=$(awk -F, '$1 == "condition" { print $6; exit }' "$D/true-model.csv")
@@ -40,16 +32,16 @@ awk -F, -v dir="$D" -v u0="$U0" 'BEGIN { OFS = "," }
 		      $c["drift [deg]"], $c["rudder [deg]"], $c["repeat"], $c["note"] }' \
 	"$D/runs.csv" >"$T/runs.csv"
 nrun=$(($(wc -l <"$T/runs.csv") - 1))
-[ "$nrun" -ge 20 ] || fail "only $nrun logged A and B runs at U0 = $U0 m/s found in runs.csv"
+[ "$nrun" -ge 20 ] && ok || fail "only $nrun logged A and B runs at U0 = $U0 m/s found in runs.csv"
 
-"$PMM" check "$T/campaign.ini" >"$T/check.out" 2>"$T/check.err" ||
+"$PMM" check "$T/campaign.ini" >"$T/check.out" 2>"$T/check.err" && ok ||
 	fail "pmm check exits $?: $(tail -3 "$T/check.err")"
 
 # every run analysed, none flagged
-"$PMM" harmonics -f csv "$T/campaign.ini" >"$T/h.csv" 2>"$T/h.err" ||
+"$PMM" harmonics -f csv "$T/campaign.ini" >"$T/h.csv" 2>"$T/h.err" && ok ||
 	fail "pmm harmonics exits $?: $(tail -3 "$T/h.err")"
 nok=$(awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; next } $c["flags"] == "ok"' "$T/h.csv" | wc -l)
-[ "$nok" -eq "$nrun" ] || fail "$nok of $nrun runs analysed ok: $(awk -F, 'NR > 1 && $NF != "ok" { print $1 ": " $NF }' "$T/h.csv" | head -5)"
+[ "$nok" -eq "$nrun" ] && ok || fail "$nok of $nrun runs analysed ok: $(awk -F, 'NR > 1 && $NF != "ok" { print $1 ": " $NF }' "$T/h.csv" | head -5)"
 
 # the runs' means as a table of the terms' columns: v' = -sin(beta), delta in rad
 awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; pi = atan2(0, -1)
@@ -64,10 +56,10 @@ awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; pi = atan2(0, -1)
 for eq in X Y N; do
 	terms=$(awk -F, -v eq=$eq '$1 == "static-U0" && $2 == eq { t = $3; if (t == "v|v|") t = "vav"; s = s " " t }
 		END { print s }' "$D/tolerances.csv")
-	[ -n "$terms" ] || { fail "no static-U0 terms of $eq in tolerances.csv"; continue; }
+	[ -n "$terms" ] && ok || { fail "no static-U0 terms of $eq in tolerances.csv"; continue; }
 	# shellcheck disable=SC2086
 	"$PMM" fit --table "$T/rows.csv" --response $eq --terms "$terms" --select none -f csv \
-		>"$T/fit-$eq.csv" 2>"$T/fit-$eq.err" || { fail "pmm fit --table for $eq exits $?: $(cat "$T/fit-$eq.err")"; continue; }
+		>"$T/fit-$eq.csv" 2>"$T/fit-$eq.err" && ok || { fail "pmm fit --table for $eq exits $?: $(cat "$T/fit-$eq.err")"; continue; }
 	awk -F, -v eq=$eq 'NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; next }
 		$c["chosen"] == 1 { t = $c["term"]; if (t == "vav") t = "v|v|"
 			print eq "," t "," $c["estimate"] "," $c["std_error"] }' "$T/fit-$eq.csv" >>"$T/est.csv"
@@ -75,14 +67,11 @@ done
 awk -F, -v fit=static-U0 -f "$SRC/tests/simman_compare.awk" "$D/tolerances.csv" "$T/est.csv" >"$T/cmp.out"
 cmp_rc=$?
 cat "$T/cmp.out"
-[ $cmp_rc -eq 0 ] || fail "the static derivatives at U0 are not recovered (above)"
+[ $cmp_rc -eq 0 ] && ok || fail "the static derivatives at U0 are not recovered (above)"
 
 
 # The whole campaign (modes G and H, the steady-force table, the named
 # condition with its speed series) is fitted by tests/e2e_simman.sh.
 
-if [ $fails -ne 0 ]; then
-	echo "$fails failure(s)"
-	exit 1
-fi
-echo "ok: $nrun logged static runs at U0: the known model within the tolerances"
+[ "$fails" -eq 0 ] && echo "$nrun logged static runs at U0: the known model within the tolerances"
+e2e_end

@@ -9,14 +9,9 @@
 # digits), and reports the two repeated points with the precision rule's
 # verdict; pmm plot fit draws it.
 # Usage: sh e2e_steady_table.sh PMM_BINARY SOURCE_DIR
-set -u
-PMM=$1
-SRC=$(cd "$2" && pwd)
+. "$(dirname "$0")/e2e-lib.sh"
+e2e_begin "$@"
 C=$SRC/testdata/steady-table/campaign.ini
-T=$(mktemp -d "${TMPDIR:-/tmp}/pmm-e2e-steady-table.XXXXXX") || exit 1
-trap 'rm -rf "$T"' EXIT INT TERM
-pass=0 fails=0
-check() { if eval "$2"; then pass=$((pass + 1)); else echo "FAIL: $1" >&2; fails=$((fails + 1)); fi; }
 
 "$PMM" check "$C" >"$T/check" 2>"$T/check.err"
 rc=$?
@@ -71,5 +66,4 @@ check "harmonics of the spreadsheet export: the same table" 'cmp -s "$T/h.csv" "
 "$PMM" fit --all "$X" >"$T/allx" 2>/dev/null
 check "fit --all of the spreadsheet export: the same Tables 3-5" 'cmp -s "$T/all" "$T/allx"'
 
-echo "$pass passed, $fails failed"
-[ "$fails" -eq 0 ]
+e2e_end
