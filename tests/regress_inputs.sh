@@ -7,7 +7,7 @@
 # harnesses' checks (fuzz/*.c), does so again. With RUNNER set (e.g.
 # "valgrind -q --error-exitcode=99") each replay runs under it.
 # Usage: sh tests/regress_inputs.sh [BUILD_DIR]     (default: build)
-set -u
+. "$(dirname "$0")/e2e-lib.sh"
 root=$(cd "$(dirname "$0")/.." && pwd)
 build=${1:-$root/build}
 case $build in /*) ;; *) build=$(pwd)/$build ;; esac
@@ -15,18 +15,16 @@ lib=$build/libpmm.a
 [ -f "$lib" ] || { echo "regress_inputs: no $lib: build first (make build)" >&2; exit 2; }
 out=$build/fuzz-replay
 mkdir -p "$out"
+e2e_tmp
 cc=${CC:-cc}
 libs="$(pkg-config --libs gsl inih plplot) -lcsv -lspqr -lcholmod -lsuitesparseconfig -lm"
-fails=0
-total=0
 for h in series campaign runs model trials term plan; do
 	bin=$out/replay_$h
 	# shellcheck disable=SC2086
 	if ! $cc -std=c11 -O1 -g -D_DEFAULT_SOURCE -I"$root/include" -I"$build/include" \
 		"$root/fuzz/fuzz_$h.c" "$root/fuzz/fuzz_common.c" "$root/fuzz/replay_main.c" \
 		"$lib" $libs -o "$bin"; then
-		echo "FAIL: cannot build the $h replay" >&2
-		fails=$((fails + 1))
+		fail "cannot build the $h replay"
 		continue
 	fi
 	n=0
@@ -34,14 +32,13 @@ for h in series campaign runs model trials term plan; do
 		[ -f "$f" ] || continue
 		n=$((n + 1))
 		# shellcheck disable=SC2086
-		if ! ${RUNNER:-} "$bin" "$f" >"$out/$h.log" 2>&1; then
-			echo "FAIL: $h: $f" >&2
+		if ${RUNNER:-} "$bin" "$f" >"$out/$h.log" 2>&1; then
+			ok
+		else
+			fail "$h: $f"
 			tail -n 20 "$out/$h.log" >&2
-			fails=$((fails + 1))
 		fi
 	done
-	total=$((total + n))
 	echo "regress_inputs: $h: $n inputs replayed"
 done
-echo "$((total - fails)) passed, $fails failed"
-[ "$fails" -eq 0 ]
+e2e_end

@@ -3,30 +3,27 @@
 # from testdata/simman-like/true-model.csv: regenerate it into a temporary
 # folder and compare every generated file byte for byte (README.md and the
 # model are the inputs, not compared). Run as: sh simman_data.sh GEN SOURCE_DIR
-set -u
-GEN=$1
-SRC=$2
+. "$(dirname "$0")/e2e-lib.sh"
+e2e_begin "$@"
+GEN=$PMM
 D=$SRC/testdata/simman-like
-T=$(mktemp -d "${TMPDIR:-/tmp}/pmm_simman.XXXXXX") || exit 1
-trap 'rm -rf "$T"' EXIT
 "$GEN" "$D/true-model.csv" "$T/out" || { echo "FAIL: gen_simman exited $?"; exit 1; }
-fail=0
 for f in campaign.ini runs.csv tolerances.csv; do
-	cmp "$D/$f" "$T/out/$f" || { echo "FAIL: $f differs from the regenerated one"; fail=1; }
+	cmp "$D/$f" "$T/out/$f" && ok || fail "$f differs from the regenerated one"
 done
 n=0
 for f in "$T"/out/logs/*.csv; do
 	b=$(basename "$f")
-	cmp "$D/logs/$b" "$f" || { echo "FAIL: logs/$b differs from the regenerated one"; fail=1; }
+	cmp "$D/logs/$b" "$f" && ok || fail "logs/$b differs from the regenerated one"
 	n=$((n + 1))
 done
 # no stale logs: every shipped log is one the generator writes
 for f in "$D"/logs/*.csv; do
-	[ -f "$T/out/logs/$(basename "$f")" ] || { echo "FAIL: logs/$(basename "$f") is not generated"; fail=1; }
+	[ -f "$T/out/logs/$(basename "$f")" ] && ok || fail "logs/$(basename "$f") is not generated"
 done
-[ "$n" -gt 0 ] || { echo "FAIL: no logs generated"; fail=1; }
+[ "$n" -gt 0 ] && ok || fail "no logs generated"
 # the committed data stay small
 size=$(du -sk "$D" | awk '{print $1}')
-[ "$size" -lt 2048 ] || { echo "FAIL: testdata/simman-like holds ${size} KiB, more than 2 MiB"; fail=1; }
-[ $fail -eq 0 ] && echo "ok: campaign.ini, runs.csv, tolerances.csv and $n logs regenerate byte for byte (${size} KiB)"
-exit $fail
+[ "$size" -lt 2048 ] && ok || fail "testdata/simman-like holds ${size} KiB, more than 2 MiB"
+[ "$fails" -eq 0 ] && echo "campaign.ini, runs.csv, tolerances.csv and $n logs regenerate byte for byte (${size} KiB)"
+e2e_end
