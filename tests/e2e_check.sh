@@ -7,9 +7,7 @@
 . "$(dirname "$0")/e2e-lib.sh"
 e2e_begin "$@"
 
-"$PMM" check "$SRC/testdata/esso-osaka/campaign/campaign.ini" >"$T/ship" 2>"$T/ship.err"
-rc=$?
-check "shipped campaign: exit $rc" '[ "$rc" -eq 0 ]'
+exits 0 "shipped campaign" "$PMM" check "$SRC/testdata/esso-osaka/campaign/campaign.ini" >"$T/ship" 2>"$T/ship.err"
 check "shipped campaign: 246 runs" 'grep -q ", 246 runs" "$T/ship"'
 check "shipped campaign: no problem" 'grep -q "^0 problem(s)" "$T/ship"'
 check "shipped campaign: surge run resolves its speed" \
@@ -17,9 +15,7 @@ check "shipped campaign: surge run resolves its speed" \
 check "shipped campaign: cycles counted" 'grep -A14 "^run h11.9-C01" "$T/ship" | grep -q "cycles at the nominal frequency"'
 
 C=$SRC/testdata/check/five-faults/campaign.ini
-"$PMM" check "$C" >"$T/five" 2>"$T/five.err"
-rc=$?
-check "five faults: exit $rc" '[ "$rc" -eq 2 ]'
+exits 2 "five faults" "$PMM" check "$C" >"$T/five" 2>"$T/five.err"
 check "five faults: 5 problems, 1 warning" 'grep -q "^5 problem(s), 1 warning(s)" "$T/five"'
 check "no time column named with the fix" 'grep -q "needs .time.*closest: .Zeit.; add to \[channels\]: time = Zeit s" "$T/five"'
 check "missing log" 'grep -q "missing.csv: cannot open" "$T/five"'
@@ -37,8 +33,6 @@ check "csv: a channel row" 'grep -q "^OK,.*,C,11.9,channel time,time,s,SI (defau
 "$PMM" check -f markdown "$C" >"$T/five.md" 2>/dev/null
 check "markdown: run headings" '[ "$(grep -c "^## run " "$T/five.md")" -eq 7 ]'
 check "markdown: channel table" 'grep -q "^| channel | column | field |" "$T/five.md"'
-"$PMM" check -f nonsense "$C" >/dev/null 2>&1
-rc=$?
-check "bad format: exit $rc" '[ "$rc" -eq 2 ]'
+exits 2 "bad format" "$PMM" check -f nonsense "$C" >/dev/null 2>&1
 
 e2e_end

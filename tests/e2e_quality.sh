@@ -11,9 +11,7 @@ e2e_begin "$@"
 flag() { grep -v '^#' "$T/h.csv" | awk -F, -v id="$1" '$1 == id {print $NF}'; }
 
 C=$SRC/testdata/check/broken-channels/campaign.ini
-"$PMM" harmonics "$C" >"$T/h.csv" 2>"$T/h.err"
-rc=$?
-check "harmonics: exit $rc" '[ "$rc" -eq 0 ]'
+exits 0 "harmonics" "$PMM" harmonics "$C" >"$T/h.csv" 2>"$T/h.err"
 check "clean static run ok" '[ "$(flag STATIC-OK)" = ok ]'
 check "clean yaw run ok" '[ "$(flag YAW-OK)" = ok ]'
 check "spike in X flagged" '[ "$(flag SPIKE-X)" = spike ]'
@@ -26,9 +24,7 @@ check "overflow flagged" '[ "$(flag OVERFLOW)" = "spike|nonfinite" ]'
 check "overflow named" 'grep -q "spike in Y at t = 10 s: 1e+308 N, so large that its residuals overflow; Y. se of the mean is inf" "$T/h.err"'
 check "no message for the clean runs" '! grep -q "STATIC-OK\|YAW-OK" "$T/h.err"'
 
-"$PMM" check "$C" >"$T/c.txt" 2>"$T/c.err"
-rc=$?
-check "check: exit $rc (warnings only)" '[ "$rc" -eq 0 ]'
+exits 0 "check (warnings only)" "$PMM" check "$C" >"$T/c.txt" 2>"$T/c.err"
 check "check: 4 warnings" 'grep -q "^0 problem(s), 4 warning(s)" "$T/c.txt"'
 check "check: the flags shown" '[ "$(grep -c "^  analysis: " "$T/c.txt")" -eq 6 ]'
 check "check: spike warned" 'grep -A20 "^run SPIKE-X: warning" "$T/c.txt" | grep -q "warning: flagged .spike. by the analysis: spike in X at t = 30 s"'
@@ -36,9 +32,7 @@ check "check: spike warned" 'grep -A20 "^run SPIKE-X: warning" "$T/c.txt" | grep
 check "check csv: flags rows" '[ "$(grep -c ",flags,,,,,[0-9]*,dead$" "$T/c.csv")" -eq 1 ]'
 
 # the faults that contradict a mode are refused by pmm check as by pmm harmonics
-"$PMM" check "$SRC/testdata/bad/contradiction_rudder_in_static_drift/campaign.ini" >"$T/r.txt" 2>"$T/r.err"
-rc=$?
-check "check refuses a rudder in a static drift run: exit $rc" '[ "$rc" -eq 2 ]'
+exits 2 "check refuses a rudder in a static drift run" "$PMM" check "$SRC/testdata/bad/contradiction_rudder_in_static_drift/campaign.ini" >"$T/r.txt" 2>"$T/r.err"
 check "check names mode G" 'grep -q "problem: .*its logged rudder angle is 10 deg on average.*mode G" "$T/r.txt"'
 
 e2e_end

@@ -13,15 +13,11 @@
 e2e_begin "$@"
 C=$SRC/testdata/steady-table/campaign.ini
 
-"$PMM" check "$C" >"$T/check" 2>"$T/check.err"
-rc=$?
-check "check: exit $rc" '[ "$rc" -eq 0 ]'
+exits 0 "check" "$PMM" check "$C" >"$T/check" 2>"$T/check.err"
 check "check: table rows named" 'grep -A1 "^run h11.9-A02:" "$T/check" | grep -q "none: a steady-force table row (.*runs.csv line 7)"'
 check "check: logged rows read" 'grep -A1 "^run h11.9-A01: ok" "$T/check" | grep -q "runs/h11.9-A01.csv"'
 
-"$PMM" harmonics "$C" >"$T/h.csv" 2>"$T/h.err"
-rc=$?
-check "harmonics: exit $rc" '[ "$rc" -eq 0 ]'
+exits 0 "harmonics" "$PMM" harmonics "$C" >"$T/h.csv" 2>"$T/h.err"
 check "harmonics: 20 runs, all ok" '[ "$(grep -c ",ok$" "$T/h.csv")" -eq 20 ]'
 # run A02: speed 0.584805 m/s, Y -87.7947 N (sd 0.202 N, 180 samples), N -177.584 N*m
 awk -F, '$1 == "h11.9-A02" { q = 0.5 * 1000 * 0.584805 ^ 2; L = 8.125;
@@ -32,9 +28,7 @@ awk -F, '$1 == "h11.9-A02" { q = 0.5 * 1000 * 0.584805 ^ 2; L = 8.125;
 rc=$?
 check "harmonics: U, samples, Y', N', se Y' of a table row by hand" '[ "$rc" -eq 0 ]'
 
-"$PMM" fit -e Y -m AB --terms "v v|v| d d|d| ddd" --select none "$C" >"$T/fit0" 2>"$T/fit0.err"
-rc=$?
-check "fit: exit $rc" '[ "$rc" -eq 0 ]'
+exits 0 "fit" "$PMM" fit -e Y -m AB --terms "v v|v| d d|d| ddd" --select none "$C" >"$T/fit0" 2>"$T/fit0.err"
 check "fit: 20 runs in one condition" 'grep -q "h/T 11.9, Fn 0.0655: 20 runs, 20 rows" "$T/fit0"'
 check "fit: the two repeated points reported" 'grep -q "2 repeated test points, pure-error dof 2" "$T/fit0"'
 check "fit: a point, its runs" 'grep -q "beta 8 deg, delta 0 deg, eta 1; h11.9-A08 h11.9-A08-repeat$" "$T/fit0"'
@@ -43,9 +37,7 @@ check "fit: the precision estimate kept" 'grep -q "precision, equation Y: the re
 # the same runs without the two repeats: the runs of the all-log fit
 mkdir "$T/c" && cp "$SRC/testdata/steady-table/campaign.ini" "$T/c/" && ln -s "$SRC/testdata/steady-table/runs" "$T/c/runs" &&
 	grep -v repeat "$SRC/testdata/steady-table/runs.csv" >"$T/c/runs.csv"
-"$PMM" fit -e Y -m AB --terms "v v|v| d d|d| ddd" --select none "$T/c/campaign.ini" >"$T/fit" 2>"$T/fit.err"
-rc=$?
-check "fit without repeats: exit $rc" '[ "$rc" -eq 0 ]'
+exits 0 "fit without repeats" "$PMM" fit -e Y -m AB --terms "v v|v| d d|d| ddd" --select none "$T/c/campaign.ini" >"$T/fit" 2>"$T/fit.err"
 check "fit without repeats: 18 runs in one condition" 'grep -q "h/T 11.9, Fn 0.0655: 18 runs, 18 rows" "$T/fit"'
 awk '$1 == "1<" { found = ($2 > -2420.7 && $2 < -2419.7) } END { exit !found }' "$T/fit"
 rc=$?

@@ -84,6 +84,10 @@ logs = {
 for name, lines in logs.items():
     with open(os.path.join(d, name), "w") as f:
         f.write("".join(lines))
+# the model's particulars as the shipped campaign states them (their one home)
+with open(os.path.join("..", "esso-osaka", "campaign", "campaign.ini")) as f:
+    particulars = "".join(l for l in f if l.split(" = ")[0] in ("lpp", "beam", "draught", "mass",
+                                                               "radius_of_gyration", "xg", "rho"))
 with open(os.path.join(d, "campaign.ini"), "w") as f:
     f.write("""# Six runs from the shipped Esso Osaka campaign: two clean, four with one fault each
 # (written by testdata/check/generate.py; tests/e2e_quality.sh)
@@ -92,14 +96,7 @@ name = broken-channels
 forces_include_inertia = yes
 
 [ship]
-lpp = 8.125 m
-beam = 1.325 m
-draught = 0.545 m
-mass = 4875.7 kg
-radius_of_gyration = 2.03125 m
-xg = 0 m
-rho = 1000 kg/m^3
-
+""" + particulars + """
 [analysis]
 skip_periods = 1
 """)

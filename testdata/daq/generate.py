@@ -49,15 +49,10 @@ for i in range(600):
 def num(x):
     return "%.10g" % x
 
-SHIP = """[ship]
-name = Esso Osaka 1:40
-lpp = 8.125 m
-beam = 1.325 m
-draught = 0.545 m
-mass = 4875.7 kg
-radius_of_gyration = 2.03125 m
-xg = 0 m
-"""
+# the model's particulars as the shipped campaign states them (their one home)
+with open("../esso-osaka/campaign/campaign.ini") as f:
+    SHIP = "[ship]\nname = Esso Osaka 1:40\n" + "".join(
+        l for l in f if l.split(" = ")[0] in ("lpp", "beam", "draught", "mass", "radius_of_gyration", "xg"))
 RUN = "mode = C\nh_T = 11.9\nspeed = 0.5848\nfrequency = 0.3768\nsway_amplitude = 0.2\n"
 
 def campaign(name, text):
