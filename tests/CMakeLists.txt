@@ -1,6 +1,7 @@
 # Unit tests: every tests/test_*.c is one program and one ctest test.
 # End-to-end tests: every tests/e2e_*.sh is run with the pmm binary and the
-# source tree as arguments. Bad-input cases: every folder testdata/bad/<case>/
+# source tree as arguments; each sources tests/e2e-lib.sh (its set-up, check
+# counters and summary; no test itself, so its name stays outside the glob). Bad-input cases: every folder testdata/bad/<case>/
 # is one test run by tests/bad_input.sh (see testdata/bad/README.md).
 file(GLOB PMM_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.c)
 foreach(src ${PMM_UNIT_TESTS})

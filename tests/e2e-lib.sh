@@ -1,6 +1,8 @@
 # The shared parts of the end-to-end test scripts (tests/e2e_*.sh,
-# tests/bad_input.sh, tests/simman_data.sh, tests/install.sh), sourced by
-# each from its own folder:
+# tests/bad_input.sh, tests/simman_data.sh, tests/install.sh,
+# tests/regress_inputs.sh), sourced by each from its own folder, so that it is
+# found whatever the working folder and build tree (ctest in build/,
+# build-sanitize/, build-tsan/; scripts/valgrind-e2e.sh; a clean clone):
 #     . "$(dirname "$0")/e2e-lib.sh"
 #     e2e_begin "$@"          # PMM, SRC, T, the counters
 #     ...checks...
