@@ -605,42 +605,57 @@ static int check_target(const struct target *t, pmm_error *err)
 	return st;
 }
 
-/* Carries the user's files of the old folder over into the new one: a hard
- * link (the old folder keeps its name until the swap), a copy where the
- * file system has none. */
-static int carry_over(const struct target *t, pmm_error *err)
+/* Carries one of the user's files, NAME in the folder FROM, into the folder
+ * TO (both open descriptors, so a concurrent rename of either does not
+ * matter): a hard link, a copy where the file system has none. A file TO
+ * already holds is left as it is. */
+static int carry_file(int from, int to, const char *name, const char *shown, pmm_error *err)
 {
-	if (!t->exists)
+	struct stat sb;
+	if (fstatat(from, name, &sb, AT_SYMLINK_NOFOLLOW) != 0 || !S_ISREG(sb.st_mode))
 		return PMM_OK;
-	DIR *d = opendir(t->path);
+	if (linkat(from, name, to, name, 0) == 0 || errno == EEXIST)
+		return PMM_OK;
+	int fi = openat(from, name, O_RDONLY | O_CLOEXEC);
+	int fo = fi >= 0 ? openat(to, name, O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666) : -1;
+	if (fi >= 0 && fo < 0 && errno == EEXIST) {
+		close(fi);
+		return PMM_OK;
+	}
+	FILE *in = fi >= 0 ? fdopen(fi, "rb") : NULL, *out = fo >= 0 ? fdopen(fo, "wb") : NULL;
+	char buf[8192];
+	size_t n;
+	while (in && out && (n = fread(buf, 1, sizeof buf, in)) > 0)
+		if (fwrite(buf, 1, n, out) != n)
+			break;
+	int e = errno, bad = !in || !out || ferror(in) || ferror(out);
+	if (out ? fclose(out) != 0 : (fo >= 0 && close(fo) != 0))
+		bad = 1;
+	if (in)
+		fclose(in);
+	else if (fi >= 0)
+		close(fi);
+	if (bad)
+		return pmm_error_set(err, PMM_EIO, shown, 0, 0, "cannot carry the file over into the new "
+				     "campaign (%s)", strerror(e));
+	return PMM_OK;
+}
+
+/* Carries the user's files of the folder FROM (a path) over into the folder
+ * open as TO; what synth writes itself is not carried. */
+static int carry_over(const char *from, int to, pmm_error *err)
+{
+	DIR *d = opendir(from);
 	if (!d)
 		return PMM_OK;  /* replaced meanwhile: nothing to carry */
 	struct dirent *e;
 	int st = PMM_OK;
-	char from[PATH_MAX], to[PATH_MAX];
+	char shown[PATH_MAX];
 	while (st == PMM_OK && (e = readdir(d))) {
-		struct stat sb;
 		if (synth_entry(e->d_name) || !strcmp(e->d_name, ".") || !strcmp(e->d_name, ".."))
 			continue;
-		if (snprintf(from, sizeof from, "%s/%s", t->path, e->d_name) >= (int)sizeof from ||
-		    snprintf(to, sizeof to, "%s/%s", t->tmp, e->d_name) >= (int)sizeof to)
-			continue;
-		if (lstat(from, &sb) != 0 || !S_ISREG(sb.st_mode) || link(from, to) == 0)
-			continue;
-		FILE *in = fopen(from, "rb"), *out = in ? fopen(to, "wb") : NULL;
-		char buf[8192];
-		size_t n;
-		while (in && out && (n = fread(buf, 1, sizeof buf, in)) > 0)
-			if (fwrite(buf, 1, n, out) != n)
-				break;
-		int bad = !in || !out || ferror(in) || ferror(out);
-		if (out && fclose(out) != 0)
-			bad = 1;
-		if (in)
-			fclose(in);
-		if (bad)
-			st = pmm_error_set(err, PMM_EIO, from, 0, 0, "cannot carry the file over into the new "
-					   "campaign (%s)", strerror(errno));
+		snprintf(shown, sizeof shown, "%s/%s", from, e->d_name);
+		st = carry_file(dirfd(d), to, e->d_name, shown, err);
 	}
 	closedir(d);
 	return st;
@@ -672,34 +687,45 @@ static void remove_stale(const struct target *t)
 	closedir(d);
 }
 
-/* Puts the finished folder t->tmp in place of t->path. With the target
- * present, the two are exchanged atomically (the old campaign then goes);
- * a file system without the exchange gets two renames (for a moment there
- * is no campaign, never a mixed one). */
-static int swap_in(struct target *t, pmm_error *err)
+/* Puts the finished folder t->tmp (open as NEW) in place of t->path. With
+ * the target present, the two are exchanged atomically (the old campaign
+ * then goes); a file system without the exchange gets two renames (for a
+ * moment there is no campaign, never a mixed one). The user's files were
+ * carried over before the swap; the folder actually swapped out is read
+ * again before it goes, since another synth into the same folder may have
+ * put it there meanwhile, and what it holds of the user's and the new folder
+ * lacks is carried too: the last synth wins, with the user's files. */
+static int swap_in(struct target *t, int new, pmm_error *err)
 {
 	if (rename(t->tmp, t->path) == 0)
 		return PMM_OK;
-	if (errno != EEXIST && errno != ENOTEMPTY)
-		return pmm_error_set(err, PMM_EIO, t->path, 0, 0, "cannot put the new campaign in place (%s)",
-				     strerror(errno));
-	if (renameat2(AT_FDCWD, t->tmp, AT_FDCWD, t->path, RENAME_EXCHANGE) == 0) {
-		remove_tree(t->tmp);  /* now the old campaign */
-		return PMM_OK;
-	}
-	if (errno != EINVAL && errno != ENOSYS)
-		return pmm_error_set(err, PMM_EIO, t->path, 0, 0, "cannot put the new campaign in place (%s)",
-				     strerror(errno));
+	int e = errno;
 	char old[PATH_MAX + 8];
-	snprintf(old, sizeof old, "%s.old", t->tmp);
-	if (rename(t->path, old) != 0 || rename(t->tmp, t->path) != 0) {
-		int e = errno;
-		rename(old, t->path);
-		return pmm_error_set(err, PMM_EIO, t->path, 0, 0, "cannot put the new campaign in place (%s)",
-				     strerror(e));
+	if (e != EEXIST && e != ENOTEMPTY)
+		goto refused;
+	if (renameat2(AT_FDCWD, t->tmp, AT_FDCWD, t->path, RENAME_EXCHANGE) == 0) {
+		snprintf(old, sizeof old, "%s", t->tmp);  /* now the old campaign */
+	} else {
+		e = errno;
+		if (e != EINVAL && e != ENOSYS)
+			goto refused;
+		snprintf(old, sizeof old, "%s.old", t->tmp);
+		if (rename(t->path, old) != 0 || rename(t->tmp, t->path) != 0) {
+			e = errno;
+			rename(old, t->path);
+			goto refused;
+		}
 	}
+	if (carry_over(old, new, err) != PMM_OK)
+		return pmm_error_set(err, PMM_EIO, old, 0, 0, "cannot carry the user's files over from the "
+				     "previous campaign, which is kept here; the new campaign is in place "
+				     "in %s without them", t->path);
 	remove_tree(old);
 	return PMM_OK;
+refused:
+	remove_tree(t->tmp);
+	return pmm_error_set(err, PMM_EIO, t->path, 0, 0, "cannot put the new campaign in place (%s)",
+			     strerror(e));
 }
 
 int pmm_synth_write_until(const pmm_model *model, const char *model_label,
@@ -747,8 +773,12 @@ int pmm_synth_write_until(const pmm_model *model, const char *model_label,
 		st = write_campaign(&w, model, run, n);
 	if (st == PMM_OK)
 		st = read_back(&w, n);
-	if (st == PMM_OK)
-		st = carry_over(&t, err);
+	int new = st == PMM_OK ? open(t.tmp, O_RDONLY | O_DIRECTORY | O_CLOEXEC) : -1;
+	if (st == PMM_OK && new < 0)
+		st = pmm_error_set(err, PMM_EIO, t.path, 0, 0, "cannot open the new folder (%s)",
+				   strerror(errno));
+	if (st == PMM_OK && t.exists)
+		st = carry_over(t.path, new, err);
 	if (st == PMM_OK && stopped(&w))
 		st = pmm_error_set(err, PMM_EIO, t.path, 0, 0, "interrupted: the old campaign is unchanged");
 	/* mkdtemp made the folder 0700; a campaign is as readable as any folder */
@@ -758,9 +788,11 @@ int pmm_synth_write_until(const pmm_model *model, const char *model_label,
 		st = pmm_error_set(err, PMM_EIO, t.path, 0, 0, "cannot set the folder's mode (%s)",
 				   strerror(errno));
 	if (st == PMM_OK)
-		st = swap_in(&t, err);
-	if (st != PMM_OK)
+		st = swap_in(&t, new, err);
+	else
 		remove_tree(t.tmp);
+	if (new >= 0)
+		close(new);
 	w.sum.nruns = n;
 	if (sum)
 		*sum = w.sum;
