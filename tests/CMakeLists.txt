@@ -26,6 +26,12 @@ if(TARGET test_chaos)
     -Wl,--wrap=malloc,--wrap=calloc,--wrap=realloc,--wrap=strdup,--wrap=fopen,--wrap=fdopen)
 endif()
 
+# tests/e2e_synth_race.sh preloads this shim into one pmm synth to force a
+# race of two synths into one folder (tests/synth_race_shim.c).
+add_library(pmm_synth_race_shim MODULE synth_race_shim.c)
+target_link_libraries(pmm_synth_race_shim PRIVATE ${CMAKE_DL_LIBS})
+add_dependencies(pmm-cli pmm_synth_race_shim)
+
 file(GLOB PMM_E2E_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/e2e_*.sh)
 foreach(script ${PMM_E2E_TESTS})
   get_filename_component(name ${script} NAME_WE)
