@@ -1,7 +1,8 @@
 /* A minimal test harness: CHECK(cond, ...) records a failure with a message,
  * CHECK_NEAR(a, b, tol) compares with an absolute tolerance, CHECK_REL with a
  * relative one. CHECK_DONE() prints "N passed, N failed" and returns the exit
- * status for main. No global state beyond the two counters of this file. */
+ * status for main; check_run() is a whole main that runs a table of steps.
+ * No global state beyond the two counters of this file. */
 #ifndef PMM_TEST_CHECK_H
 #define PMM_TEST_CHECK_H
 
@@ -41,5 +42,19 @@ static int check_passed_, check_failed_;
 #define CHECK_DONE()                                                          \
 	(printf("%d passed, %d failed\n", check_passed_, check_failed_),      \
 	 check_failed_ ? 1 : 0)
+
+/* One step of a test program: a function that records its own checks. */
+typedef void check_step(void);
+
+/* A static table of steps and its length, as check_run() takes them. */
+#define CHECK_STEPS(table) (table), sizeof(table) / sizeof *(table)
+
+/* Runs the n steps in order; returns CHECK_DONE(), the exit status for main. */
+static inline int check_run(check_step *const *steps, size_t n)
+{
+	for (size_t i = 0; i < n; i++)
+		steps[i]();
+	return CHECK_DONE();
+}
 
 #endif

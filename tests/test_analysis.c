@@ -542,17 +542,7 @@ static void lowpass_filter(void)
 
 int main(void)
 {
-	if (test_tmpdir_make(dir, sizeof dir, "analysis"))
-		return 1;
-	exact_linear();
-	units_and_signs();
-	port_first();
-	noisy();
-	static_drift();
-	snr_verdict();
-	log_layouts();
-	gauges_and_zeros();
-	lowpass_filter();
-	test_tmpdir_done(dir);
-	return CHECK_DONE();
+	static check_step *const steps[] = {exact_linear, units_and_signs, port_first, noisy, static_drift,
+					    snr_verdict, log_layouts, gauges_and_zeros, lowpass_filter};
+	return test_tmpdir_main(dir, sizeof dir, "analysis", CHECK_STEPS(steps));
 }

@@ -381,16 +381,8 @@ static void test_multiline_cell(void)
 
 int main(void)
 {
-	if (test_tmpdir_make(dir, sizeof dir, "damaged"))
-		return 1;
-	test_growing();
-	test_writer_dies_mid_row();
-	test_logger_restarts();
-	test_replaced_between_reads();
-	test_truncated_last_row();
-	test_block_boundaries();
-	test_not_a_log();
-	test_multiline_cell();
-	test_tmpdir_done(dir);
-	return CHECK_DONE();
+	static check_step *const steps[] = {test_growing, test_writer_dies_mid_row, test_logger_restarts,
+					    test_replaced_between_reads, test_truncated_last_row,
+					    test_block_boundaries, test_not_a_log, test_multiline_cell};
+	return test_tmpdir_main(dir, sizeof dir, "damaged", CHECK_STEPS(steps));
 }

@@ -143,8 +143,6 @@ static void steady_rows(void)
 
 int main(void)
 {
-	sway_describing_functions();
-	yaw_describing_functions();
-	steady_rows();
-	return CHECK_DONE();
+	static check_step *const steps[] = {sway_describing_functions, yaw_describing_functions, steady_rows};
+	return check_run(CHECK_STEPS(steps));
 }

@@ -444,14 +444,7 @@ static void test_magnitudes(void)
 
 int main(void)
 {
-	if (test_tmpdir_make(dir, sizeof dir, "edge"))
-		return 1;
-	test_zero_speed();
-	test_zero_amplitude();
-	test_single_run();
-	test_constant_columns();
-	test_collinear();
-	test_magnitudes();
-	test_tmpdir_done(dir);
-	return CHECK_DONE();
+	static check_step *const steps[] = {test_zero_speed, test_zero_amplitude, test_single_run,
+					    test_constant_columns, test_collinear, test_magnitudes};
+	return test_tmpdir_main(dir, sizeof dir, "edge", CHECK_STEPS(steps));
 }

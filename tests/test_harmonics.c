@@ -689,20 +689,11 @@ static void test_omega_errors(void)
 
 int main(void)
 {
-	test_exact_whole_periods();
-	test_exact_fractional_periods();
-	test_exact_jittered();
-	test_multichannel();
-	test_whole_window_dft();
-	test_noise_standard_errors();
-	test_se_monte_carlo();
-	test_constant_channel();
-	test_eval();
-	test_shift();
-	test_window();
-	test_fit_errors();
-	test_omega_exact();
-	test_omega_noisy();
-	test_omega_errors();
-	return CHECK_DONE();
+	static check_step *const steps[] = {test_exact_whole_periods, test_exact_fractional_periods,
+					    test_exact_jittered, test_multichannel, test_whole_window_dft,
+					    test_noise_standard_errors, test_se_monte_carlo,
+					    test_constant_channel, test_eval, test_shift, test_window,
+					    test_fit_errors, test_omega_exact, test_omega_noisy,
+					    test_omega_errors};
+	return check_run(CHECK_STEPS(steps));
 }

@@ -192,8 +192,6 @@ static void table_itself(void)
 
 int main(void)
 {
-	table_itself();
-	check_against_doc();
-	every_mode_gives_rows();
-	return CHECK_DONE();
+	static check_step *const steps[] = {table_itself, check_against_doc, every_mode_gives_rows};
+	return check_run(CHECK_STEPS(steps));
 }

@@ -702,18 +702,9 @@ static void test_api(void)
 
 int main(void)
 {
-	if (test_tmpdir_make(tmpdir, sizeof tmpdir, "model"))
-		return 1;
-	test_reference_values();
-	test_reference_exchanged();
-	test_eval_equation_5();
-	test_eval_matches_terms();
-	test_overlay();
-	test_round_trip();
-	test_bad_files();
-	test_tolerated_files();
-	test_check();
-	test_api();
-	test_tmpdir_done(tmpdir);
-	return CHECK_DONE();
+	static check_step *const steps[] = {test_reference_values, test_reference_exchanged,
+					    test_eval_equation_5, test_eval_matches_terms, test_overlay,
+					    test_round_trip, test_bad_files, test_tolerated_files,
+					    test_check, test_api};
+	return test_tmpdir_main(tmpdir, sizeof tmpdir, "model", CHECK_STEPS(steps));
 }

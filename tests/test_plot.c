@@ -264,12 +264,7 @@ static void test_bad_tables(void)
 
 int main(void)
 {
-	if (test_tmpdir_make(tmpdir, sizeof tmpdir, "plot"))
-		return 1;
-	test_api_failures();
-	test_awkward_ranges();
-	test_fit_formulas();
-	test_bad_tables();
-	test_tmpdir_done(tmpdir);
-	return CHECK_DONE();
+	static check_step *const steps[] = {test_api_failures, test_awkward_ranges, test_fit_formulas,
+					    test_bad_tables};
+	return test_tmpdir_main(tmpdir, sizeof tmpdir, "plot", CHECK_STEPS(steps));
 }

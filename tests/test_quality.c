@@ -275,11 +275,6 @@ static void analysed_runs(void)
 
 int main(void)
 {
-	if (test_tmpdir_make(dir, sizeof dir, "quality"))
-		return 1;
-	gaussian_residuals();
-	quantised_and_constant();
-	analysed_runs();
-	test_tmpdir_done(dir);
-	return CHECK_DONE();
+	static check_step *const steps[] = {gaussian_residuals, quantised_and_constant, analysed_runs};
+	return test_tmpdir_main(dir, sizeof dir, "quality", CHECK_STEPS(steps));
 }

@@ -143,9 +143,6 @@ static void number_parser(void)
 
 int main(void)
 {
-	read_good();
-	quoted_and_plain();
-	bad_files();
-	number_parser();
-	return CHECK_DONE();
+	static check_step *const steps[] = {read_good, quoted_and_plain, bad_files, number_parser};
+	return check_run(CHECK_STEPS(steps));
 }

@@ -250,9 +250,6 @@ static void test_campaign(void)
 
 int main(void)
 {
-	test_ols_identity();
-	test_ridge_and_gcv();
-	test_campaign();
-	printf("%d passed, %d failed\n", check_passed_, check_failed_);
-	return check_failed_ ? 1 : 0;
+	static check_step *const steps[] = {test_ols_identity, test_ridge_and_gcv, test_campaign};
+	return check_run(CHECK_STEPS(steps));
 }

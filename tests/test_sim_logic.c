@@ -291,11 +291,7 @@ static void test_trials_file(void)
 
 int main(void)
 {
-	test_zigzag_logic();
-	test_rudder_servo();
-	test_convergence();
-	test_esso_readings();
-	test_stopping();
-	test_trials_file();
-	return CHECK_DONE();
+	static check_step *const steps[] = {test_zigzag_logic, test_rudder_servo, test_convergence,
+					    test_esso_readings, test_stopping, test_trials_file};
+	return check_run(CHECK_STEPS(steps));
 }

@@ -627,16 +627,8 @@ static void test_missing_condition(void)
 
 int main(void)
 {
-	if (test_tmpdir_make(tmp, sizeof tmp, "synth"))
-		return 1;
-	test_kinematics();
-	test_linear_exact();
-	test_static_exact();
-	test_esso_small();
-	test_noise();
-	test_reproducible();
-	test_plan_file();
-	test_missing_condition();
-	test_tmpdir_done(tmp);
-	return CHECK_DONE();
+	static check_step *const steps[] = {test_kinematics, test_linear_exact, test_static_exact,
+					    test_esso_small, test_noise, test_reproducible, test_plan_file,
+					    test_missing_condition};
+	return test_tmpdir_main(tmp, sizeof tmp, "synth", CHECK_STEPS(steps));
 }

@@ -288,15 +288,8 @@ static void test_equation_names(void)
 
 int main(void)
 {
-	test_equation_names();
-	test_round_trips();
-	test_reordering();
-	test_paper_notation();
-	test_format_errors();
-	test_parity();
-	test_parity_by_value();
-	test_values();
-	test_bad_strings();
-	test_algebra();
-	return CHECK_DONE();
+	static check_step *const steps[] = {test_equation_names, test_round_trips, test_reordering,
+					    test_paper_notation, test_format_errors, test_parity,
+					    test_parity_by_value, test_values, test_bad_strings, test_algebra};
+	return check_run(CHECK_STEPS(steps));
 }

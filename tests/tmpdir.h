@@ -11,6 +11,8 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "check.h"
+
 /* Makes $TMPDIR/pmm-NAME-XXXXXX (/tmp when TMPDIR is unset or too long for
  * size) into dir. Returns 0, or -1 after saying why. */
 static inline int test_tmpdir_make(char *dir, size_t size, const char *name)
@@ -57,6 +59,19 @@ static inline void test_tmpdir_done(const char *dir)
 		return;
 	}
 	test_tmpdir_remove(dir);
+}
+
+/* The whole main of a test that works in a scratch folder: makes dir
+ * (test_tmpdir_make with name), runs the n steps in order, ends the folder
+ * (test_tmpdir_done) and returns CHECK_DONE(); 1 when no folder was made. */
+static inline int test_tmpdir_main(char *dir, size_t size, const char *name, check_step *const *steps, size_t n)
+{
+	if (test_tmpdir_make(dir, size, name))
+		return 1;
+	for (size_t i = 0; i < n; i++)
+		steps[i]();
+	test_tmpdir_done(dir);
+	return CHECK_DONE();
 }
 
 #endif
