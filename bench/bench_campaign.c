@@ -23,12 +23,7 @@
 #include <time.h>
 #include <unistd.h>
 
-static double now(void)
-{
-	struct timespec ts;
-	clock_gettime(CLOCK_MONOTONIC, &ts);
-	return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
+#include "bench.h"
 
 /* The whole chain in this process: read, analyse every run, fit, tables. */
 static int whole_campaign(const char *path, int nthreads)
@@ -77,7 +72,7 @@ static double logs_mb(const char *path)
 
 static int measure(const char *label, const char *path, double mb, int nthreads)
 {
-	double t0 = now();
+	double t0 = bench_wall();
 	pid_t pid = fork();
 	if (pid == 0) {
 		/* the allocator settings of the pmm program (tools/pmm.c) */
@@ -91,7 +86,7 @@ static int measure(const char *label, const char *path, double mb, int nthreads)
 		fprintf(stderr, "%s: the fit failed\n", label);
 		return 1;
 	}
-	double dt = now() - t0;
+	double dt = bench_wall() - t0;
 	printf("%s, %d thread%s: %.1f MB of logs, harmonics through Tables 3-5 in %.2f s (%.0f MB/s), "
 	       "peak RSS %.0f MiB\n", label, nthreads, nthreads > 1 ? "s" : "", mb, dt, mb / dt,
 	       ru.ru_maxrss / 1024.0);
@@ -122,13 +117,13 @@ int main(int argc, char **argv)
 	char out[512];
 	snprintf(out, sizeof out, "%s/pmm_bench_campaign", dir);
 	pmm_synth_summary sum;
-	double t0 = now();
+	double t0 = bench_wall();
 	if (pmm_synth_write(m, "esso-osaka-exchanged.csv", p, out, &sum, &e) != PMM_OK) {
 		fprintf(stderr, "synth: %s\n", e.text);
 		return 1;
 	}
 	printf("large campaign: %zu runs, %zu samples (%.0f Hz), %.2f GB generated in %.1f s\n", sum.nruns,
-	       sum.nsamples, p->rate, sum.nbytes / 1e9, now() - t0);
+	       sum.nsamples, p->rate, sum.nbytes / 1e9, bench_wall() - t0);
 	char path[600];
 	snprintf(path, sizeof path, "%s/campaign.ini", out);
 	/* twice: the first pass may read part of the logs from disk (a page cache

@@ -12,15 +12,10 @@
 #include <stdlib.h>
 #include <time.h>
 
+#include "bench.h"
+
 #define NCH 8
 #define TWO_PI 6.283185307179586
-
-static double now(void)
-{
-	struct timespec ts;
-	clock_gettime(CLOCK_MONOTONIC, &ts);
-	return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 /* A PMM-like record: 50 Hz, a 16.7 s period, each channel a mean, three
  * harmonics and a little deterministic "noise". */
@@ -41,17 +36,37 @@ static void fill(double *t, double **x, size_t n, double omega)
 	}
 }
 
-/* Best wall time of `reps` fits of nch channels. */
-static double time_fit(const double *t, size_t n, double *const *x, size_t nch,
-		       double omega, int reps, pmm_fourier *out)
+/* One timed call, fit or frequency estimate, over a record's channels. */
+struct call {
+	const double *t;
+	size_t n;
+	const double *const *x;
+	size_t nch;
+	double omega;
+	pmm_fourier *out; /* the fit's result */
+	double *w;        /* the estimate's result */
+};
+
+static int fit(const struct call *c)
+{
+	return pmm_harmonics_fit(c->t, c->n, c->x, c->nch, c->omega, 0.0, 3, c->out);
+}
+
+static int estimate(const struct call *c)
+{
+	return pmm_harmonics_estimate_omega(c->t, c->n, c->x[0], c->omega, 0.1, 3, c->w);
+}
+
+/* Best wall time of `reps` calls; a failed call ends the program. */
+static double best_time(int (*run)(const struct call *), const struct call *c, int reps, const char *what)
 {
 	double best = INFINITY;
 	for (int r = 0; r < reps; r++) {
-		double t0 = now();
-		int rc = pmm_harmonics_fit(t, n, (const double *const *)x, nch, omega, 0.0, 3, out);
-		double dt = now() - t0;
+		double t0 = bench_wall();
+		int rc = run(c);
+		double dt = bench_wall() - t0;
 		if (rc != PMM_OK) {
-			fprintf(stderr, "bench_harmonics: fit failed: %s\n", pmm_error_string(rc));
+			fprintf(stderr, "bench_harmonics: %s failed: %s\n", what, pmm_error_string(rc));
 			exit(1);
 		}
 		if (dt < best)
@@ -60,22 +75,20 @@ static double time_fit(const double *t, size_t n, double *const *x, size_t nch,
 	return best;
 }
 
+/* Best wall time of `reps` fits of nch channels. */
+static double time_fit(const double *t, size_t n, double *const *x, size_t nch,
+		       double omega, int reps, pmm_fourier *out)
+{
+	const struct call c = {t, n, (const double *const *)x, nch, omega, out, NULL};
+	return best_time(fit, &c, reps, "fit");
+}
+
 static double time_omega(const double *t, size_t n, const double *x, double omega0,
 			 int reps, double *omega)
 {
-	double best = INFINITY;
-	for (int r = 0; r < reps; r++) {
-		double t0 = now();
-		int rc = pmm_harmonics_estimate_omega(t, n, x, omega0, 0.1, 3, omega);
-		double dt = now() - t0;
-		if (rc != PMM_OK) {
-			fprintf(stderr, "bench_harmonics: omega failed: %s\n", pmm_error_string(rc));
-			exit(1);
-		}
-		if (dt < best)
-			best = dt;
-	}
-	return best;
+	const double *const xs[1] = {x};
+	const struct call c = {t, n, xs, 1, omega0, NULL, omega};
+	return best_time(estimate, &c, reps, "omega");
 }
 
 int main(int argc, char **argv)

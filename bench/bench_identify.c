@@ -15,20 +15,7 @@
 #include <stdlib.h>
 #include <time.h>
 
-static double now(void)
-{
-	struct timespec ts;
-	clock_gettime(CLOCK_MONOTONIC, &ts);
-	return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
-
-/* CPU time of this process: the figure on a machine shared with others */
-static double cpu(void)
-{
-	struct timespec ts;
-	clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-	return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
+#include "bench.h"
 
 static double gauss(unsigned long *state)
 {
@@ -98,10 +85,8 @@ int main(int argc, char **argv)
 	size_t c;
 	pmm_sim_ship *s = NULL;
 	if (pmm_model_read(path, &m, &err) || pmm_model_read(path, &start, &err) ||
-	    pmm_model_find(m, 11.9, 0.0655, PMM_REGIME_AHEAD, 1e-9, &c) || pmm_sim_ship_new(m, c, &s, &err)) {
-		fprintf(stderr, "bench_identify: %s: %s\n", path, err.text);
-		return 1;
-	}
+	    pmm_model_find(m, 11.9, 0.0655, PMM_REGIME_AHEAD, 1e-9, &c) || pmm_sim_ship_new(m, c, &s, &err))
+		return bench_fail("bench_identify", path, err.text);
 	pmm_sim_ship_info in;
 	pmm_sim_ship_get_info(s, &in);
 	pmm_record *rec = make_record(s, in.U0 * sqrt(in.scale));
@@ -109,17 +94,17 @@ int main(int argc, char **argv)
 	pmm_sim_config_default(&cfg);
 	pmm_replay r;
 	long n = 0;
-	double t0 = now(), c0 = cpu(), t;
+	double t0 = bench_wall(), c0 = bench_cpu(), t;
 	do {
 		pmm_replay_run(s, &cfg, rec, &r);
 		n++;
-		t = now() - t0;
+		t = bench_wall() - t0;
 		if (t < 1.0)
 			pmm_replay_free(&r);
 	} while (t < 1.0);
 	printf("replay of a 30-min 1 Hz full-scale record (%zu samples), rtol %g: %.3f ms each wall, %.3f ms CPU "
 	       "(%ld runs, %ld steps, %ld RHS evaluations each)\n", rec->n, cfg.rtol, 1e3 * t / n,
-	       1e3 * (cpu() - c0) / n, n, r.sim.nsteps, r.sim.nrhs);
+	       1e3 * (bench_cpu() - c0) / n, n, r.sim.nsteps, r.sim.nrhs);
 	pmm_replay_free(&r);
 	pmm_identify_opts o;
 	pmm_identify_opts_default(&o);
@@ -133,11 +118,11 @@ int main(int argc, char **argv)
 	}
 	pmm_identify_result res;
 	const pmm_record *recs[1] = { rec };
-	t0 = now();
-	c0 = cpu();
+	t0 = bench_wall();
+	c0 = bench_cpu();
 	int st = pmm_identify_run(start, c, &cfg, recs, 1, NULL, 0, &o, &res, NULL, &err);
-	t = now() - t0;
-	double tc = cpu() - c0;
+	t = bench_wall() - t0;
+	double tc = bench_cpu() - c0;
 	if (st) {
 		fprintf(stderr, "bench_identify: %s\n", err.text);
 		return 1;

@@ -17,14 +17,7 @@
 #include <sys/stat.h>
 #include <time.h>
 
-/* Wall-clock time, or the process's CPU time when PMM_BENCH_CLOCK=cpu. */
-static double now(void)
-{
-	struct timespec ts;
-	const char *c = getenv("PMM_BENCH_CLOCK");
-	clock_gettime(c && strcmp(c, "cpu") == 0 ? CLOCK_PROCESS_CPUTIME_ID : CLOCK_MONOTONIC, &ts);
-	return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
+#include "bench.h"
 
 enum layout { COMMA, BLANK, EURO };
 
@@ -78,9 +71,9 @@ static double measure(const char *path, const pmm_series_format *fmt, long rows,
 	for (int rep = 0; rep < 3; rep++) {
 		pmm_series *s;
 		pmm_error e;
-		double t0 = now();
+		double t0 = bench_clock();
 		int rc = pmm_series_read_fmt(path, fmt, names, 9, &s, &e);
-		double t1 = now();
+		double t1 = bench_clock();
 		if (rc != PMM_OK) {
 			fprintf(stderr, "read failed: %s\n", e.text);
 			return -1;
@@ -116,7 +109,7 @@ static int bench_small(const char *dir, int files)
 	}
 	double best = 1e30;
 	for (int rep = 0; rep < 15; rep++) {
-		double t0 = now();
+		double t0 = bench_clock();
 		for (int k = 0; k < files; k++) {
 			snprintf(path, sizeof path, "%s/pmm_bench_small_%03d.csv", dir, k);
 			pmm_series *s;
@@ -127,7 +120,7 @@ static int bench_small(const char *dir, int files)
 			}
 			pmm_series_free(s);
 		}
-		double t = now() - t0;
+		double t = bench_clock() - t0;
 		if (t < best)
 			best = t;
 	}

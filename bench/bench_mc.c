@@ -13,12 +13,7 @@
 #include <stdlib.h>
 #include <time.h>
 
-static double now(void)
-{
-	struct timespec ts;
-	clock_gettime(CLOCK_MONOTONIC, &ts);
-	return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
+#include "bench.h"
 
 static int run(const pmm_mc_source *src, size_t n, int threads)
 {
@@ -30,9 +25,9 @@ static int run(const pmm_mc_source *src, size_t n, int threads)
 	pmm_sim_manoeuvre_default(&o.man[0], PMM_SIM_TURN);
 	pmm_mc_result *r;
 	pmm_error err;
-	double t0 = now();
+	double t0 = bench_wall();
 	int st = pmm_mc_run(src, &o, &r, &err);
-	double t = now() - t0;
+	double t = bench_wall() - t0;
 	if (st) {
 		fprintf(stderr, "bench_mc: %s\n", err.text);
 		return 1;
@@ -56,10 +51,10 @@ static void parts(const pmm_mc_source *src, size_t n)
 {
 	size_t k = pmm_mc_source_ncoef(src);
 	double *coef = malloc(k * sizeof *coef);
-	double t0 = now();
+	double t0 = bench_wall();
 	for (size_t i = 0; i < n; i++)
 		pmm_mc_source_draw(src, 1, i, coef);
-	double t1 = now();
+	double t1 = bench_wall();
 	size_t cond;
 	const pmm_model *m = pmm_mc_source_model(src, &cond);
 	for (size_t i = 0; i < n; i++) {
@@ -67,7 +62,7 @@ static void parts(const pmm_mc_source *src, size_t n)
 		if (pmm_sim_ship_new(m, cond, &s, NULL) == PMM_OK)
 			pmm_sim_ship_free(s);
 	}
-	double t2 = now();
+	double t2 = bench_wall();
 	printf("per draw: coefficients %.2f us, ship compile %.2f us (%zu coefficients)\n",
 	       1e6 * (t1 - t0) / n, 1e6 * (t2 - t1) / n, k);
 	free(coef);
@@ -80,10 +75,8 @@ int main(int argc, char **argv)
 	double ht = argc > 3 ? atof(argv[3]) : 11.9;
 	pmm_campaign *c;
 	pmm_error err;
-	if (pmm_campaign_read(path, &c, &err)) {
-		fprintf(stderr, "bench_mc: %s: %s\n", path, err.text);
-		return 1;
-	}
+	if (pmm_campaign_read(path, &c, &err))
+		return bench_fail("bench_mc", path, err.text);
 	pmm_campaign_fit_opts fo;
 	pmm_campaign_fit_default(&fo);
 	pmm_campaign_fit *f;

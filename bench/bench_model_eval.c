@@ -13,15 +13,10 @@
 #include <stdlib.h>
 #include <time.h>
 
+#include "bench.h"
+
 #define NSTATES 4096
 #define REPEATS 5
-
-static double now(void)
-{
-	struct timespec ts;
-	clock_gettime(CLOCK_MONOTONIC, &ts);
-	return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 /* States of a manoeuvre's range: |v'| < 0.5, |r'| < 0.8, |delta| < 35 deg. */
 static void fill_states(pmm_state *s, size_t n)
@@ -109,9 +104,9 @@ static double best_rate(kernel k, const pmm_model_compiled *c,
 {
 	double best = 0;
 	for (int r = 0; r < REPEATS; r++) {
-		double t0 = now();
+		double t0 = bench_wall();
 		*sink += k(c, cd, s, n);
-		double dt = now() - t0;
+		double dt = bench_wall() - t0;
 		if (dt > 0 && n / dt > best)
 			best = n / dt;
 	}

@@ -20,16 +20,7 @@
 #include <time.h>
 #include <unistd.h>
 
-/* Wall-clock time, or the process's CPU time when PMM_BENCH_CLOCK=cpu
- * (scripts/bench-compare.sh: on a shared machine, the work done rather
- * than the time waited for a core). */
-static double now(void)
-{
-	struct timespec t;
-	const char *c = getenv("PMM_BENCH_CLOCK");
-	clock_gettime(c && strcmp(c, "cpu") == 0 ? CLOCK_PROCESS_CPUTIME_ID : CLOCK_MONOTONIC, &t);
-	return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
+#include "bench.h"
 
 static double peak_mib(void)
 {
@@ -98,13 +89,7 @@ static void bench_dense_rate(int rounds, const char *dir)
 		fprintf(stderr, "bench_regress: cannot write to %s\n", dir);
 		exit(1);
 	}
-	pmm_regress_input in;
-	memset(&in, 0, sizeof in);
-	in.n = n;
-	in.p = p;
-	in.X = X;
-	in.y = y;
-	in.has_intercept = 1;
+	pmm_regress_input in = {.n = n, .p = p, .X = X, .y = y, .has_intercept = 1};
 	const unsigned flags[3] = {0, PMM_REGRESS_ALWAYS_REFINE, PMM_REGRESS_NO_REFINE};
 	const char *label[3] = {"full statistics, refinement by the rule",
 				"full statistics, always refined",
@@ -115,7 +100,7 @@ static void bench_dense_rate(int rounds, const char *dir)
 		int refined = 0;
 		for (int k = 0; k < rounds; k++) {
 			int fits = 0;
-			double t0 = now(), t;
+			double t0 = bench_clock(), t;
 			do {
 				pmm_regress_result *r = NULL;
 				if (pmm_regress_dense(&in, &r, NULL) != PMM_OK) {
@@ -125,7 +110,7 @@ static void bench_dense_rate(int rounds, const char *dir)
 				refined = r->refined;
 				pmm_regress_result_free(r);
 				fits++;
-				t = now() - t0;
+				t = bench_clock() - t0;
 			} while (t < 0.5);
 			rate[k] = fits / t;
 		}
@@ -250,19 +235,12 @@ static void child_fit(size_t n, int sparse)
 		stacked_dense(n, X, y);
 	}
 	double before = peak_mib();
-	pmm_regress_input in;
-	memset(&in, 0, sizeof in);
-	in.n = n;
-	in.p = SP;
-	in.X = X;
-	in.A = A;
-	in.y = y;
-	in.has_intercept = 1;
+	pmm_regress_input in = {.n = n, .p = SP, .X = X, .A = A, .y = y, .has_intercept = 1};
 	pmm_regress_result *r = NULL;
 	pmm_error err;
-	double t0 = now();
+	double t0 = bench_clock();
 	int st = sparse ? pmm_regress_sparse(&in, &r, &err) : pmm_regress_dense(&in, &r, &err);
-	double t = now() - t0;
+	double t = bench_clock() - t0;
 	if (st != PMM_OK) {
 		fprintf(stderr, "bench_regress: %s fit: %s\n", sparse ? "sparse" : "dense", err.text);
 		_exit(1);
@@ -330,15 +308,15 @@ static void bench_subsets(void)
 		exit(1);
 	dense_design(n, p, X, y);
 	pmm_regress_ws *ws = NULL;
-	double t0 = now();
+	double t0 = bench_clock();
 	if (pmm_regress_ws_new(X, y, n, p, &ws) != PMM_OK)
 		exit(1);
-	double talloc = now() - t0;
+	double talloc = bench_clock() - t0;
 	const char *label[2] = {"fast (Gram Cholesky)", "accurate (QR)"};
 	for (int m = 0; m < 2; m++) {
 		size_t cols[20], singular = 0, count = 0;
 		double best = INFINITY, rss;
-		t0 = now();
+		t0 = bench_clock();
 		for (uint32_t mask = 1; mask < (1u << p); mask++) {
 			size_t k = 0;
 			for (size_t j = 0; j < p; j++)
@@ -350,7 +328,7 @@ static void bench_subsets(void)
 				best = rss;
 			count++;
 		}
-		double t = now() - t0;
+		double t = bench_clock() - t0;
 		printf("all subsets of %zu columns (n = %zu), %s: %zu subsets in %.3f s "
 		       "(%.2f us each; workspace %.2f ms), %zu refused, min RSS %.6g\n",
 		       p, n, label[m], count, t, 1e6 * t / (double)count, 1e3 * talloc,

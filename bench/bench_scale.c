@@ -14,15 +14,10 @@
 #include <sys/resource.h>
 #include <time.h>
 
+#include "bench.h"
+
 #define P 60
 #define MODES 6
-
-static double now(void)
-{
-	struct timespec t;
-	clock_gettime(CLOCK_MONOTONIC, &t);
-	return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
 
 static double unif(uint64_t *s)
 {
@@ -77,9 +72,9 @@ int main(int argc, char **argv)
 	pmm_regress_input in = {.n = n, .p = P, .A = &A, .y = y, .alpha = 0.05};
 	pmm_regress_result *res = NULL;
 	pmm_error e;
-	double t0 = now();
+	double t0 = bench_wall();
 	int st = pmm_regress_sparse(&in, &res, &e);
-	double dt = now() - t0;
+	double dt = bench_wall() - t0;
 	if (st != PMM_OK) {
 		fprintf(stderr, "fit failed: %s\n", e.text);
 		return 1;

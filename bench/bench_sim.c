@@ -11,12 +11,7 @@
 #include <stdlib.h>
 #include <time.h>
 
-static double now(void)
-{
-	struct timespec ts;
-	clock_gettime(CLOCK_MONOTONIC, &ts);
-	return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
+#include "bench.h"
 
 static int bench(const pmm_sim_ship *s, const pmm_sim_config *c, int kind, int stepper,
 		 double seconds)
@@ -28,14 +23,14 @@ static int bench(const pmm_sim_ship *s, const pmm_sim_config *c, int kind, int s
 	pmm_sim_result r;
 	pmm_sim_result_init(&r);
 	long n = 0;
-	double t0 = now(), t;
+	double t0 = bench_wall(), t;
 	do {
 		for (int i = 0; i < 100; i++, n++)
 			if (pmm_sim_run(s, &cfg, &m, &r) != PMM_OK) {
 				fprintf(stderr, "bench_sim: %s\n", r.message);
 				return 1;
 			}
-		t = now() - t0;
+		t = bench_wall() - t0;
 	} while (t < seconds);
 	printf("%-7s %-6s rtol %g: %9.0f per second (%.2f us each), %ld RHS evaluations, %ld steps; "
 	       "advance %.2f m, overshoot 1 %.4f deg\n",
@@ -52,10 +47,8 @@ int main(int argc, char **argv)
 	double seconds = argc > 2 ? atof(argv[2]) : 1.0;
 	pmm_model *m;
 	pmm_error err;
-	if (pmm_model_read(path, &m, &err)) {
-		fprintf(stderr, "bench_sim: %s: %s\n", path, err.text);
-		return 1;
-	}
+	if (pmm_model_read(path, &m, &err))
+		return bench_fail("bench_sim", path, err.text);
 	size_t c;
 	pmm_sim_ship *s;
 	if (pmm_model_find(m, 11.9, 0.0655, PMM_REGIME_AHEAD, 1e-9, &c) ||

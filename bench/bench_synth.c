@@ -17,14 +17,9 @@
 #include <time.h>
 #include <unistd.h>
 
-#define REPEATS 5
+#include "bench.h"
 
-static double now(void)
-{
-	struct timespec ts;
-	clock_gettime(CLOCK_MONOTONIC, &ts);
-	return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
+#define REPEATS 5
 
 static const char *source_dir(int argc, char **argv)
 {
@@ -59,9 +54,9 @@ static double bench_memory(const pmm_model *m, const pmm_synth_plan *plan, size_
 		ch[i] = buf + (size_t)i * n;
 	double best = INFINITY;
 	for (int r = 0; r < REPEATS && buf; r++) {
-		double t0 = now();
+		double t0 = bench_wall();
 		pmm_synth_run(&s, &mo, 10.0, n, 1234 + (uint64_t)r, ch);
-		best = fmin(best, now() - t0);
+		best = fmin(best, bench_wall() - t0);
 	}
 	free(buf);
 	pmm_model_compiled_free(c);
@@ -78,12 +73,12 @@ static double bench_disk(const pmm_model *m, pmm_synth_plan *plan, int digits, d
 	double best = INFINITY;
 	for (int r = 0; r < REPEATS; r++) {
 		pmm_error e;
-		double t0 = now();
+		double t0 = bench_wall();
 		if (pmm_synth_write(m, "bench", plan, dir, &sum, &e) != PMM_OK) {
 			fprintf(stderr, "bench_synth: %s\n", e.text);
 			break;
 		}
-		best = fmin(best, now() - t0);
+		best = fmin(best, bench_wall() - t0);
 	}
 	char cmd[128];
 	snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);

@@ -14,12 +14,7 @@
 #include <stdlib.h>
 #include <time.h>
 
-static double clock_s(clockid_t id)
-{
-	struct timespec ts;
-	clock_gettime(id, &ts);
-	return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
+#include "bench.h"
 
 static int run(const pmm_campaign *c, const pmm_unc_spec *sp, size_t ndraws, int threads)
 {
@@ -32,9 +27,9 @@ static int run(const pmm_campaign *c, const pmm_unc_spec *sp, size_t ndraws, int
 	o.nthreads = threads;
 	pmm_unc_result *r = NULL;
 	pmm_error e;
-	double w0 = clock_s(CLOCK_MONOTONIC), c0 = clock_s(CLOCK_PROCESS_CPUTIME_ID);
+	double w0 = bench_wall(), c0 = bench_cpu();
 	int st = pmm_uncertainty_run(c, sp, &fo, &o, &r, &e);
-	double w = clock_s(CLOCK_MONOTONIC) - w0, cpu = clock_s(CLOCK_PROCESS_CPUTIME_ID) - c0;
+	double w = bench_wall() - w0, cpu = bench_cpu() - c0;
 	if (st != PMM_OK) {
 		fprintf(stderr, "bench_uncertainty: %s\n", e.text);
 		return 1;
@@ -54,10 +49,8 @@ int main(int argc, char **argv)
 	int threads = argc > 4 ? atoi(argv[4]) : 2;
 	pmm_campaign *c = NULL;
 	pmm_error e;
-	if (pmm_campaign_read(path, &c, &e) != PMM_OK) {
-		fprintf(stderr, "bench_uncertainty: %s: %s\n", path, e.text);
-		return 1;
-	}
+	if (pmm_campaign_read(path, &c, &e) != PMM_OK)
+		return bench_fail("bench_uncertainty", path, e.text);
 	pmm_unc_spec sp = c->uncertainty;
 	if (pmm_unc_spec_read(inputs, &sp, &e) != PMM_OK) {
 		fprintf(stderr, "bench_uncertainty: %s: %s\n", inputs, e.text);

@@ -526,12 +526,8 @@ static void monte_carlo(const char *dir, const gen *g, const plan *p, const fitd
 						y[nr] = row(g, fd, e, &ms[i], &X[nr * np]);
 						nr++;
 					}
-				pmm_regress_input in = {0};
-				in.n = nr;
-				in.p = np;
-				in.X = X;
-				in.y = y;
-				in.flags = PMM_REGRESS_NO_ROW_VECTORS;
+				pmm_regress_input in = {.n = nr, .p = np, .X = X, .y = y,
+							.flags = PMM_REGRESS_NO_ROW_VECTORS};
 				pmm_regress_result *res = NULL;
 				pmm_error err;
 				int rc = pmm_regress_dense(&in, &res, &err);

@@ -169,14 +169,8 @@ static void test_zero_amplitude(void)
 static pmm_regress_result *fit(size_t n, size_t p, const double *X, const double *y, int icpt,
 			       unsigned flags, int *status, pmm_error *err)
 {
-	pmm_regress_input in = {0};
-	in.n = n;
-	in.p = p;
-	in.X = X;
-	in.y = y;
-	in.has_intercept = icpt;
-	in.intercept_col = 0;
-	in.flags = flags;
+	pmm_regress_input in = {.n = n, .p = p, .X = X, .y = y, .has_intercept = icpt, .intercept_col = 0,
+				.flags = flags};
 	pmm_regress_result *r = NULL;
 	pmm_error_clear(err);
 	*status = pmm_regress_dense(&in, &r, err);
@@ -336,11 +330,7 @@ static void test_collinear(void)
 	}
 	pmm_regress_csc *A = NULL;
 	CHECK(pmm_regress_csc_from_dense(X, NR, 3, &A) == PMM_OK, "csc");
-	pmm_regress_input in = {0};
-	in.n = NR;
-	in.p = 3;
-	in.A = A;
-	in.y = y;
+	pmm_regress_input in = {.n = NR, .p = 3, .A = A, .y = y};
 	pmm_regress_result *rs = NULL;
 	st = pmm_regress_sparse(&in, &rs, &err);
 	CHECK(st == PMM_ESINGULAR && rs && rs->n_aliased == 1 && rs->aliased[0] == 2,

@@ -27,14 +27,8 @@ static double noise(uint64_t *s)
 static pmm_regress_input input(size_t n, size_t p, const double *X,
 			       const double *y, int intercept)
 {
-	pmm_regress_input in;
-	memset(&in, 0, sizeof in);
-	in.n = n;
-	in.p = p;
-	in.X = X;
-	in.y = y;
-	in.has_intercept = intercept;
-	in.intercept_col = 0;
+	pmm_regress_input in = {.n = n, .p = p, .X = X, .y = y, .has_intercept = intercept,
+				.intercept_col = 0};
 	return in;
 }
 
