@@ -85,4 +85,16 @@ static inline void fuzz_check_campaign(const pmm_campaign *c)
 	}
 }
 
+/* Reads the campaign ini, checks what the read gives (fuzz_read_ok, then
+ * fuzz_check_campaign) and frees it. */
+static inline void fuzz_read_campaign(const char *ini)
+{
+	pmm_campaign *c = NULL;
+	pmm_error err;
+	int st = pmm_campaign_read(ini, &c, &err);
+	if (fuzz_read_ok(st, &err, c))
+		fuzz_check_campaign(c);
+	pmm_campaign_free(c);
+}
+
 #endif

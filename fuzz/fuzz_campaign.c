@@ -19,15 +19,6 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 		ready = 1;
 	}
 	const char *path = fuzz_file(0, "campaign.ini", data, size);
-	pmm_campaign *c = NULL;
-	pmm_error err;
-	int st = pmm_campaign_read(path, &c, &err);
-	if (st == PMM_OK)
-		fuzz_check_campaign(c);
-	else {
-		fuzz_check_error(st, &err);
-		FUZZ_ASSERT(c == NULL, "output set on failure");
-	}
-	pmm_campaign_free(c);
+	fuzz_read_campaign(path);
 	return 0;
 }

@@ -59,3 +59,12 @@ void fuzz_check_error(int status, const pmm_error *err)
 	FUZZ_ASSERT(err->line >= 0 && err->column >= 0, "line %ld column %ld", err->line,
 		    err->column);
 }
+
+int fuzz_read_ok(int status, const pmm_error *err, const void *out)
+{
+	if (status == PMM_OK)
+		return 1;
+	fuzz_check_error(status, err);
+	FUZZ_ASSERT(out == NULL, "output set on failure");
+	return 0;
+}

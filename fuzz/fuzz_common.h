@@ -40,4 +40,9 @@ const char *fuzz_file(int slot, const char *name, const uint8_t *data, size_t si
  * NUL-terminated non-empty text, non-negative line and column. */
 void fuzz_check_error(int status, const pmm_error *err);
 
+/* The outcome of a read that gives an object through out: 1 when status is
+ * PMM_OK; otherwise checks the error (fuzz_check_error) and that nothing was
+ * given (out NULL), and returns 0. */
+int fuzz_read_ok(int status, const pmm_error *err, const void *out);
+
 #endif

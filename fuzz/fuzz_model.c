@@ -95,11 +95,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 	pmm_model *m = NULL, *back = NULL;
 	pmm_error err;
 	int st = pmm_model_read(path, &m, &err);
-	if (st != PMM_OK) {
-		fuzz_check_error(st, &err);
-		FUZZ_ASSERT(m == NULL, "output set on failure");
+	if (!fuzz_read_ok(st, &err, m))
 		return 0;
-	}
 	check_model(m);
 	char out1[600], out2[600];
 	snprintf(out1, sizeof out1, "%s/written1.csv", fuzz_dir());

@@ -20,11 +20,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 	pmm_synth_plan *p = NULL;
 	pmm_error err;
 	int st = pmm_synth_plan_read(path, &p, &err);
-	if (st != PMM_OK) {
-		fuzz_check_error(st, &err);
-		FUZZ_ASSERT(p == NULL, "output set on failure");
+	if (!fuzz_read_ok(st, &err, p))
 		return 0;
-	}
 	st = pmm_synth_plan_check(p, &err);
 	FUZZ_ASSERT(st == PMM_OK, "a plan read without error fails its check: %s", err.text);
 	FUZZ_ASSERT(isfinite(p->rate) && p->rate > 0 && isfinite(p->static_duration) &&

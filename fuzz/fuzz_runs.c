@@ -16,15 +16,6 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 		ini = fuzz_file(1, "campaign.ini", (const uint8_t *)campaign_ini,
 				sizeof campaign_ini - 1);
 	fuzz_file(0, "runs.csv", data, size);
-	pmm_campaign *c = NULL;
-	pmm_error err;
-	int st = pmm_campaign_read(ini, &c, &err);
-	if (st == PMM_OK)
-		fuzz_check_campaign(c);
-	else {
-		fuzz_check_error(st, &err);
-		FUZZ_ASSERT(c == NULL, "output set on failure");
-	}
-	pmm_campaign_free(c);
+	fuzz_read_campaign(ini);
 	return 0;
 }

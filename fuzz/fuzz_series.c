@@ -37,12 +37,8 @@ static void read_columns(const char *path, const pmm_series_format *fmt, const c
 	pmm_series *s = NULL;
 	pmm_error err;
 	int st = pmm_series_read_fmt(path, fmt, names, n, &s, &err);
-	if (st == PMM_OK)
+	if (fuzz_read_ok(st, &err, s))
 		check_series(s, n, size);
-	else {
-		fuzz_check_error(st, &err);
-		FUZZ_ASSERT(s == NULL, "output set on failure");
-	}
 	pmm_series_free(s);
 }
 

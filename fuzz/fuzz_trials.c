@@ -14,11 +14,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 	pmm_trials *t = NULL;
 	pmm_error err;
 	int st = pmm_trials_read(path, &t, &err);
-	if (st != PMM_OK) {
-		fuzz_check_error(st, &err);
-		FUZZ_ASSERT(t == NULL, "output set on failure");
+	if (!fuzz_read_ok(st, &err, t))
 		return 0;
-	}
 	FUZZ_ASSERT(t->n > 0, "no rows");
 	for (size_t i = 0; i < t->n; i++) {
 		const pmm_trial *r = &t->row[i];
