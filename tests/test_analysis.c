@@ -10,6 +10,7 @@
  * forces include the model's inertia, which the analysis must remove. The
  * same run logged in other units and with a sign flip must give the same
  * answer. */
+#include "analysed.h"
 #include "check.h"
 #include "tmpdir.h"
 
@@ -30,6 +31,9 @@ static const double L = 8.125, B = 1.325, T = 0.545, M = 4875.7, RHO = 1000, U =
 /* chosen "true" linear derivatives (deep-water values of Tables 4-5) */
 static const double YV = -2090e-5, YVD = -1694e-5, NV = -910e-5, NVD = -28.2e-5;
 static const double YR = 816.4e-5, YRD = -87.9e-5, NR = -338.5e-5, NRD = -90.6e-5;
+
+/* a pure-sway run's section at the paper's V1 and omega, after its file */
+#define SWAY "mode = C\nh_T = 11.9\nspeed = 0.5848\nfrequency = 0.3768\n"
 
 static char dir[256];
 
@@ -120,23 +124,27 @@ static pmm_campaign *load(const char *name)
 {
 	char path[512];
 	snprintf(path, sizeof path, "%s/%s", dir, name);
-	pmm_campaign *c = NULL;
-	pmm_error e;
-	int st = pmm_campaign_read(path, &c, &e);
-	CHECK(st == PMM_OK, "campaign %s: %s (line %ld)", name, e.text, e.line);
-	return c;
+	return test_campaign_load(path);
 }
 
-static int analyse(pmm_campaign *c, const char *id, pmm_run_result *r)
+/* Writes g's log and the campaign ini (channels, runs) beside it, and reads
+ * the campaign (NULL after a failed check). */
+static pmm_campaign *logged(const struct logspec *g, const char *ini, const char *channels, const char *runs)
 {
-	pmm_error e;
-	const pmm_run *run = pmm_campaign_find_run(c, id);
-	CHECK(run != NULL, "run %s", id);
-	if (!run)
-		return -1;
-	int st = pmm_analysis_run(c, run, r, &e);
-	CHECK(st == PMM_OK, "run %s: %s", id, e.text);
-	return st;
+	write_log(g);
+	write_campaign(ini, channels, runs);
+	return load(ini);
+}
+
+/* The next data row of a log that write_log wrote, into v; 0 at its end. */
+static int next_row(FILE *in, double v[7])
+{
+	char line[512];
+	while (fgets(line, sizeof line, in))
+		if (line[0] != '#' &&
+		    sscanf(line, "%lf,%lf,%lf,%lf,%lf,%lf,%lf", v, v + 1, v + 2, v + 3, v + 4, v + 5, v + 6) == 7)
+			return 1;
+	return 0;
 }
 
 /* Pure sway and pure yaw without noise: the linear derivatives come back to
@@ -146,16 +154,14 @@ static void exact_linear(void)
 	struct logspec sway = {"sway", 'C', 0.2, 0, 0, 1, 1, 1, 1, 1, 120, 20, 0, 0};
 	struct logspec yaw = {"yaw", 'D', 0.2, 0, 0, 1, 1, 1, 1, 1, 120, 20, 0, 0};
 	write_log(&sway);
-	write_log(&yaw);
-	write_campaign("exact.ini", "yaw = psi rad\n",
-		       "[run S1]\nfile = sway.csv\nmode = C\nh_T = 11.9\nspeed = 0.5848\nfrequency = 0.3768\n"
-		       "sway_amplitude = 0.2\n\n"
-		       "[run Y1]\nfile = yaw.csv\nmode = D\nh_T = 11.9\nspeed = 0.5848\nfrequency = 0.3768\n");
-	pmm_campaign *c = load("exact.ini");
+	pmm_campaign *c = logged(&yaw, "exact.ini", "yaw = psi rad\n",
+				 "[run S1]\nfile = sway.csv\n" SWAY
+				 "sway_amplitude = 0.2\n\n"
+				 "[run Y1]\nfile = yaw.csv\nmode = D\nh_T = 11.9\nspeed = 0.5848\nfrequency = 0.3768\n");
 	if (!c)
 		return;
 	pmm_run_result res[2];
-	if (analyse(c, "S1", &res[0]) || analyse(c, "Y1", &res[1])) {
+	if (test_run_analyse(c, "S1", &res[0]) || test_run_analyse(c, "Y1", &res[1])) {
 		pmm_campaign_free(c);
 		return;
 	}
@@ -183,45 +189,43 @@ static void exact_linear(void)
 
 /* The same pure-sway run logged in mm, deg, kN and kN*m with the sway force
  * sign flipped in the log: the channel map's units and factor undo it. */
+/* The 0.2 m pure-sway run r gives back its amplitude (to rtol_amp) and, by
+ * eq. 2, Y'v = Y'out / v'a, Y'v. = -Y'in / v.'a and N'v = N'out / v'a (to rtol). */
+static void sway_derivatives(const pmm_run_result *r, double rtol_amp, double rtol)
+{
+	CHECK_REL(r->sway_amp, 0.2, rtol_amp);
+	CHECK_REL(r->Y.out / r->v_amp, YV, rtol);
+	CHECK_REL(-r->Y.in / r->vdot_amp, YVD, rtol);
+	CHECK_REL(r->N.out / r->v_amp, NV, rtol);
+}
+
 /* The first stroke to port (y0 = -ya sin wt): the phase reference is the
  * measured motion, so the components, and the derivatives, are the same as
  * for a first stroke to starboard. */
 static void port_first(void)
 {
 	struct logspec g = {"sway_port", 'C', -0.2, 0, 0, 1, 1, 1, 1, 1, 120, 20, 0, 0};
-	write_log(&g);
-	write_campaign("port.ini", "yaw = psi rad\n",
-		       "[run P1]\nfile = sway_port.csv\nmode = C\nh_T = 11.9\nspeed = 0.5848\nfrequency = 0.3768\n");
-	pmm_campaign *c = load("port.ini");
+	pmm_campaign *c = logged(&g, "port.ini", "yaw = psi rad\n",
+				 "[run P1]\nfile = sway_port.csv\n" SWAY);
 	pmm_run_result r;
-	if (c && analyse(c, "P1", &r) == PMM_OK) {
-		CHECK_REL(r.sway_amp, 0.2, 1e-9);
-		CHECK_REL(r.Y.out / r.v_amp, YV, 1e-7);
-		CHECK_REL(-r.Y.in / r.vdot_amp, YVD, 1e-7);
-		CHECK_REL(r.N.out / r.v_amp, NV, 1e-7);
-	}
+	if (c && test_run_analyse(c, "P1", &r) == PMM_OK)
+		sway_derivatives(&r, 1e-9, 1e-7);
 	pmm_campaign_free(c);
 }
 
 static void units_and_signs(void)
 {
 	struct logspec g = {"sway_units", 'C', 0.2, 0, 0, 1e-3, M_PI / 180, 1e3, 1e3, -1, 120, 20, 0, 0};
-	write_log(&g);
-	write_campaign("units.ini", "sway = y mm\nyaw = psi deg\nX = X kN\nY = Y kN -1\nN = N kNm\n",
-		       "[run S2]\nfile = sway_units.csv\nmode = C\nh_T = 11.9\nspeed = 1.1368 kn\n"
-		       "frequency = 0.059969 Hz\n");
-	pmm_campaign *c = load("units.ini");
+	pmm_campaign *c = logged(&g, "units.ini", "sway = y mm\nyaw = psi deg\nX = X kN\nY = Y kN -1\nN = N kNm\n",
+				 "[run S2]\nfile = sway_units.csv\nmode = C\nh_T = 11.9\nspeed = 1.1368 kn\n"
+				 "frequency = 0.059969 Hz\n");
 	if (!c)
 		return;
 	CHECK_REL(c->run[0].speed, 1.1368 * 1852 / 3600, 1e-12);
 	CHECK_REL(c->run[0].omega, 0.059969 * 2 * M_PI, 1e-12);
 	pmm_run_result r;
-	if (analyse(c, "S2", &r) == PMM_OK) {
-		CHECK_REL(r.sway_amp, 0.2, 1e-7);
-		CHECK_REL(r.Y.out / r.v_amp, YV, 1e-6);
-		CHECK_REL(-r.Y.in / r.vdot_amp, YVD, 1e-6);
-		CHECK_REL(r.N.out / r.v_amp, NV, 1e-6);
-	}
+	if (test_run_analyse(c, "S2", &r) == PMM_OK)
+		sway_derivatives(&r, 1e-7, 1e-6);
 	pmm_campaign_free(c);
 }
 
@@ -232,14 +236,12 @@ static void noisy(void)
 {
 	const double sigma = 2.0; /* N, on forces of about 10 N */
 	struct logspec g = {"sway_noisy", 'C', 0.2, 0, sigma, 1, 1, 1, 1, 1, 160, 20, 0, 0};
-	write_log(&g);
-	write_campaign("noisy.ini", "yaw = psi rad\n",
-		       "[run S3]\nfile = sway_noisy.csv\nmode = C\nh_T = 11.9\nspeed = 0.5848\nfrequency = 0.3768\n");
-	pmm_campaign *c = load("noisy.ini");
+	pmm_campaign *c = logged(&g, "noisy.ini", "yaw = psi rad\n",
+				 "[run S3]\nfile = sway_noisy.csv\n" SWAY);
 	if (!c)
 		return;
 	pmm_run_result r;
-	if (analyse(c, "S3", &r) == PMM_OK) {
+	if (test_run_analyse(c, "S3", &r) == PMM_OK) {
 		double q = 0.5 * RHO * U * U * L * L;
 		double se_theory = sigma / q * sqrt(2.0 / r.nused);
 		CHECK(fabs(r.Y.se_out / se_theory - 1) < 0.2, "se %.3g vs theory %.3g", r.Y.se_out, se_theory);
@@ -257,15 +259,13 @@ static void noisy(void)
 static void static_drift(void)
 {
 	struct logspec g = {"drift", 'A', 0, -6 * M_PI / 180, 0.5, 1, M_PI / 180, 1, 1, 1, 60, 20, 0, 0};
-	write_log(&g);
-	write_campaign("static.ini", "yaw = psi deg\n",
-		       "[run A1]\nfile = drift.csv\nmode = A\nh_T = 11.9\nspeed = 0.5848\ndrift = -6\n"
-		       "[run A2]\nfile = sway.csv\nmode = A\nh_T = 11.9\nspeed = 0.5848\n");
-	pmm_campaign *c = load("static.ini");
+	pmm_campaign *c = logged(&g, "static.ini", "yaw = psi deg\n",
+				 "[run A1]\nfile = drift.csv\nmode = A\nh_T = 11.9\nspeed = 0.5848\ndrift = -6\n"
+				 "[run A2]\nfile = sway.csv\nmode = A\nh_T = 11.9\nspeed = 0.5848\n");
 	if (!c)
 		return;
 	pmm_run_result r;
-	if (analyse(c, "A1", &r) == PMM_OK) {
+	if (test_run_analyse(c, "A1", &r) == PMM_OK) {
 		CHECK_REL(r.beta, -6 * M_PI / 180, 1e-9);
 		double q = 0.5 * RHO * U * U * L * L;
 		CHECK(fabs(r.Y.mean - (-YV * sin(-6 * M_PI / 180))) < 5 * 0.5 / q / sqrt(r.nused),
@@ -279,11 +279,9 @@ static void static_drift(void)
 	struct logspec gd = g;
 	gd.name = "drift_trend";
 	gd.y_drift = 6.0 / 60;
-	write_log(&gd);
-	write_campaign("trend.ini", "yaw = psi deg\n",
-		       "[run A3]\nfile = drift_trend.csv\nmode = A\nh_T = 11.9\nspeed = 0.5848\ndrift = -6\n");
-	pmm_campaign *ct = load("trend.ini");
-	if (ct && analyse(ct, "A3", &r) == PMM_OK)
+	pmm_campaign *ct = logged(&gd, "trend.ini", "yaw = psi deg\n",
+				  "[run A3]\nfile = drift_trend.csv\nmode = A\nh_T = 11.9\nspeed = 0.5848\ndrift = -6\n");
+	if (ct && test_run_analyse(ct, "A3", &r) == PMM_OK)
 		CHECK(r.flags == PMM_FLAG_TREND, "drifting zero: flags %u", r.flags);
 	pmm_campaign_free(ct);
 	int st = pmm_analysis_run(c, pmm_campaign_find_run(c, "A2"), &r, &e);
@@ -301,21 +299,19 @@ static void snr_verdict(void)
 	struct logspec fast = {"sway_fast", 'C', 0.2, 0, 30.0, 1, 1, 1, 1, 1, 60, 500, 0, 0};
 	struct logspec slow = {"sway_slow", 'C', 0.2, 0, 90.0, 1, 1, 1, 1, 1, 40, 10, 0, 0};
 	write_log(&fast);
-	write_log(&slow);
-	write_campaign("snr.ini", "yaw = psi rad\n",
-		       "[run F1]\nfile = sway_fast.csv\nmode = C\nh_T = 11.9\nspeed = 0.5848\nfrequency = 0.3768\n"
-		       "[run S1]\nfile = sway_slow.csv\nmode = C\nh_T = 11.9\nspeed = 0.5848\nfrequency = 0.3768\n");
-	pmm_campaign *c = load("snr.ini");
+	pmm_campaign *c = logged(&slow, "snr.ini", "yaw = psi rad\n",
+				 "[run F1]\nfile = sway_fast.csv\n" SWAY
+				 "[run S1]\nfile = sway_slow.csv\n" SWAY);
 	if (!c)
 		return;
 	pmm_run_result r;
-	if (analyse(c, "F1", &r) == PMM_OK) {
+	if (test_run_analyse(c, "F1", &r) == PMM_OK) {
 		CHECK(r.Y.snr < 5, "the fast log is noisy per sample: snr %g", r.Y.snr);
 		CHECK_REL(r.Y.snr_estimate, r.Y.snr * sqrt((double)r.nused), 0.1);
 		CHECK(r.Y.snr_estimate > 100, "A1/se %g", r.Y.snr_estimate);
 		CHECK(!(r.flags & PMM_FLAG_SNR), "fast clean-in-the-mean log flagged: %#x", r.flags);
 	}
-	if (analyse(c, "S1", &r) == PMM_OK) {
+	if (test_run_analyse(c, "S1", &r) == PMM_OK) {
 		CHECK(r.Y.snr_estimate < 20, "A1/se %g", r.Y.snr_estimate);
 		CHECK(r.flags & PMM_FLAG_SNR, "short noisy log not flagged: %#x", r.flags);
 	}
@@ -366,38 +362,34 @@ static void log_layouts(void)
 	rewrite_log("ref.csv", "a.txt", "PMM carriage log\nModel 1:40 Esso Osaka\nOperator: J. Doe\n", NULL, ' ', 0);
 	rewrite_log("ref.csv", "b.csv", "", "\xEF\xBB\xBFtime;U;y;psi;X;Y;N\n", ';', 1);
 	rewrite_log("ref.csv", "d.tsv", "", "time\tU\ty\tpsi\tX\tY\tN\ns\tm/s\tm\trad\tN\tN\tN*m\n", '\t', 0);
-	write_campaign("ref.ini", "", "[run R]\nfile = ref.csv\nmode = C\nh_T = 11.9\nspeed = 0.5848\nfrequency = 0.3768\n"
-		       "[run B]\nfile = b.csv\nmode = C\nh_T = 11.9\nspeed = 0.5848\nfrequency = 0.3768\ndecimal = ,\n"
-		       "[run D]\nfile = d.tsv\nmode = C\nh_T = 11.9\nspeed = 0.5848\nfrequency = 0.3768\nunits_row = yes\n");
+	write_campaign("ref.ini", "", "[run R]\nfile = ref.csv\n" SWAY
+		       "[run B]\nfile = b.csv\n" SWAY "decimal = ,\n"
+		       "[run D]\nfile = d.tsv\n" SWAY "units_row = yes\n");
 	write_campaign("a.ini", "time = #1 s\nspeed = #2\nsway = #3 m\nyaw = #4 rad\nX = #5 N\nY = #6 N\nN = #7 N*m\n",
 		       "[logs]\nheader_line = 4\nheader = none\nseparator = whitespace\n\n"
-		       "[run A]\nfile = a.txt\nmode = C\nh_T = 11.9\nspeed = 0.5848\nfrequency = 0.3768\n");
+		       "[run A]\nfile = a.txt\n" SWAY);
 	/* (c): the sway in mm and the header saying so; names in capitals */
-	char src[512], dst[512], line[512];
+	char src[512], dst[512];
 	snprintf(src, sizeof src, "%s/ref.csv", dir);
 	snprintf(dst, sizeof dst, "%s/c.csv", dir);
 	FILE *in = fopen(src, "r"), *out = fopen(dst, "w");
 	fputs("TIME (s),U [m/s],y0 [mm],PSI [rad],FX [N],FY [N],MZ/Nm\n", out);
-	while (fgets(line, sizeof line, in)) {
-		double v[7];
-		if (line[0] == '#' || sscanf(line, "%lf,%lf,%lf,%lf,%lf,%lf,%lf", v, v + 1, v + 2, v + 3, v + 4,
-					      v + 5, v + 6) != 7)
-			continue;
-		fprintf(out, "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", v[0], v[1], v[2] * 1e3, v[3], v[4],
-			v[5], v[6]);
-	}
+	double row[7];
+	while (next_row(in, row))
+		fprintf(out, "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", row[0], row[1], row[2] * 1e3, row[3],
+			row[4], row[5], row[6]);
 	fclose(in);
 	fclose(out);
-	write_campaign("c.ini", "", "[run C]\nfile = c.csv\nmode = C\nh_T = 11.9\nspeed = 0.5848\nfrequency = 0.3768\n");
+	write_campaign("c.ini", "", "[run C]\nfile = c.csv\n" SWAY);
 	pmm_campaign *c = load("ref.ini"), *ca = load("a.ini"), *cc = load("c.ini");
 	pmm_run_result ref, r;
-	if (c && ca && cc && analyse(c, "R", &ref) == PMM_OK) {
+	if (c && ca && cc && test_run_analyse(c, "R", &ref) == PMM_OK) {
 		struct {
 			pmm_campaign *c;
 			const char *id;
 		} v[] = {{ca, "A"}, {c, "B"}, {cc, "C"}, {c, "D"}};
 		for (int k = 0; k < 4; k++) {
-			if (analyse(v[k].c, v[k].id, &r) != PMM_OK)
+			if (test_run_analyse(v[k].c, v[k].id, &r) != PMM_OK)
 				continue;
 			const pmm_component *a[3] = {&ref.X, &ref.Y, &ref.N}, *b[3] = {&r.X, &r.Y, &r.N};
 			for (int j = 0; j < 3; j++) {
@@ -410,7 +402,7 @@ static void log_layouts(void)
 		}
 	}
 	/* (c) matched its names ignoring case and says so */
-	if (cc && analyse(cc, "C", &r) == PMM_OK)
+	if (cc && test_run_analyse(cc, "C", &r) == PMM_OK)
 		CHECK(strstr(r.note, "'TIME (s)'") && strstr(r.note, "ignoring case"), "note: %s", r.note);
 	pmm_campaign_free(c);
 	pmm_campaign_free(ca);
@@ -428,7 +420,7 @@ static void gauges_and_zeros(void)
 	const double a = 1.85, xd = 0.1, kgf = 9.80665, z[3] = {0.8, -1.3, 2.1}; /* kgf: X, Y1, Y2 */
 	struct logspec g = {"gref", 'C', 0.2, 0, 0.0, 1, 1, 1, 1, 1, 60, 10, 0, 0};
 	write_log(&g);
-	char src[512], dst[512], zp[512], wp[512], line[512];
+	char src[512], dst[512], zp[512], wp[512];
 	snprintf(src, sizeof src, "%s/gref.csv", dir);
 	snprintf(dst, sizeof dst, "%s/gauges.csv", dir);
 	snprintf(zp, sizeof zp, "%s/zero.csv", dir);
@@ -442,11 +434,8 @@ static void gauges_and_zeros(void)
 		fprintf(zf, "%.6f,0,0,0,%.10g,%.10g,%.10g\n", i * 0.1, z[0], z[1], z[2]);
 		fprintf(wf, "%.6f,0,0,0,%.10g,%.10g,%.10g\n", -5.0 + i * 0.1, z[0], z[1], z[2]);
 	}
-	while (fgets(line, sizeof line, in)) {
-		double v[7];
-		if (line[0] == '#' || sscanf(line, "%lf,%lf,%lf,%lf,%lf,%lf,%lf", v, v + 1, v + 2, v + 3, v + 4,
-					      v + 5, v + 6) != 7)
-			continue;
+	double v[7];
+	while (next_row(in, v)) {
 		double Y = v[5], Nd = v[6] - xd * Y;  /* about the dynamometer */
 		double y1 = (Y + Nd / a) / 2, y2 = (Y - Nd / a) / 2;
 		for (int k = 0; k < 2; k++)
@@ -457,18 +446,18 @@ static void gauges_and_zeros(void)
 	fclose(out);
 	fclose(zf);
 	fclose(wf);
-	write_campaign("gref.ini", "", "[run R]\nfile = gref.csv\nmode = C\nh_T = 11.9\nspeed = 0.5848\nfrequency = 0.3768\n");
+	write_campaign("gref.ini", "", "[run R]\nfile = gref.csv\n" SWAY);
 	write_campaign("gauges.ini", "X = Fx_kgf kgf\nY = Y1 + Y2\nN = 1.85*Y1 - 1.85*Y2\n",
 		       "[gauges]\nY1 = Y_fore kgf\nY2 = Y_aft kgf\n\n[preprocess]\ndynamometer_x = 0.1 m\nzero = zero.csv\n\n"
-		       "[run G]\nfile = gauges.csv\nmode = C\nh_T = 11.9\nspeed = 0.5848\nfrequency = 0.3768\n"
-		       "[run W]\nfile = gauges_rest.csv\nmode = C\nh_T = 11.9\nspeed = 0.5848\nfrequency = 0.3768\n"
+		       "[run G]\nfile = gauges.csv\n" SWAY
+		       "[run W]\nfile = gauges_rest.csv\n" SWAY
 		       "zero_window = -5 -0.05\n");
 	pmm_campaign *c = load("gref.ini"), *cg = load("gauges.ini");
 	pmm_run_result ref, r;
-	if (c && cg && analyse(c, "R", &ref) == PMM_OK) {
+	if (c && cg && test_run_analyse(c, "R", &ref) == PMM_OK) {
 		const char *ids[2] = {"G", "W"};
 		for (int k = 0; k < 2; k++) {
-			if (analyse(cg, ids[k], &r) != PMM_OK)
+			if (test_run_analyse(cg, ids[k], &r) != PMM_OK)
 				continue;
 			const pmm_component *p[3] = {&ref.X, &ref.Y, &ref.N}, *q[3] = {&r.X, &r.Y, &r.N};
 			for (int j = 0; j < 3; j++) {
@@ -523,12 +512,12 @@ static void lowpass_filter(void)
 
 	struct logspec g = {"lp", 'C', 0.2, 0, 3.0, 1, 1, 1, 1, 1, 60, 10, 0, 0};
 	write_log(&g);
-	write_campaign("lp.ini", "", "[run R]\nfile = lp.csv\nmode = C\nh_T = 11.9\nspeed = 0.5848\nfrequency = 0.3768\n");
+	write_campaign("lp.ini", "", "[run R]\nfile = lp.csv\n" SWAY);
 	write_campaign("lpf.ini", "", "[preprocess]\nlowpass = 2 Hz\ndecimate = 2\n\n"
-		       "[run F]\nfile = lp.csv\nmode = C\nh_T = 11.9\nspeed = 0.5848\nfrequency = 0.3768\n");
+		       "[run F]\nfile = lp.csv\n" SWAY);
 	pmm_campaign *c = load("lp.ini"), *cf = load("lpf.ini");
 	pmm_run_result ref, r;
-	if (c && cf && analyse(c, "R", &ref) == PMM_OK && analyse(cf, "F", &r) == PMM_OK) {
+	if (c && cf && test_run_analyse(c, "R", &ref) == PMM_OK && test_run_analyse(cf, "F", &r) == PMM_OK) {
 		CHECK(fabs(r.Y.out - ref.Y.out) < 2 * ref.Y.se_out, "Y'out %g vs %g (se %g)", r.Y.out, ref.Y.out, ref.Y.se_out);
 		CHECK(fabs(r.Y.in - ref.Y.in) < 2 * ref.Y.se_in, "Y'in %g vs %g (se %g)", r.Y.in, ref.Y.in, ref.Y.se_in);
 		CHECK(fabs(r.N.out - ref.N.out) < 2 * ref.N.se_out, "N'out %g vs %g", r.N.out, ref.N.out);

@@ -23,6 +23,7 @@
  *  - the standard errors pmm reports are those of the theory (10 %);
  *  - the run is ok: not flagged 'snr' by the estimate-based verdict, though
  *    its per-sample ratio is below 5. */
+#include "analysed.h"
 #include "check.h"
 #include "noise.h"
 #include "tmpdir.h"
@@ -85,24 +86,17 @@ static void header(FILE *f)
 					    "Fz_fwd [N]", "Fz_aft [N]", "acc_x [m/s2]", "acc_y [m/s2]",
 					    "T_water [degC]", "wave_probe [mm]"};
 	fputs("Model 1:40 tanker, PMM pure sway, logger export\nfs = 1000 Hz, unfiltered\n", f);
+	/* the used channels' names by field; the others named in turn */
+	const char *used[NCOL + 1] = {NULL};
+	used[F_TIME] = "Time [s]", used[F_U] = "V_carriage [m/s]", used[F_Y0] = "y_PMM [m]";
+	used[F_PSI] = "psi_PMM [rad]", used[F_X] = "Fx_total [N]", used[F_Y] = "Fy_total [N]";
+	used[F_N] = "Mz_total [N*m]";
 	int extra = 0;
 	for (int k = 1; k <= NCOL; k++) {
 		if (k > 1)
 			fputc(',', f);
-		if (k == F_TIME)
-			fputs("Time [s]", f);
-		else if (k == F_U)
-			fputs("V_carriage [m/s]", f);
-		else if (k == F_Y0)
-			fputs("y_PMM [m]", f);
-		else if (k == F_PSI)
-			fputs("psi_PMM [rad]", f);
-		else if (k == F_X)
-			fputs("Fx_total [N]", f);
-		else if (k == F_Y)
-			fputs("Fy_total [N]", f);
-		else if (k == F_N)
-			fputs("Mz_total [N*m]", f);
+		if (used[k])
+			fputs(used[k], f);
 		else if (extra < 10)
 			fputs(named[extra++], f);
 		else
@@ -152,27 +146,6 @@ static int write_log(const char *path)
 	int bad = ferror(f) | fclose(f);
 	CHECK(!bad && line, "writing %s", path);
 	return bad ? -1 : 0;
-}
-
-static pmm_campaign *load(const char *path)
-{
-	pmm_campaign *c = NULL;
-	pmm_error e;
-	int st = pmm_campaign_read(path, &c, &e);
-	CHECK(st == PMM_OK, "campaign %s: %s (line %ld)", path, e.text, e.line);
-	return c;
-}
-
-static int analyse(const pmm_campaign *c, const char *id, pmm_run_result *r)
-{
-	pmm_error e;
-	const pmm_run *run = pmm_campaign_find_run(c, id);
-	CHECK(run != NULL, "run %s", id);
-	if (!run)
-		return -1;
-	int st = pmm_analysis_run(c, run, r, &e);
-	CHECK(st == PMM_OK, "run %s: %s", id, e.text);
-	return st;
 }
 
 /* |a - b| within k standard errors */
@@ -242,12 +215,12 @@ int main(void)
 		fclose(f);
 	}
 	pmm_campaign *c = NULL, *cref = NULL;
-	if (f && write_log(log) == 0 && (c = load(ini)) != NULL) {
+	if (f && write_log(log) == 0 && (c = test_campaign_load(ini)) != NULL) {
 		resolution(c);
-		cref = load(PMM_SOURCE_DIR "/testdata/daq/reference.ini");
+		cref = test_campaign_load(PMM_SOURCE_DIR "/testdata/daq/reference.ini");
 	}
 	pmm_run_result r, ref;
-	if (cref && analyse(c, "C", &r) == PMM_OK && analyse(cref, "REF", &ref) == PMM_OK) {
+	if (cref && test_run_analyse(c, "C", &r) == PMM_OK && test_run_analyse(cref, "REF", &ref) == PMM_OK) {
 		const double q2 = 0.5 * RHO * U * U * L * L, q3 = q2 * L;
 		const double n = (double)r.nused, nr = (double)ref.nused;
 		/* the noise's standard errors in the prime system, from theory */
