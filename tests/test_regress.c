@@ -305,16 +305,37 @@ static void test_collinear(int sparse)
 	pmm_regress_csc_free(A);
 }
 
+/* Fits in by both engines, dense (*d) and sparse (*sp), the sparse one on
+ * X (in->n x in->p) as a new CSC matrix *A; each step a check, what the
+ * suffix of its message. */
+static void both_engines(pmm_regress_input *in, const double *X, pmm_regress_csc **A, pmm_regress_result **d,
+			 pmm_regress_result **sp, const char *what)
+{
+	CHECK(pmm_regress_csc_from_dense(X, in->n, in->p, A) == PMM_OK, "csc");
+	in->A = *A;
+	CHECK(pmm_regress_dense(in, d, NULL) == PMM_OK, "dense%s", what);
+	CHECK(pmm_regress_sparse(in, sp, NULL) == PMM_OK, "sparse%s", what);
+}
+
+/* The n x 3 design [1, 0, i] with y = i^2 (its middle column zero), as an
+ * input with an intercept. */
+static pmm_regress_input zero_column_design(int n, double *X, double *y)
+{
+	for (int i = 0; i < n; i++) {
+		X[3 * i] = 1;
+		X[3 * i + 1] = 0;
+		X[3 * i + 2] = i;
+		y[i] = i * i;
+	}
+	return input((size_t)n, 3, X, y, 1);
+}
+
 /* A zero column is aliased, not a crash. */
 static void test_zero_column(void)
 {
 	enum { N = 8 };
 	double X[N * 3], y[N];
-	for (int i = 0; i < N; i++) {
-		X[3 * i] = 1; X[3 * i + 1] = 0; X[3 * i + 2] = i;
-		y[i] = i * i;
-	}
-	pmm_regress_input in = input(N, 3, X, y, 1);
+	pmm_regress_input in = zero_column_design(N, X, y);
 	pmm_regress_result *r = NULL;
 	CHECK(pmm_regress_dense(&in, &r, NULL) == PMM_ESINGULAR, "zero column");
 	if (r) {
@@ -443,11 +464,8 @@ static void test_dense_vs_sparse(void)
 	}
 	pmm_regress_input in = input(N, P, X, y, 1);
 	pmm_regress_csc *A = NULL;
-	CHECK(pmm_regress_csc_from_dense(X, N, P, &A) == PMM_OK, "csc");
-	in.A = A;
 	pmm_regress_result *d = NULL, *sp = NULL;
-	CHECK(pmm_regress_dense(&in, &d, NULL) == PMM_OK, "dense");
-	CHECK(pmm_regress_sparse(&in, &sp, NULL) == PMM_OK, "sparse");
+	both_engines(&in, X, &A, &d, &sp, "");
 	if (d && sp) {
 		CHECK(sp->method == PMM_REGRESS_SPARSE && d->method == PMM_REGRESS_DENSE, "method");
 		for (size_t j = 0; j < P; j++) {
@@ -540,11 +558,8 @@ static void test_wide_sparse(void)
 	stacked_modes(X, y, WIDE_N, WIDE_MODES, 0, 5);
 	pmm_regress_input in = input(WIDE_N, WIDE_P, X, y, 1);
 	pmm_regress_csc *A = NULL;
-	CHECK(pmm_regress_csc_from_dense(X, WIDE_N, WIDE_P, &A) == PMM_OK, "csc");
-	in.A = A;
 	pmm_regress_result *d = NULL, *sp = NULL;
-	CHECK(pmm_regress_dense(&in, &d, NULL) == PMM_OK, "dense, 141 columns");
-	CHECK(pmm_regress_sparse(&in, &sp, NULL) == PMM_OK, "sparse, 141 columns");
+	both_engines(&in, X, &A, &d, &sp, ", 141 columns");
 	if (d && sp) {
 		double hd = 0, hs = 0;
 		for (size_t i = 0; i < WIDE_N; i++) {
@@ -654,11 +669,7 @@ static void test_sparse_zero_column(void)
 {
 	enum { N = 8 };
 	double X[N * 3], y[N];
-	for (int i = 0; i < N; i++) {
-		X[3 * i] = 1; X[3 * i + 1] = 0; X[3 * i + 2] = i;
-		y[i] = i * i;
-	}
-	pmm_regress_input in = input(N, 3, X, y, 1);
+	pmm_regress_input in = zero_column_design(N, X, y);
 	pmm_regress_csc *A = NULL;
 	pmm_regress_csc_from_dense(X, N, 3, &A);
 	in.A = A;

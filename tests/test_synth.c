@@ -238,6 +238,18 @@ static void test_kinematics(void)
 
 /* ---- the linear model: exact ---- */
 
+/* A pure-sway grid (mode C) at the n amplitudes v'a of va and a pure-yaw grid
+ * (mode D) at the n r'a of ra, amplitudes in the prime system. */
+static void add_sway_yaw(pmm_synth_plan *p, const double *va, const double *ra, size_t n)
+{
+	pmm_synth_grid *g = test_add_grid(p, 'C');
+	test_set_list(&g->sway, va, n);
+	g->sway_kind = PMM_SYNTH_AMP_PRIME;
+	g = test_add_grid(p, 'D');
+	test_set_list(&g->yaw, ra, n);
+	g->yaw_kind = PMM_SYNTH_AMP_PRIME;
+}
+
 static void linear_case(double omega, int inertia, int K, double tol, const char *what)
 {
 	pmm_model *m = linear_model(3.0);
@@ -246,12 +258,7 @@ static void linear_case(double omega, int inertia, int K, double tol, const char
 	if (K)
 		snprintf(p->analysis, sizeof p->analysis, "harmonics = %d\n", K);
 	const double va[] = {0.05, 0.1, 0.2}, ra[] = {0.1, 0.2, 0.3};
-	pmm_synth_grid *g = test_add_grid(p, 'C');
-	test_set_list(&g->sway, va, 3);
-	g->sway_kind = PMM_SYNTH_AMP_PRIME;
-	g = test_add_grid(p, 'D');
-	test_set_list(&g->yaw, ra, 3);
-	g->yaw_kind = PMM_SYNTH_AMP_PRIME;
+	add_sway_yaw(p, va, ra, 3);
 	pmm_run_result res[8];
 	size_t n = sail(m, p, what, res, 8);
 	CHECK(n == 6, "%s: %zu runs analysed", what, n);
@@ -357,12 +364,7 @@ static void test_esso_small(void)
 	snprintf(p->analysis, sizeof p->analysis,
 		 "harmonics = 8\nstatic_sway_tolerance = 1 mm\nstatic_yaw_tolerance = 0.05 deg\n");
 	const double va[] = {0.01, 0.02, 0.03}, ra[] = {0.02, 0.04, 0.06};
-	pmm_synth_grid *g = test_add_grid(p, 'C');
-	test_set_list(&g->sway, va, 3);
-	g->sway_kind = PMM_SYNTH_AMP_PRIME;
-	g = test_add_grid(p, 'D');
-	test_set_list(&g->yaw, ra, 3);
-	g->yaw_kind = PMM_SYNTH_AMP_PRIME;
+	add_sway_yaw(p, va, ra, 3);
 	pmm_run_result res[8];
 	size_t n = sail(m, p, "esso-small", res, 8);
 	pmm_linear l = quicklook(res, n);
@@ -408,12 +410,7 @@ static void test_noise(void)
 	p->seed = 4242;
 	p->periods = 4;
 	const double va[] = {0.05, 0.1, 0.15, 0.2}, ra[] = {0.1, 0.2, 0.3, 0.4};
-	pmm_synth_grid *g = test_add_grid(p, 'C');
-	test_set_list(&g->sway, va, 4);
-	g->sway_kind = PMM_SYNTH_AMP_PRIME;
-	g = test_add_grid(p, 'D');
-	test_set_list(&g->yaw, ra, 4);
-	g->yaw_kind = PMM_SYNTH_AMP_PRIME;
+	add_sway_yaw(p, va, ra, 4);
 	test_add_grid(p, 'A');
 	pmm_run_result res[12];
 	size_t n = sail(m, p, "noise", res, 12);
