@@ -39,12 +39,7 @@ static void put(const char *name, const char *text)
 {
 	char p[128];
 	path_of(p, sizeof p, name);
-	FILE *f = fopen(p, "wb");
-	CHECK(f != NULL, "cannot write %s", p);
-	if (f) {
-		fputs(text, f);
-		fclose(f);
-	}
+	CHECK(test_write_text(p, text) == 0, "cannot write %s", p);
 }
 
 /* A log of n rows: line 1 a comment, line 2 the header, rows from line 3. */

@@ -460,11 +460,7 @@ static int write_text(const char *name, const char *text, char *path,
 		      size_t size)
 {
 	snprintf(path, size, "%s/%s", tmpdir, name);
-	FILE *fp = fopen(path, "wb");
-	if (!fp)
-		return -1;
-	fputs(text, fp);
-	return fclose(fp);
+	return test_write_text(path, text);
 }
 
 static void check_bad(const char *name, const char *text, int code,

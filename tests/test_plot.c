@@ -237,10 +237,8 @@ static void test_bad_tables(void)
 {
 	char path[512];
 	tmp_path(path, sizeof path, "bad.csv");
-	FILE *f = fopen(path, "w");
-	fprintf(f, "# comment\nrun,mode,h_T,Fn,omega' [-],beta [deg],delta [deg],eta,X'0,Y'0,N'0,flags\n"
-		   "A1,A,1.5,0.0655,nan,4,0,1,0,0.001,0,ok\nA2,A,1.5,0.0655,nan,x8,0,1,0,0.002,0,ok\n");
-	fclose(f);
+	test_write_text(path, "# comment\nrun,mode,h_T,Fn,omega' [-],beta [deg],delta [deg],eta,X'0,Y'0,N'0,flags\n"
+			      "A1,A,1.5,0.0655,nan,4,0,1,0,0.001,0,ok\nA2,A,1.5,0.0655,nan,x8,0,1,0,0.002,0,ok\n");
 	pmm_plot_fit_opts o;
 	pmm_plot_fit_opts_default(&o, PMM_PLOT_FIT_DRIFT);
 	pmm_plot *p = NULL;
@@ -248,10 +246,8 @@ static void test_bad_tables(void)
 	CHECK(pmm_plot_fit(path, NULL, &o, &p, NULL, &err) == PMM_EPARSE && err.line == 4 && err.column == 6,
 	      "bad number at 4:6, got %ld:%ld %s", err.line, err.column, err.text);
 	CHECK(p == NULL, "no figure");
-	f = fopen(path, "w");
-	fprintf(f, "run,mode,h_T,Fn,omega' [-],beta [deg],delta [deg],eta,X'0,Y'0,N'0,flags\n"
-		   "A1,A,1.5,0.0655,nan,4,0,1,0,0.001,0,ok\n");
-	fclose(f);
+	test_write_text(path, "run,mode,h_T,Fn,omega' [-],beta [deg],delta [deg],eta,X'0,Y'0,N'0,flags\n"
+			      "A1,A,1.5,0.0655,nan,4,0,1,0,0.001,0,ok\n");
 	o.kind = PMM_PLOT_FIT_YAW;
 	CHECK(pmm_plot_fit(path, NULL, &o, &p, NULL, &err) == PMM_EPARSE && strstr(err.text, "r'a") &&
 		      err.line == 1,

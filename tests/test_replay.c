@@ -184,11 +184,8 @@ static void bad(const char *dir, const char *name, const char *text, int code, c
 {
 	char path[600];
 	snprintf(path, sizeof path, "%s/%s.csv", dir, name);
-	FILE *f = fopen(path, "w");
-	if (!f)
+	if (test_write_text(path, text) != 0)
 		return;
-	fputs(text, f);
-	fclose(f);
 	pmm_record *rec = NULL;
 	pmm_error err;
 	int st = pmm_replay_record_read(path, &rec, &err);

@@ -59,11 +59,7 @@ static int write_text(const char *name, const char *text)
 {
 	char path[1024];
 	snprintf(path, sizeof path, "%s/%s", dir, name);
-	FILE *f = fopen(path, "w");
-	if (!f)
-		return -1;
-	fputs(text, f);
-	return fclose(f);
+	return test_write_text(path, text);
 }
 
 static int write_campaign(const char *name, const char *runs, const char *extra)

@@ -1,7 +1,8 @@
 /* A scratch folder for a test: made under $TMPDIR (or /tmp) with a name that
  * says which test made it, and removed with everything in it when the test
- * ends, unless PMM_KEEP_TMP is set (then the test says where it is). Static
- * inline functions, like check.h, so each test includes what it uses. */
+ * ends, unless PMM_KEEP_TMP is set (then the test says where it is); paths
+ * and text files in it. Static inline functions, like check.h, so each test
+ * includes what it uses. */
 #ifndef PMM_TEST_TMPDIR_H
 #define PMM_TEST_TMPDIR_H
 
@@ -59,6 +60,26 @@ static inline void test_tmpdir_done(const char *dir)
 		return;
 	}
 	test_tmpdir_remove(dir);
+}
+
+/* dir/name in one of four rotating buffers (so that a call may take two). */
+static inline const char *test_path(const char *dir, const char *name)
+{
+	static char buf[4][512];
+	static int k;
+	k = (k + 1) % 4;
+	snprintf(buf[k], sizeof buf[k], "%s/%s", dir, name);
+	return buf[k];
+}
+
+/* Writes text to path; 0, or -1 when it cannot be written. */
+static inline int test_write_text(const char *path, const char *text)
+{
+	FILE *f = fopen(path, "w");
+	if (!f)
+		return -1;
+	fputs(text, f);
+	return fclose(f) == 0 ? 0 : -1;
 }
 
 /* The whole main of a test that works in a scratch folder: makes dir
