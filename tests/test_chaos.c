@@ -156,6 +156,17 @@ static void check_failure(const char *step, long n, int st, const pmm_error *e, 
 	CHECK(obj == NULL, "%s, call %ld: an output object beside the error", step, n);
 }
 
+/* The end of an armed call (after arm(n)): disarms, then checks a failure
+ * by check_failure. Returns 1 when the call succeeded. */
+static int armed_ok(const char *step, long n, int st, const pmm_error *e, const void *obj)
+{
+	disarm();
+	if (st == PMM_OK)
+		return 1;
+	check_failure(step, n, st, e, obj);
+	return 0;
+}
+
 static int same_file(const char *a, const char *b)
 {
 	FILE *fa = fopen(a, "rb"), *fb = fopen(b, "rb");
@@ -194,10 +205,7 @@ static int step_model(struct ctx *cx, long n, struct outcome *o, const char *pat
 	pmm_model *m = NULL;
 	arm(n);
 	int st = pmm_model_read(path, &m, &e);
-	disarm();
-	if (st != PMM_OK)
-		check_failure("model read", n, st, &e, m);
-	else
+	if (armed_ok("model read", n, st, &e, m))
 		o->ncond = pmm_model_condition_count(m);
 	pmm_model_free(m);
 	return st;
@@ -219,10 +227,7 @@ static int step_plan(struct ctx *cx, long n, struct outcome *o)
 	pmm_synth_plan *p = NULL;
 	arm(n);
 	int st = pmm_synth_plan_read(PMM_SOURCE_DIR "/testdata/table2/plan.ini", &p, &e);
-	disarm();
-	if (st != PMM_OK)
-		check_failure("plan read", n, st, &e, p);
-	else
+	if (armed_ok("plan read", n, st, &e, p))
 		o->nrun = p->ngrid;
 	pmm_synth_plan_free(p);
 	return st;
@@ -234,10 +239,7 @@ static int step_campaign(struct ctx *cx, long n, struct outcome *o)
 	pmm_campaign *c = NULL;
 	arm(n);
 	int st = pmm_campaign_read(cx->camp_ini, &c, &e);
-	disarm();
-	if (st != PMM_OK)
-		check_failure("campaign read", n, st, &e, c);
-	else
+	if (armed_ok("campaign read", n, st, &e, c))
 		o->nrun = c->nrun;
 	pmm_campaign_free(c);
 	return st;
@@ -252,10 +254,7 @@ static int step_fit(struct ctx *cx, long n, struct outcome *o)
 	fo.nthreads = 1;
 	arm(n);
 	int st = pmm_campaign_fit_run(cx->c, &fo, &f, &e);
-	disarm();
-	if (st != PMM_OK) {
-		check_failure("campaign fit", n, st, &e, f);
-	} else {
+	if (armed_ok("campaign fit", n, st, &e, f)) {
 		for (size_t i = 0; i < pmm_model_condition_count(f->model); i++) {
 			const pmm_condition *cd = pmm_model_condition(f->model, i);
 			for (int eq = 0; eq < 3; eq++)
@@ -305,9 +304,7 @@ static int step_synth(struct ctx *cx, long n, struct outcome *o)
 	pmm_synth_summary sum = {0};
 	arm(n);
 	int st = pmm_synth_write(cx->model4, "model-4.csv", cx->plan, cx->small_dir, &sum, &e);
-	disarm();
-	if (st != PMM_OK)
-		check_failure("synth write", n, st, &e, NULL);
+	armed_ok("synth write", n, st, &e, NULL);
 	o->nrun = sum.nruns;
 	if (n > 0) {
 		static const char *const files[] = {"campaign.ini", "runs.csv", "runs/h1.5-A01.csv"};

@@ -61,6 +61,24 @@ static int write_record(const char *path, const pmm_sim_result *r, double rate, 
 	return fclose(f);
 }
 
+/* Sails s through manoeuvre m into sim and reads back the record of it that
+ * write_record writes to path (every sample when every is set; noise: its sd
+ * and offset arguments in order), each step a check. Returns the record, or
+ * NULL with sim freed. */
+static pmm_record *recorded(const pmm_sim_ship *s, const pmm_sim_config *c, const pmm_sim_manoeuvre *m,
+			    pmm_sim_result *sim, const char *path, int every, const double noise[6])
+{
+	CHECK(pmm_sim_run(s, c, m, sim) == PMM_OK, "%s", sim->message);
+	CHECK(write_record(path, sim, 1.0, every, noise[0], noise[1], noise[2], noise[3], noise[4], noise[5]) == 0,
+	      "write");
+	pmm_record *rec = NULL;
+	pmm_error err;
+	CHECK(pmm_replay_record_read(path, &rec, &err) == PMM_OK, "read: %s", err.text);
+	if (!rec)
+		pmm_sim_result_free(sim);
+	return rec;
+}
+
 static double measure(const pmm_replay *r, const char *name, int predicted)
 {
 	for (size_t i = 0; i < r->nmeasure; i++)
@@ -80,17 +98,12 @@ static void test_exact(const char *dir, pmm_sim_ship *s, int kind)
 		m.heading_end = 200.0;
 	pmm_sim_result sim;
 	pmm_sim_result_init(&sim);
-	CHECK(pmm_sim_run(s, &c, &m, &sim) == PMM_OK, "%s", sim.message);
 	char path[600];
 	snprintf(path, sizeof path, "%s/exact-%d.csv", dir, kind);
-	CHECK(write_record(path, &sim, 1.0, 1, 0, 0, 0, 0, 0, 0) == 0, "write");
-	pmm_record *rec = NULL;
-	pmm_error err;
-	CHECK(pmm_replay_record_read(path, &rec, &err) == PMM_OK, "read: %s", err.text);
-	if (!rec) {
-		pmm_sim_result_free(&sim);
+	const double exact[6] = {0};
+	pmm_record *rec = recorded(s, &c, &m, &sim, path, 1, exact);
+	if (!rec)
 		return;
-	}
 	CHECK(rec->full_scale == 1 && rec->h_T == 11.9 && rec->ch[PMM_REC_RATE] && !rec->ch[PMM_REC_PROPELLER],
 	      "metadata");
 	pmm_replay r;
@@ -132,18 +145,13 @@ static void test_noise(const char *dir, pmm_sim_ship *s)
 	pmm_sim_manoeuvre_default(&m, PMM_SIM_ZIGZAG);
 	pmm_sim_result sim;
 	pmm_sim_result_init(&sim);
-	CHECK(pmm_sim_run(s, &c, &m, &sim) == PMM_OK, "%s", sim.message);
 	char path[600];
 	snprintf(path, sizeof path, "%s/noisy.csv", dir);
 	const double sd_psi = 0.1, off_psi = 0.5, sd_r = 0.005, off_r = 0.002, sd_uv = 0.02, sd_xy = 2.0;
-	CHECK(write_record(path, &sim, 1.0, 0, sd_psi, off_psi, sd_r, off_r, sd_uv, sd_xy) == 0, "write");
-	pmm_record *rec = NULL;
-	pmm_error err;
-	CHECK(pmm_replay_record_read(path, &rec, &err) == PMM_OK, "read: %s", err.text);
-	if (!rec) {
-		pmm_sim_result_free(&sim);
+	const double noise[6] = {sd_psi, off_psi, sd_r, off_r, sd_uv, sd_xy};
+	pmm_record *rec = recorded(s, &c, &m, &sim, path, 0, noise);
+	if (!rec)
 		return;
-	}
 	/* the noisy initial state is where the replay starts: take the true one */
 	rec->ch[PMM_REC_U][0] = sim.sample[0].u;
 	rec->ch[PMM_REC_V][0] = rec->ch[PMM_REC_R][0] = rec->ch[PMM_REC_PSI][0] = 0.0;

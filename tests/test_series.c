@@ -11,13 +11,20 @@
 
 static const char *const want3[] = {"time", "a", "b"};
 
+/* Reads the n columns names of path; a failed read is a failed check (NULL). */
+static pmm_series *read_ok(const char *path, const char *const *names, size_t n)
+{
+	pmm_series *s = NULL;
+	pmm_error e;
+	int st = pmm_series_read(path, names, n, &s, &e);
+	CHECK(st == PMM_OK, "%s: status %d: %s", path, st, e.text);
+	return st == PMM_OK ? s : NULL;
+}
+
 static void read_good(void)
 {
-	pmm_series *s;
-	pmm_error e;
-	int st = pmm_series_read("testdata/series/semicolon.csv", want3, 3, &s, &e);
-	CHECK(st == PMM_OK, "status %d: %s", st, e.text);
-	if (st != PMM_OK)
+	pmm_series *s = read_ok("testdata/series/semicolon.csv", want3, 3);
+	if (!s)
 		return;
 	CHECK(s->nrow == 3, "nrow %zu", s->nrow);
 	CHECK(s->delimiter == ';', "delimiter '%c'", s->delimiter);
@@ -29,9 +36,8 @@ static void read_good(void)
 
 	/* only some columns, in another order */
 	static const char *const ba[] = {"b", "time"};
-	st = pmm_series_read("testdata/series/tab_crlf.csv", ba, 2, &s, &e);
-	CHECK(st == PMM_OK, "status %d: %s", st, e.text);
-	if (st != PMM_OK)
+	s = read_ok("testdata/series/tab_crlf.csv", ba, 2);
+	if (!s)
 		return;
 	CHECK(s->delimiter == '\t', "delimiter");
 	CHECK(s->nrow == 2, "nrow %zu", s->nrow);
@@ -44,11 +50,8 @@ static void read_good(void)
  * both must give the same numbers (and libcsv's trimming of blanks). */
 static void quoted_and_plain(void)
 {
-	pmm_series *s;
-	pmm_error e;
-	int st = pmm_series_read("testdata/series/quoted.csv", want3, 3, &s, &e);
-	CHECK(st == PMM_OK, "status %d: %s", st, e.text);
-	if (st != PMM_OK)
+	pmm_series *s = read_ok("testdata/series/quoted.csv", want3, 3);
+	if (!s)
 		return;
 	CHECK(s->nrow == 4, "nrow %zu", s->nrow);
 	CHECK_NEAR(s->col[0][1], 0.1, 0);
