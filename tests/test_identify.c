@@ -21,6 +21,7 @@
  * (the static stage's uncertainty carried over); a term the fit did not
  * choose is named in the error. */
 #include "check.h"
+#include "simcase.h"
 #include "noise.h"
 
 #include <pmm/campaign.h>
@@ -95,9 +96,8 @@ static double coef(const pmm_model *m, int eq, const char *t)
 
 static void test_recovery(pmm_model *truth, size_t deep)
 {
-	pmm_sim_ship *s = NULL;
 	pmm_error err;
-	CHECK(pmm_sim_ship_new(truth, deep, &s, &err) == PMM_OK, "%s", err.text);
+	pmm_sim_ship *s = test_sim_ship(truth, deep);
 	pmm_identify_opts o;
 	pmm_identify_opts_default(&o);
 	CHECK(pmm_identify_parse_terms("N:r N:v Y:v N:d", &o, &err) == PMM_OK, "%s", err.text);
@@ -146,9 +146,8 @@ static void test_recovery(pmm_model *truth, size_t deep)
 
 static void test_uninformed(pmm_model *truth, size_t deep)
 {
-	pmm_sim_ship *s = NULL;
 	pmm_error err;
-	CHECK(pmm_sim_ship_new(truth, deep, &s, &err) == PMM_OK, "%s", err.text);
+	pmm_sim_ship *s = test_sim_ship(truth, deep);
 	pmm_identify_opts o;
 	pmm_identify_opts_default(&o);
 	o.prior = 1;
@@ -251,8 +250,7 @@ static size_t resid(const pmm_model *m0, size_t cond, const pmm_identify_opts *o
 		pmm_term_string(&o->term[j], t, sizeof t);
 		pmm_model_set(m, cond, o->eq[j], t, b[j], PMM_SOURCE_GIVEN);
 	}
-	pmm_sim_ship *s = NULL;
-	CHECK(pmm_sim_ship_new(m, cond, &s, &err) == PMM_OK, "%s", err.text);
+	pmm_sim_ship *s = test_sim_ship(m, cond);
 	pmm_sim_config c;
 	pmm_sim_config_default(&c);
 	c.rtol = o->rtol;
@@ -279,9 +277,8 @@ static size_t resid(const pmm_model *m0, size_t cond, const pmm_identify_opts *o
 
 static void test_full_prior(pmm_model *truth, size_t deep)
 {
-	pmm_sim_ship *s = NULL;
 	pmm_error err;
-	CHECK(pmm_sim_ship_new(truth, deep, &s, &err) == PMM_OK, "%s", err.text);
+	pmm_sim_ship *s = test_sim_ship(truth, deep);
 	pmm_identify_opts o;
 	pmm_identify_opts_default(&o);
 	o.sd_psi *= 20.0; /* a poor record: data and prior of comparable weight */

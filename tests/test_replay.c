@@ -9,6 +9,7 @@
  * why. */
 #include "check.h"
 #include "noise.h"
+#include "simcase.h"
 #include "tmpdir.h"
 
 #include <pmm/replay.h>
@@ -28,8 +29,7 @@ static pmm_sim_ship *deep_ship(void)
 	CHECK(pmm_model_read(ESSO, &m, &err) == PMM_OK, "%s", err.text);
 	if (!m)
 		return NULL;
-	pmm_sim_ship *s = NULL;
-	CHECK(pmm_sim_ship_new(m, 0, &s, &err) == PMM_OK, "%s", err.text);
+	pmm_sim_ship *s = test_sim_ship(m, 0);
 	pmm_model_free(m);
 	return s;
 }

@@ -7,6 +7,7 @@
  * eta = 1 keeping its speed; a symmetric ship turning identically to port
  * and starboard; Froude scaling between model and full scale. */
 #include "check.h"
+#include "simcase.h"
 
 #include <pmm/sim.h>
 
@@ -26,10 +27,7 @@ static pmm_sim_ship *ship(const char *file)
 	CHECK(st == PMM_OK, "read %s: %s", file, err.text);
 	if (st)
 		return NULL;
-	pmm_sim_ship *s = NULL;
-	st = pmm_sim_ship_new(model_, 0, &s, &err);
-	CHECK(st == PMM_OK, "ship %s: %s", file, err.text);
-	return s;
+	return test_sim_ship(model_, 0);
 }
 
 static int run(const pmm_sim_ship *s, const pmm_sim_config *c, const pmm_sim_manoeuvre *m,

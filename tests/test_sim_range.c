@@ -7,6 +7,7 @@
  * unmarked, after it marked; a 10/10 zig-zag that stays inside and warns of
  * nothing; a model without a range: nothing checked, nothing claimed. */
 #include "check.h"
+#include "simcase.h"
 #include "tmpdir.h"
 
 #include <pmm/sim.h>
@@ -101,9 +102,7 @@ static void test_deep_turn(int earlier, double heading_lo, double heading_hi)
 	if (!m)
 		return;
 	set_campaign_range(m, deep);
-	pmm_sim_ship *s = NULL;
-	pmm_error err;
-	CHECK(pmm_sim_ship_new(m, deep, &s, &err) == PMM_OK, "%s", err.text);
+	pmm_sim_ship *s = test_sim_ship(m, deep);
 	pmm_model_free(m);
 	if (!s)
 		return;
@@ -178,8 +177,7 @@ static void test_no_range(void)
 	CHECK(pmm_model_read(ESSO, &m, &err) == PMM_OK, "%s", err.text);
 	if (!m)
 		return;
-	pmm_sim_ship *s = NULL;
-	CHECK(pmm_sim_ship_new(m, 0, &s, &err) == PMM_OK, "%s", err.text);
+	pmm_sim_ship *s = test_sim_ship(m, 0);
 	pmm_sim_ship_info in;
 	pmm_sim_ship_get_info(s, &in);
 	CHECK(!in.has_range, "no range in the reference model");
