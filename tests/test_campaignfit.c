@@ -253,19 +253,6 @@ static void noiseless(const pmm_model *truth)
 		test_tmpdir_done(dir);
 }
 
-static int same_bytes(const char *a, const char *b)
-{
-	FILE *fa = fopen(a, "rb"), *fb = fopen(b, "rb");
-	int same = fa && fb, ca, cb;
-	while (same && ((ca = getc(fa)) != EOF) | ((cb = getc(fb)) != EOF))
-		same = ca == cb;
-	if (fa)
-		fclose(fa);
-	if (fb)
-		fclose(fb);
-	return same;
-}
-
 /* The eta rule on a campaign (testdata/eta-alias/plan.ini: static drift at
  * eta = 1 only, static rudder at three etas): Y'v and N'v are kept, Y'v eta
  * and N'v eta leave with a note on the parent that the model file keeps
@@ -297,7 +284,7 @@ static void eta_alias(const pmm_model *truth)
 	pmm_model *m = NULL;
 	if (f && pmm_model_write(f->model, path, &e) == PMM_OK && pmm_model_read(path, &m, &e) == PMM_OK &&
 	    pmm_model_write(m, back, &e) == PMM_OK) {
-		CHECK(same_bytes(path, back), "the model file with its notes round-trips");
+		CHECK(test_same_file(path, back), "the model file with its notes round-trips");
 		const pmm_coef *cv = pmm_model_find_coef(m, 0, PMM_EQ_Y, &v);
 		pmm_select_eta_alias a;
 		CHECK(cv && pmm_select_eta_note_parse(cv->note, 0, &a) == PMM_OK && pmm_term_equal(&a.child_term, &vn) &&

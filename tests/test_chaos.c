@@ -167,24 +167,6 @@ static int armed_ok(const char *step, long n, int st, const pmm_error *e, const 
 	return 0;
 }
 
-static int same_file(const char *a, const char *b)
-{
-	FILE *fa = fopen(a, "rb"), *fb = fopen(b, "rb");
-	int same = fa && fb;
-	while (same) {
-		int ca = getc(fa), cb = getc(fb);
-		if (ca != cb)
-			same = 0;
-		if (ca == EOF || cb == EOF)
-			break;
-	}
-	if (fa)
-		fclose(fa);
-	if (fb)
-		fclose(fb);
-	return same;
-}
-
 static int temp_left(const char *parent)
 {
 	DIR *d = opendir(parent);
@@ -312,7 +294,7 @@ static int step_synth(struct ctx *cx, long n, struct outcome *o)
 			char a[800], b[800];
 			snprintf(a, sizeof a, "%s/%s", cx->small_dir, files[i]);
 			snprintf(b, sizeof b, "%s/%s", cx->small_ref, files[i]);
-			CHECK(same_file(a, b), "synth, call %ld: %s changed or went", n, files[i]);
+			CHECK(test_same_file(a, b), "synth, call %ld: %s changed or went", n, files[i]);
 		}
 		CHECK(!temp_left(cx->scratch), "synth, call %ld: a temporary folder left", n);
 	}

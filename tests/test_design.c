@@ -18,21 +18,29 @@ static pmm_term term(const char *s)
 	return t;
 }
 
-/* A pure-sway result: y0 = ya sin(wt), origin t0 = 0. */
-static pmm_run_result sway_result(double ya)
+/* A result of mode at the test's U and L, carriage at constant speed U,
+ * everything else zero. */
+static pmm_run_result result_of(char mode)
 {
 	pmm_run_result r;
 	memset(&r, 0, sizeof r);
-	r.mode = 'C';
+	r.mode = mode;
 	r.U = U;
 	r.lpp = L;
+	r.motion.speed_const = U;
+	return r;
+}
+
+/* A pure-sway result: y0 = ya sin(wt), origin t0 = 0. */
+static pmm_run_result sway_result(double ya)
+{
+	pmm_run_result r = result_of('C');
 	r.omega = W;
 	r.eta = 1.0;
 	r.motion.has_sway = 1;
 	r.motion.sway.K = 1;
 	r.motion.sway.omega = W;
 	r.motion.sway.b[1] = ya;
-	r.motion.speed_const = U;
 	r.fy.K = 3;
 	r.fy.omega = W;
 	r.fy.c0 = 0.001;
@@ -94,17 +102,12 @@ static void sway_describing_functions(void)
 static void yaw_describing_functions(void)
 {
 	/* psi = psia cos(wt) with a small amplitude, straight carriage, no sway */
-	pmm_run_result r;
-	memset(&r, 0, sizeof r);
-	r.mode = 'D';
-	r.U = U;
-	r.lpp = L;
+	pmm_run_result r = result_of('D');
 	r.omega = W;
 	r.motion.has_yaw = 1;
 	r.motion.yaw.K = 1;
 	r.motion.yaw.omega = W;
 	r.motion.yaw.a[1] = 0.1;
-	r.motion.speed_const = U;
 	r.fy.K = 1;
 	r.fy.omega = W;
 	const double ra = 0.1 * W * L / U, rda = 0.1 * W * W * L * L / (U * U);
@@ -118,15 +121,10 @@ static void yaw_describing_functions(void)
 
 static void steady_rows(void)
 {
-	pmm_run_result r;
-	memset(&r, 0, sizeof r);
-	r.mode = 'A';
-	r.U = U;
-	r.lpp = L;
+	pmm_run_result r = result_of('A');
 	r.beta = -0.2;
 	r.delta = 0.1;
 	r.eta = 1.5;
-	r.motion.speed_const = U;
 	r.motion.yaw_const = r.beta;
 	r.N.mean = 0.004;
 	pmm_term terms[3] = {term("v"), term("vn"), term("d|d|")};

@@ -458,30 +458,6 @@ static void test_noise(void)
 
 /* ---- reproducibility ---- */
 
-static char *slurp(const char *path, size_t *len)
-{
-	FILE *f = fopen(path, "rb");
-	if (!f)
-		return NULL;
-	fseek(f, 0, SEEK_END);
-	long n = ftell(f);
-	fseek(f, 0, SEEK_SET);
-	char *b = malloc((size_t)n + 1);
-	*len = fread(b, 1, (size_t)n, f);
-	fclose(f);
-	return b;
-}
-
-static int same_file(const char *a, const char *b)
-{
-	size_t na = 0, nb = 0;
-	char *x = slurp(a, &na), *y = slurp(b, &nb);
-	int same = x && y && na == nb && memcmp(x, y, na) == 0;
-	free(x);
-	free(y);
-	return same;
-}
-
 static void test_reproducible(void)
 {
 	pmm_model *m = esso_model();
@@ -510,9 +486,9 @@ static void test_reproducible(void)
 		snprintf(a, sizeof a, "%s/%s", tpath("seed-a"), files[i]);
 		snprintf(b, sizeof b, "%s/%s", tpath("seed-b"), files[i]);
 		snprintf(c, sizeof c, "%s/%s", tpath("seed-c"), files[i]);
-		CHECK(same_file(a, b), "same seed, %s differs", files[i]);
+		CHECK(test_same_file(a, b), "same seed, %s differs", files[i]);
 		if (i >= 2)
-			CHECK(!same_file(a, c), "another seed, %s is the same", files[i]);
+			CHECK(!test_same_file(a, c), "another seed, %s is the same", files[i]);
 	}
 	/* the run seed hashes the id: runs differ from each other */
 	CHECK(pmm_synth_run_seed(1, "h1.2-A01") != pmm_synth_run_seed(1, "h1.2-A02"), "run seeds");

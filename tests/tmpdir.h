@@ -82,6 +82,24 @@ static inline int test_write_text(const char *path, const char *text)
 	return fclose(f) == 0 ? 0 : -1;
 }
 
+/* 1 when the files a and b can both be read and hold the same bytes. */
+static inline int test_same_file(const char *a, const char *b)
+{
+	FILE *fa = fopen(a, "rb"), *fb = fopen(b, "rb");
+	int same = fa && fb;
+	while (same) {
+		int ca = getc(fa), cb = getc(fb);
+		same = ca == cb;
+		if (ca == EOF)
+			break;
+	}
+	if (fa)
+		fclose(fa);
+	if (fb)
+		fclose(fb);
+	return same;
+}
+
 /* The whole main of a test that works in a scratch folder: makes dir
  * (test_tmpdir_make with name), runs the n steps in order, ends the folder
  * (test_tmpdir_done) and returns CHECK_DONE(); 1 when no folder was made. */
