@@ -83,6 +83,20 @@ static int analyse(const char *campaign, pmm_run_result *res, pmm_error *err)
 	return st;
 }
 
+/* One run of mode at nominal speed (as the campaign file says it) on the
+ * log name.csv (write_log's U, ya, Ya, Yb) in the campaign name.ini: both
+ * written, then analysed. Returns the status, err set. */
+static int run_case(const char *name, char mode, const char *nominal, double U, double ya, double Ya, double Yb,
+		    pmm_run_result *res, pmm_error *err)
+{
+	char log[64], ini[64];
+	snprintf(log, sizeof log, "%s.csv", name);
+	snprintf(ini, sizeof ini, "%s.ini", name);
+	write_log(log, U, ya, Ya, Yb);
+	write_campaign(ini, mode, nominal, log);
+	return analyse(ini, res, err);
+}
+
 static int says(const pmm_error *e, const char *want)
 {
 	return strstr(e->text, want) != NULL;
@@ -98,32 +112,23 @@ static void test_zero_speed(void)
 {
 	pmm_run_result res;
 	pmm_error err;
-	write_log("a.csv", 0.5848, 0, 0, 0);
-	write_campaign("zero-nominal.ini", 'A', "0", "a.csv");
-	int st = analyse("zero-nominal.ini", &res, &err);
+	int st = run_case("zero-nominal", 'A', "0", 0.5848, 0, 0, 0, &res, &err);
 	CHECK(st == PMM_EDATA && says(&err, "run 'R1' needs a positive nominal speed"),
 	      "nominal 0: %d %s", st, err.text);
 
-	write_log("a0.csv", 0, 0, 0, 0);
-	write_campaign("zero-measured.ini", 'A', "0.5848", "a0.csv");
-	st = analyse("zero-measured.ini", &res, &err);
+	st = run_case("zero-measured", 'A', "0.5848", 0, 0, 0, 0, &res, &err);
 	CHECK(st == PMM_EDATA && says(&err, "the mean carriage speed is 0 m/s; the prime system needs U > 0"),
 	      "measured 0: %d %s", st, err.text);
 
-	write_log("a-tiny.csv", 1e-200, 0, 0, 0);
-	write_campaign("tiny-measured.ini", 'A', "0.5848", "a-tiny.csv");
-	st = analyse("tiny-measured.ini", &res, &err);
+	st = run_case("tiny-measured", 'A', "0.5848", 1e-200, 0, 0, 0, &res, &err);
 	CHECK(st == PMM_EDATA && says(&err, "is not finite in the prime system"),
 	      "measured 1e-200: %d %s", st, err.text);
 
-	write_log("a-neg.csv", -0.5848, 0, 0, 0);
-	write_campaign("astern.ini", 'A', "0.5848", "a-neg.csv");
-	st = analyse("astern.ini", &res, &err);
+	st = run_case("astern", 'A', "0.5848", -0.5848, 0, 0, 0, &res, &err);
 	CHECK(st == PMM_EDATA && says(&err, "needs U > 0"), "measured < 0: %d %s", st, err.text);
 
 	/* the control: the same run at speed is analysed */
-	write_campaign("a.ini", 'A', "0.5848", "a.csv");
-	st = analyse("a.ini", &res, &err);
+	st = run_case("a", 'A', "0.5848", 0.5848, 0, 0, 0, &res, &err);
 	CHECK(st == PMM_OK, "the control run: %s", err.text);
 	CHECK_REL(res.U, 0.5848, 1e-12);
 }
@@ -137,16 +142,12 @@ static void test_zero_amplitude(void)
 {
 	pmm_run_result res;
 	pmm_error err;
-	write_log("c-still.csv", 0.5848, 0, 2, 1);
-	write_campaign("c-still.ini", 'C', "0.5848", "c-still.csv");
-	int st = analyse("c-still.ini", &res, &err);
+	int st = run_case("c-still", 'C', "0.5848", 0.5848, 0, 2, 1, &res, &err);
 	CHECK(st == PMM_EDATA && says(&err, "its sway amplitude is 0 m") &&
 		      says(&err, "the motion does not match the mode"),
 	      "no sway: %d %s", st, err.text);
 
-	write_log("c-flat.csv", 0.5848, 0.2, 0, 0);
-	write_campaign("c-flat.ini", 'C', "0.5848", "c-flat.csv");
-	st = analyse("c-flat.ini", &res, &err);
+	st = run_case("c-flat", 'C', "0.5848", 0.5848, 0.2, 0, 0, &res, &err);
 	CHECK(st == PMM_OK, "flat forces: %s", err.text);
 	if (st == PMM_OK) {
 		CHECK(fabs(res.Y.in) < 1e-9 && fabs(res.Y.out) < 1e-9, "Y' in %g out %g", res.Y.in,
@@ -157,9 +158,7 @@ static void test_zero_amplitude(void)
 	}
 
 	/* the control: forces that oscillate give their harmonics, unflagged */
-	write_log("c.csv", 0.5848, 0.2, 2, 1);
-	write_campaign("c.ini", 'C', "0.5848", "c.csv");
-	st = analyse("c.ini", &res, &err);
+	st = run_case("c", 'C', "0.5848", 0.5848, 0.2, 2, 1, &res, &err);
 	CHECK(st == PMM_OK && !(res.flags & PMM_FLAG_SNR), "the control run: %d flags %#x %s", st,
 	      res.flags, err.text);
 }
