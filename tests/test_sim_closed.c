@@ -30,10 +30,36 @@ static pmm_sim_ship *ship(const char *file)
 	return test_sim_ship(model_, 0);
 }
 
-static int run(const pmm_sim_ship *s, const pmm_sim_config *c, const pmm_sim_manoeuvre *m,
-	       pmm_sim_result *r)
+/* A run of the simulator: its ship, the configuration and the manoeuvre (the
+ * library's defaults until the test changes them), and the result, reused
+ * from run to run. */
+struct sim_case {
+	pmm_sim_ship *s;
+	pmm_sim_config c;
+	pmm_sim_manoeuvre m;
+	pmm_sim_result r;
+};
+
+/* The ship of file and a run of manoeuvre kind at the defaults; 0 when
+ * there is no ship (a failed check, nothing to free). */
+static int start(struct sim_case *k, const char *file, int kind)
 {
-	return pmm_sim_run(s, c, m, r); /* r initialised by the caller, reused */
+	k->s = ship(file);
+	pmm_sim_config_default(&k->c);
+	pmm_sim_manoeuvre_default(&k->m, kind);
+	pmm_sim_result_init(&k->r);
+	return k->s != NULL;
+}
+
+static int run(struct sim_case *k)
+{
+	return pmm_sim_run(k->s, &k->c, &k->m, &k->r);
+}
+
+static void finish(struct sim_case *k)
+{
+	pmm_sim_result_free(&k->r);
+	pmm_sim_ship_free(k->s);
 }
 
 /* Steady turn of a linear model: with the centripetal term m' r' of
@@ -41,34 +67,27 @@ static int run(const pmm_sim_ship *s, const pmm_sim_config *c, const pmm_sim_man
  * the speed, so the simulated steady r' is the closed form. */
 static void test_steady_turning_rate(void)
 {
-	pmm_sim_ship *s = ship(SIM_DIR "linear-stable.csv");
-	if (!s)
+	struct sim_case k;
+	if (!start(&k, SIM_DIR "linear-stable.csv", PMM_SIM_TURN))
 		return;
 	pmm_sim_linear lin;
-	pmm_sim_linearise(s, &lin);
+	pmm_sim_linearise(k.s, &lin);
 	CHECK_REL(lin.C, -2000e-5 * -400e-5 - (-400e-5) * (500e-5 - 1800e-5), 1e-6);
 	CHECK_REL(lin.r_per_delta, -(-2000e-5 * -150e-5 - (-400e-5) * 300e-5) / lin.C, 1e-9);
-	pmm_sim_config c;
-	pmm_sim_config_default(&c);
-	c.paper_rigid_body = 1;
-	pmm_sim_manoeuvre m;
-	pmm_sim_manoeuvre_default(&m, PMM_SIM_TURN);
-	m.rudder = 5.0;
-	m.heading_end = 1080.0;
-	pmm_sim_result r;
-	pmm_sim_result_init(&r);
-	int st = run(s, &c, &m, &r);
-	CHECK(st == PMM_OK, "turn: %s", r.message);
+	k.c.paper_rigid_body = 1;
+	k.m.rudder = 5.0;
+	k.m.heading_end = 1080.0;
+	int st = run(&k);
+	CHECK(st == PMM_OK, "turn: %s", k.r.message);
 	/* starboard: the model's delta is -5 deg (helm -1), r' > 0 */
 	double expect = lin.r_per_delta * (-5.0 * M_PI / 180.0);
-	CHECK_REL(pmm_sim_result_get(&r, "steady r'"), expect, 1e-6);
+	CHECK_REL(pmm_sim_result_get(&k.r, "steady r'"), expect, 1e-6);
 	/* the exact centripetal term m' (u/U) r' differs by cos(beta) only */
-	c.paper_rigid_body = 0;
-	st = run(s, &c, &m, &r);
-	CHECK(st == PMM_OK, "turn exact: %s", r.message);
-	CHECK_REL(pmm_sim_result_get(&r, "steady r'"), expect, 0.02);
-	pmm_sim_result_free(&r);
-	pmm_sim_ship_free(s);
+	k.c.paper_rigid_body = 0;
+	st = run(&k);
+	CHECK(st == PMM_OK, "turn exact: %s", k.r.message);
+	CHECK_REL(pmm_sim_result_get(&k.r, "steady r'"), expect, 0.02);
+	finish(&k);
 }
 
 /* The largest eigenvalue of M^-1 A for the linear sway-yaw system,
@@ -91,43 +110,36 @@ static double unstable_root(const pmm_sim_linear *l, double m, double Iz)
  * linear ship has no bounded turn: the simulation reports a runaway. */
 static void test_stability_criterion(void)
 {
-	pmm_sim_ship *s = ship(SIM_DIR "linear-unstable.csv");
-	if (!s)
+	struct sim_case k;
+	if (!start(&k, SIM_DIR "linear-unstable.csv", PMM_SIM_STRAIGHT))
 		return;
 	pmm_sim_linear lin;
-	pmm_sim_linearise(s, &lin);
+	pmm_sim_linearise(k.s, &lin);
 	CHECK(lin.C < 0, "C = %g", lin.C);
 	double sigma = unstable_root(&lin, 1800e-5, 112.5e-5);
 	CHECK(sigma > 0, "unstable root %g", sigma);
-	pmm_sim_config c;
-	pmm_sim_config_default(&c);
-	c.record_dt = 1.0;
-	pmm_sim_manoeuvre m;
-	pmm_sim_manoeuvre_default(&m, PMM_SIM_STRAIGHT);
-	m.rudder = 1e-6; /* deg: a disturbance, amplitudes stay linear */
-	m.hold = 40.0;
-	pmm_sim_result r;
-	pmm_sim_result_init(&r);
-	int st = run(s, &c, &m, &r);
-	CHECK(st == PMM_OK, "straight: %s", r.message);
+	k.c.record_dt = 1.0;
+	k.m.rudder = 1e-6; /* deg: a disturbance, amplitudes stay linear */
+	k.m.hold = 40.0;
+	int st = run(&k);
+	CHECK(st == PMM_OK, "straight: %s", k.r.message);
 	/* growth rate of r between two late samples, against sigma U / L */
-	size_t n = r.nsample;
+	size_t n = k.r.nsample;
 	CHECK(n > 300, "%zu samples", n);
 	if (n > 300) {
-		const pmm_sim_sample *a = &r.sample[n - 201], *b = &r.sample[n - 1];
+		const pmm_sim_sample *a = &k.r.sample[n - 201], *b = &k.r.sample[n - 1];
 		double g = log(b->r / a->r) / (b->t - a->t);
-		CHECK_REL(g, sigma * r.U_app / r.L, 1e-3);
+		CHECK_REL(g, sigma * k.r.U_app / k.r.L, 1e-3);
 	}
-	pmm_sim_manoeuvre t;
-	pmm_sim_manoeuvre_default(&t, PMM_SIM_TURN);
-	c.record_dt = 0.0;
-	c.paper_rigid_body = 1;
-	st = run(s, &c, &t, &r);
-	CHECK(st == PMM_EDIVERGE, "unstable linear ship: %d %s", st, r.message);
+	pmm_sim_manoeuvre_default(&k.m, PMM_SIM_TURN);
+	k.c.record_dt = 0.0;
+	k.c.paper_rigid_body = 1;
+	st = run(&k);
+	CHECK(st == PMM_EDIVERGE, "unstable linear ship: %d %s", st, k.r.message);
 	/* the turn tightens until the yaw rate or the speed runs away */
-	CHECK(strstr(r.message, "ran away") || strstr(r.message, "collapsed"), "message: %s", r.message);
-	pmm_sim_result_free(&r);
-	pmm_sim_ship_free(s);
+	CHECK(strstr(k.r.message, "ran away") || strstr(k.r.message, "collapsed"), "message: %s",
+	      k.r.message);
+	finish(&k);
 }
 
 /* The sign of C predicts the loop: none for the stable ship, one for the
@@ -136,29 +148,22 @@ static void test_spiral_loop(void)
 {
 	const char *files[2] = { SIM_DIR "cubic-stable.csv", SIM_DIR "cubic-unstable.csv" };
 	for (int i = 0; i < 2; i++) {
-		pmm_sim_ship *s = ship(files[i]);
-		if (!s)
+		struct sim_case k;
+		if (!start(&k, files[i], PMM_SIM_SPIRAL))
 			return;
 		pmm_sim_linear lin;
-		pmm_sim_linearise(s, &lin);
-		pmm_sim_config c;
-		pmm_sim_config_default(&c);
-		pmm_sim_manoeuvre m;
-		pmm_sim_manoeuvre_default(&m, PMM_SIM_SPIRAL);
-		m.spiral_max = 8.0;
-		pmm_sim_result r;
-		pmm_sim_result_init(&r);
-	pmm_sim_result_init(&r);
-		int st = run(s, &c, &m, &r);
-		CHECK(st == PMM_OK, "spiral: %s", r.message);
-		double wd = pmm_sim_result_get(&r, "loop width");
-		double hd = pmm_sim_result_get(&r, "loop height");
-		pmm_sim_manoeuvre_default(&m, PMM_SIM_REVERSE_SPIRAL);
-		m.spiral_max = 0.3;
-		st = run(s, &c, &m, &r);
-		CHECK(st == PMM_OK, "reverse spiral: %s", r.message);
-		double wr = pmm_sim_result_get(&r, "loop width");
-		double hr = pmm_sim_result_get(&r, "loop height");
+		pmm_sim_linearise(k.s, &lin);
+		k.m.spiral_max = 8.0;
+		int st = run(&k);
+		CHECK(st == PMM_OK, "spiral: %s", k.r.message);
+		double wd = pmm_sim_result_get(&k.r, "loop width");
+		double hd = pmm_sim_result_get(&k.r, "loop height");
+		pmm_sim_manoeuvre_default(&k.m, PMM_SIM_REVERSE_SPIRAL);
+		k.m.spiral_max = 0.3;
+		st = run(&k);
+		CHECK(st == PMM_OK, "reverse spiral: %s", k.r.message);
+		double wr = pmm_sim_result_get(&k.r, "loop width");
+		double hr = pmm_sim_result_get(&k.r, "loop height");
 		if (lin.C > 0) {
 			CHECK(wd == 0 && wr == 0 && hr == 0, "C > 0: no loop (%g %g %g)", wd, wr, hr);
 		} else {
@@ -167,30 +172,22 @@ static void test_spiral_loop(void)
 			CHECK(fabs(wd - wr) <= 1.0 + 1e-9, "width direct %g reverse %g", wd, wr);
 			CHECK_REL(hd, hr, 0.05);
 		}
-		pmm_sim_result_free(&r);
-		pmm_sim_ship_free(s);
+		finish(&k);
 	}
 }
 
 static void test_straight_keeps_speed(void)
 {
-	pmm_sim_ship *s = ship(SIM_DIR "linear-stable.csv");
-	if (!s)
+	struct sim_case k;
+	if (!start(&k, SIM_DIR "linear-stable.csv", PMM_SIM_STRAIGHT))
 		return;
-	pmm_sim_config c;
-	pmm_sim_config_default(&c);
-	pmm_sim_manoeuvre m;
-	pmm_sim_manoeuvre_default(&m, PMM_SIM_STRAIGHT);
-	m.hold = 50.0;
-	pmm_sim_result r;
-	pmm_sim_result_init(&r);
-	int st = run(s, &c, &m, &r);
-	CHECK(st == PMM_OK, "straight: %s", r.message);
-	CHECK_NEAR(pmm_sim_result_get(&r, "speed ratio"), 1.0, 1e-12);
-	CHECK_NEAR(pmm_sim_result_get(&r, "heading change"), 0.0, 1e-12);
-	CHECK_REL(pmm_sim_result_get(&r, "distance"), 50.0 * r.L, 1e-9);
-	pmm_sim_result_free(&r);
-	pmm_sim_ship_free(s);
+	k.m.hold = 50.0;
+	int st = run(&k);
+	CHECK(st == PMM_OK, "straight: %s", k.r.message);
+	CHECK_NEAR(pmm_sim_result_get(&k.r, "speed ratio"), 1.0, 1e-12);
+	CHECK_NEAR(pmm_sim_result_get(&k.r, "heading change"), 0.0, 1e-12);
+	CHECK_REL(pmm_sim_result_get(&k.r, "distance"), 50.0 * k.r.L, 1e-9);
+	finish(&k);
 }
 
 static void test_port_starboard_symmetry(void)
@@ -209,9 +206,9 @@ static void test_port_starboard_symmetry(void)
 		pmm_sim_result a, b;
 		pmm_sim_result_init(&a);
 		pmm_sim_result_init(&b);
-		int sa = run(s, &c, &m, &a);
+		int sa = pmm_sim_run(s, &c, &m, &a);
 		m.side = -1;
-		int sb = run(s, &c, &m, &b);
+		int sb = pmm_sim_run(s, &c, &m, &b);
 		CHECK(sa == PMM_OK && sb == PMM_OK, "%s: %s / %s", pmm_sim_kind_name(kinds[k]), a.message,
 		      b.message);
 		CHECK(a.nmeasure == b.nmeasure && a.nmeasure > 5, "%zu vs %zu measures", a.nmeasure, b.nmeasure);
@@ -239,9 +236,9 @@ static void test_froude_scaling(void)
 	pmm_sim_result full, model;
 	pmm_sim_result_init(&full);
 	pmm_sim_result_init(&model);
-	run(s, &c, &m, &full);
+	pmm_sim_run(s, &c, &m, &full);
 	c.full_scale = 0;
-	run(s, &c, &m, &model);
+	pmm_sim_run(s, &c, &m, &model);
 	CHECK_REL(full.L, 25.0 * model.L, 1e-15);
 	CHECK_REL(pmm_sim_result_get(&full, "advance"), 25.0 * pmm_sim_result_get(&model, "advance"), 1e-7);
 	CHECK_REL(pmm_sim_result_get(&full, "tactical diameter"),
