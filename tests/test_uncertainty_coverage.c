@@ -18,6 +18,7 @@
 #include <pmm/uncertainty.h>
 
 #include "check.h"
+#include "synthgrid.h"
 #include "tmpdir.h"
 
 #include <math.h>
@@ -58,12 +59,6 @@ static pmm_model *linear_model(void)
 	return m;
 }
 
-static void list(pmm_synth_list *l, const double *v, size_t n)
-{
-	l->n = n;
-	memcpy(l->v, v, n * sizeof *v);
-}
-
 static void plan(pmm_synth_plan *p, uint64_t seed)
 {
 	pmm_synth_plan_default(p);
@@ -90,14 +85,14 @@ static void plan(pmm_synth_plan *p, uint64_t seed)
 	const double amp[2] = {0.15, 0.3};
 	pmm_synth_grid *g = &p->grid[p->ngrid++];
 	g->mode = 'A';
-	list(&g->drift, drift, 5);
+	test_set_list(&g->drift, drift, 5);
 	g = &p->grid[p->ngrid++];
 	g->mode = 'C';
-	list(&g->sway, amp, 2);
+	test_set_list(&g->sway, amp, 2);
 	g->sway_kind = PMM_SYNTH_AMP_DIM;
 	g = &p->grid[p->ngrid++];
 	g->mode = 'D';
-	list(&g->sway, amp, 2);
+	test_set_list(&g->sway, amp, 2);
 	g->sway_kind = PMM_SYNTH_AMP_DIM;
 }
 
@@ -146,9 +141,9 @@ static void test_repeats(const pmm_model *m, pmm_synth_plan *p, const pmm_campai
 	plan(p, 77);
 	const double drift[6] = {-12 * DEG, -12 * DEG, 0, 0, 12 * DEG, 12 * DEG};
 	const double amp[2] = {0.2, 0.2};
-	list(&p->grid[0].drift, drift, 6);
-	list(&p->grid[1].sway, amp, 2);
-	list(&p->grid[2].sway, amp, 2);
+	test_set_list(&p->grid[0].drift, drift, 6);
+	test_set_list(&p->grid[1].sway, amp, 2);
+	test_set_list(&p->grid[2].sway, amp, 2);
 	char dir[600], ini[700];
 	snprintf(dir, sizeof dir, "%s/rep", tmp);
 	snprintf(ini, sizeof ini, "%s/campaign.ini", dir);
