@@ -238,6 +238,18 @@ static void test_kinematics(void)
 
 /* ---- the linear model: exact ---- */
 
+/* A pure-sway grid (mode C) at the n amplitudes v'a of va and a pure-yaw grid
+ * (mode D) at the n r'a of ra, amplitudes in the prime system. */
+static void add_sway_yaw(pmm_synth_plan *p, const double *va, const double *ra, size_t n)
+{
+	pmm_synth_grid *g = test_add_grid(p, 'C');
+	test_set_list(&g->sway, va, n);
+	g->sway_kind = PMM_SYNTH_AMP_PRIME;
+	g = test_add_grid(p, 'D');
+	test_set_list(&g->yaw, ra, n);
+	g->yaw_kind = PMM_SYNTH_AMP_PRIME;
+}
+
 static void linear_case(double omega, int inertia, int K, double tol, const char *what)
 {
 	pmm_model *m = linear_model(3.0);
@@ -246,12 +258,7 @@ static void linear_case(double omega, int inertia, int K, double tol, const char
 	if (K)
 		snprintf(p->analysis, sizeof p->analysis, "harmonics = %d\n", K);
 	const double va[] = {0.05, 0.1, 0.2}, ra[] = {0.1, 0.2, 0.3};
-	pmm_synth_grid *g = test_add_grid(p, 'C');
-	test_set_list(&g->sway, va, 3);
-	g->sway_kind = PMM_SYNTH_AMP_PRIME;
-	g = test_add_grid(p, 'D');
-	test_set_list(&g->yaw, ra, 3);
-	g->yaw_kind = PMM_SYNTH_AMP_PRIME;
+	add_sway_yaw(p, va, ra, 3);
 	pmm_run_result res[8];
 	size_t n = sail(m, p, what, res, 8);
 	CHECK(n == 6, "%s: %zu runs analysed", what, n);
@@ -357,12 +364,7 @@ static void test_esso_small(void)
 	snprintf(p->analysis, sizeof p->analysis,
 		 "harmonics = 8\nstatic_sway_tolerance = 1 mm\nstatic_yaw_tolerance = 0.05 deg\n");
 	const double va[] = {0.01, 0.02, 0.03}, ra[] = {0.02, 0.04, 0.06};
-	pmm_synth_grid *g = test_add_grid(p, 'C');
-	test_set_list(&g->sway, va, 3);
-	g->sway_kind = PMM_SYNTH_AMP_PRIME;
-	g = test_add_grid(p, 'D');
-	test_set_list(&g->yaw, ra, 3);
-	g->yaw_kind = PMM_SYNTH_AMP_PRIME;
+	add_sway_yaw(p, va, ra, 3);
 	pmm_run_result res[8];
 	size_t n = sail(m, p, "esso-small", res, 8);
 	pmm_linear l = quicklook(res, n);
@@ -408,12 +410,7 @@ static void test_noise(void)
 	p->seed = 4242;
 	p->periods = 4;
 	const double va[] = {0.05, 0.1, 0.15, 0.2}, ra[] = {0.1, 0.2, 0.3, 0.4};
-	pmm_synth_grid *g = test_add_grid(p, 'C');
-	test_set_list(&g->sway, va, 4);
-	g->sway_kind = PMM_SYNTH_AMP_PRIME;
-	g = test_add_grid(p, 'D');
-	test_set_list(&g->yaw, ra, 4);
-	g->yaw_kind = PMM_SYNTH_AMP_PRIME;
+	add_sway_yaw(p, va, ra, 4);
 	test_add_grid(p, 'A');
 	pmm_run_result res[12];
 	size_t n = sail(m, p, "noise", res, 12);
@@ -461,30 +458,6 @@ static void test_noise(void)
 
 /* ---- reproducibility ---- */
 
-static char *slurp(const char *path, size_t *len)
-{
-	FILE *f = fopen(path, "rb");
-	if (!f)
-		return NULL;
-	fseek(f, 0, SEEK_END);
-	long n = ftell(f);
-	fseek(f, 0, SEEK_SET);
-	char *b = malloc((size_t)n + 1);
-	*len = fread(b, 1, (size_t)n, f);
-	fclose(f);
-	return b;
-}
-
-static int same_file(const char *a, const char *b)
-{
-	size_t na = 0, nb = 0;
-	char *x = slurp(a, &na), *y = slurp(b, &nb);
-	int same = x && y && na == nb && memcmp(x, y, na) == 0;
-	free(x);
-	free(y);
-	return same;
-}
-
 static void test_reproducible(void)
 {
 	pmm_model *m = esso_model();
@@ -513,9 +486,9 @@ static void test_reproducible(void)
 		snprintf(a, sizeof a, "%s/%s", tpath("seed-a"), files[i]);
 		snprintf(b, sizeof b, "%s/%s", tpath("seed-b"), files[i]);
 		snprintf(c, sizeof c, "%s/%s", tpath("seed-c"), files[i]);
-		CHECK(same_file(a, b), "same seed, %s differs", files[i]);
+		CHECK(test_same_file(a, b), "same seed, %s differs", files[i]);
 		if (i >= 2)
-			CHECK(!same_file(a, c), "another seed, %s is the same", files[i]);
+			CHECK(!test_same_file(a, c), "another seed, %s is the same", files[i]);
 	}
 	/* the run seed hashes the id: runs differ from each other */
 	CHECK(pmm_synth_run_seed(1, "h1.2-A01") != pmm_synth_run_seed(1, "h1.2-A02"), "run seeds");
@@ -627,16 +600,8 @@ static void test_missing_condition(void)
 
 int main(void)
 {
-	if (test_tmpdir_make(tmp, sizeof tmp, "synth"))
-		return 1;
-	test_kinematics();
-	test_linear_exact();
-	test_static_exact();
-	test_esso_small();
-	test_noise();
-	test_reproducible();
-	test_plan_file();
-	test_missing_condition();
-	test_tmpdir_done(tmp);
-	return CHECK_DONE();
+	static check_step *const steps[] = {test_kinematics, test_linear_exact, test_static_exact,
+					    test_esso_small, test_noise, test_reproducible, test_plan_file,
+					    test_missing_condition};
+	return test_tmpdir_main(tmp, sizeof tmp, "synth", CHECK_STEPS(steps));
 }
