@@ -276,8 +276,8 @@ static void test_algebra(void)
 static void test_equation_names(void)
 {
 	CHECK(!strcmp(pmm_term_eq_name(PMM_EQ_X), "X") && !strcmp(pmm_term_eq_name(PMM_EQ_Y), "Y") &&
-		      !strcmp(pmm_term_eq_name(PMM_EQ_N), "N") && !strcmp(pmm_term_eq_name(PMM_EQ_COUNT), "?") &&
-		      !strcmp(pmm_term_eq_name(PMM_EQ_NONE), "?"),
+		      !strcmp(pmm_term_eq_name(PMM_EQ_N), "N") && pmm_term_eq_name(PMM_EQ_COUNT) == NULL &&
+		      pmm_term_eq_name(PMM_EQ_NONE) == NULL,
 	      "equation names");
 	for (int e = 0; e < PMM_EQ_COUNT; e++)
 		CHECK(pmm_term_eq_parse(pmm_term_eq_name(e)) == e, "equation %d round trip", e);

@@ -50,7 +50,7 @@ typedef enum pmm_channel_id {
 	PMM_CH_COUNT
 } pmm_channel_id;
 
-/* The INI key of a channel ("time", "speed", "sway", ...). */
+/* The INI key of a channel ("time", "speed", "sway", ...; NULL out of range). */
 const char *pmm_campaign_channel_key(pmm_channel_id id);
 /* The physical quantity of a channel (its units). */
 pmm_dimension pmm_campaign_channel_quantity(pmm_channel_id id);

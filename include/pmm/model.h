@@ -172,7 +172,7 @@ int pmm_model_set_range(pmm_model *m, size_t cond, int which, double lo,
 			double hi, long line);
 
 /* The file and report name of quantity which: "eta", "v", "r", "delta",
- * "beta", "u" ("?" for a bad index). */
+ * "beta", "u" (NULL for a bad index). */
 const char *pmm_model_range_name(int which);
 
 /* 1 if condition c records a complete tested range for at least one

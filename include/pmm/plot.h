@@ -154,7 +154,8 @@ enum pmm_plot_fit_kind {
  * curves per rudder angle (drift) or drift angle (rudder), never on the
  * curves of modes A and B. */
 
-/* "drift", "rudder", "sway", "yaw", "surge", "arm"; _parse returns -1 for others. */
+/* "drift", "rudder", "sway", "yaw", "surge", "arm" (_name: NULL out of
+ * range); _parse returns -1 for others. */
 const char *pmm_plot_fit_kind_name(int kind);
 int pmm_plot_fit_kind_parse(const char *name);
 
@@ -207,7 +208,8 @@ enum pmm_plot_man_kind {
 	PMM_PLOT_MAN_KIND_COUNT
 };
 
-/* "track", "history", "zigzag", "spiral"; _parse returns -1 for others. */
+/* "track", "history", "zigzag", "spiral" (_name: NULL out of range);
+ * _parse returns -1 for others. */
 const char *pmm_plot_man_kind_name(int kind);
 int pmm_plot_man_kind_parse(const char *name);
 

@@ -47,7 +47,7 @@ typedef struct pmm_record {
 } pmm_record;
 
 /* The key of a channel in "# channel KEY = ..." lines ("time", "rudder",
- * "propeller", "rate", "u", "v", "r", "psi", "x", "y"). */
+ * "propeller", "rate", "u", "v", "r", "psi", "x", "y"; NULL out of range). */
 const char *pmm_replay_record_channel_key(int ch);
 
 /* Reads path. Errors (err: file, line, column, what was expected): PMM_EIO,

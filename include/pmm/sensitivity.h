@@ -30,12 +30,15 @@ enum pmm_sensitivity_param {
 enum pmm_eta_definition {
 	PMM_ETA_RATE_SPEED = 0, /* (n/n0)(U0/u): the simulator's own */
 	PMM_ETA_RATE = 1,       /* n/n0 */
-	PMM_ETA_RATE_TOTAL = 2  /* (n/n0)(U0/U), U = sqrt(u^2 + v^2) */
+	PMM_ETA_RATE_TOTAL = 2, /* (n/n0)(U0/U), U = sqrt(u^2 + v^2) */
+	PMM_ETA_COUNT = 3
 };
 
-/* "(n/n0)(U0/u)", "n/n0", "(n/n0)(U0/U)"; "?" for an unknown value. */
+/* "(n/n0)(U0/u)", "n/n0", "(n/n0)(U0/U)"; NULL for an unknown value. */
 const char *pmm_sensitivity_eta_text(int def);
-/* "default" or "rate-speed", "rate", "rate-total"; -1 if unknown. */
+/* The names "rate-speed", "rate", "rate-total" (NULL out of range), and
+ * back: _parse also takes "default" (rate-speed); -1 if unknown. */
+const char *pmm_sensitivity_eta_name(int def);
 int pmm_sensitivity_eta_parse(const char *s);
 /* "radius of gyration k/L", "x'G", "rudder rate", "eta definition". */
 const char *pmm_sensitivity_param_name(int param);

@@ -111,7 +111,7 @@ typedef struct pmm_sim_manoeuvre {
 void pmm_sim_manoeuvre_default(pmm_sim_manoeuvre *m, int kind);
 
 /* Names "straight", "turn", "zigzag", "spiral", "reverse-spiral", "stop",
- * "coast", "accel", "pullout". _kind_name returns "?" for an unknown kind;
+ * "coast", "accel", "pullout". _kind_name returns NULL out of range;
  * _kind_parse returns the kind or -1. */
 const char *pmm_sim_kind_name(int kind);
 int pmm_sim_kind_parse(const char *name);

@@ -71,7 +71,7 @@ enum pmm_equation {
 	PMM_EQ_COUNT = 3
 };
 
-/* "X", "Y", "N" for PMM_EQ_X.. ("?" otherwise), and back: the equation
+/* "X", "Y", "N" for PMM_EQ_X.. (NULL out of range), and back: the equation
  * named by s exactly, -1 for any other text. */
 const char *pmm_term_eq_name(int eq);
 int pmm_term_eq_parse(const char *s);

@@ -25,10 +25,10 @@ typedef enum pmm_dimension {
 	PMM_Q_COUNT
 } pmm_dimension;
 
-/* The SI unit name of a quantity ("m", "rad/s", ...). */
+/* The SI unit name of a quantity ("m", "rad/s", ...; NULL out of range). */
 const char *pmm_units_si(pmm_dimension q);
 
-/* The quantity's name for messages ("length", "angle", ...). */
+/* The quantity's name for messages ("length", "angle", ...; NULL out of range). */
 const char *pmm_units_dimension_name(pmm_dimension q);
 
 /* Looks up unit for quantity q: *factor is what a value in that unit is

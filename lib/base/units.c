@@ -4,6 +4,8 @@
 #include <pmm/error.h>
 #include <pmm/units.h>
 
+#include "names.h"
+
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -48,12 +50,12 @@ static const char *const quantity_names[PMM_Q_COUNT] = {
 
 const char *pmm_units_si(pmm_dimension q)
 {
-	return (unsigned)q < PMM_Q_COUNT ? si_names[q] : "?";
+	return pmm_name_at(si_names, PMM_Q_COUNT, (int)q);
 }
 
 const char *pmm_units_dimension_name(pmm_dimension q)
 {
-	return (unsigned)q < PMM_Q_COUNT ? quantity_names[q] : "?";
+	return pmm_name_at(quantity_names, PMM_Q_COUNT, (int)q);
 }
 
 char *pmm_units_list(pmm_dimension q, char *buf, size_t size)

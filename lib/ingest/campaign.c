@@ -11,6 +11,7 @@
 #include "inifile.h"
 #include "textio.h"
 #include "namematch.h"
+#include "names.h"
 #include "runtable.h"
 
 #include <pmm/campaign.h>
@@ -37,7 +38,7 @@ static const pmm_dimension channel_quantity[PMM_CH_COUNT] = {
 
 const char *pmm_campaign_channel_key(pmm_channel_id id)
 {
-	return (unsigned)id < PMM_CH_COUNT ? channel_keys[id] : "?";
+	return pmm_name_at(channel_keys, PMM_CH_COUNT, (int)id);
 }
 
 pmm_dimension pmm_campaign_channel_quantity(pmm_channel_id id)

@@ -5,6 +5,8 @@
  * warnings. Files are lib/model_io.c, evaluation lib/model_eval.c. */
 #include <pmm/model.h>
 
+#include "names.h"
+
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -218,7 +220,7 @@ static const char *const range_names[PMM_RANGE_COUNT] = { "eta", "v", "r", "delt
 
 const char *pmm_model_range_name(int which)
 {
-	return which >= 0 && which < PMM_RANGE_COUNT ? range_names[which] : "?";
+	return pmm_name_at(range_names, PMM_RANGE_COUNT, which);
 }
 
 int pmm_model_set_range(pmm_model *m, size_t cond, int which, double lo,

@@ -6,6 +6,8 @@
  * this file is the single definition of what a term means. */
 #include <pmm/term.h>
 
+#include "names.h"
+
 #include <ctype.h>
 #include <math.h>
 #include <stdio.h>
@@ -373,17 +375,7 @@ double pmm_term_value(const pmm_term *t, const pmm_state *s)
 	return p;
 }
 
-/* The equations' letters, in the order of enum pmm_equation. */
-static const char eq_letters[PMM_EQ_COUNT + 1] = "XYN";
+/* The equations' names, in the order of enum pmm_equation. */
+static const char *const eq_names[PMM_EQ_COUNT] = {[PMM_EQ_X] = "X", [PMM_EQ_Y] = "Y", [PMM_EQ_N] = "N"};
 
-const char *pmm_term_eq_name(int eq)
-{
-	static const char *const name[PMM_EQ_COUNT] = {"X", "Y", "N"};
-	return eq >= 0 && eq < PMM_EQ_COUNT ? name[eq] : "?";
-}
-
-int pmm_term_eq_parse(const char *s)
-{
-	const char *p = s && s[0] && !s[1] ? strchr(eq_letters, s[0]) : NULL;
-	return p ? (int)(p - eq_letters) : -1;
-}
+PMM_NAME_PAIR(pmm_term_eq_parse, pmm_term_eq_name, eq_names, PMM_EQ_COUNT)

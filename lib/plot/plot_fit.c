@@ -8,6 +8,7 @@
  * the amplitudes and projected on the same cos/sin as the analysis
  * (docs/harmonics.md), so that the curve and the residuals use the same
  * convention as the data. */
+#include "names.h"
 #include "plot_private.h"
 
 #include <pmm/condition.h>
@@ -25,7 +26,7 @@
 
 struct kind_def {
 	char mode;
-	const char *name, *title;
+	const char *title;
 	int dynamic;
 	int yaw_phase;  /* components as in yaw (eq. 3): in = cos, out = sin */
 	int nq;
@@ -39,34 +40,28 @@ struct kind_def {
 #define YN (EQ_BIT(PMM_EQ_Y) | EQ_BIT(PMM_EQ_N))
 
 static const struct kind_def kinds[PMM_PLOT_FIT_KIND_COUNT] = {
-	{PMM_MODE_A, "drift", "static drift (mode A)", 0, 0, 1, {"beta [deg]"}, {"β [deg]"}, {"0"},
+	{PMM_MODE_A, "static drift (mode A)", 0, 0, 1, {"beta [deg]"}, {"β [deg]"}, {"0"},
 	 {"against drift angle"}, XYN, "G"},
-	{PMM_MODE_B, "rudder", "static rudder (mode B)", 0, 0, 1, {"delta [deg]"}, {"δ [deg]"}, {"0"},
+	{PMM_MODE_B, "static rudder (mode B)", 0, 0, 1, {"delta [deg]"}, {"δ [deg]"}, {"0"},
 	 {"against rudder angle"}, XYN, "G"},
-	{PMM_MODE_C, "sway", "pure sway (mode C)", 1, 0, 2, {"v'a", "v.'a"}, {"v'a [-]", "v̇'a [-]"},
+	{PMM_MODE_C, "pure sway (mode C)", 1, 0, 2, {"v'a", "v.'a"}, {"v'a [-]", "v̇'a [-]"},
 	 {"out", "in"}, {"out-of-phase", "in-phase"}, YN, ""},
-	{PMM_MODE_D, "yaw", "yaw (mode D)", 1, 1, 2, {"r'a", "r.'a"}, {"r'a [-]", "ṙ'a [-]"}, {"out", "in"},
+	{PMM_MODE_D, "yaw (mode D)", 1, 1, 2, {"r'a", "r.'a"}, {"r'a [-]", "ṙ'a [-]"}, {"out", "in"},
 	 {"out-of-phase", "in-phase"}, YN, ""},
-	{PMM_MODE_F, "surge", "surge (mode F)", 1, 0, 2, {"u'a", "u.'a"}, {"u'a [-]", "u̇'a [-]"},
+	{PMM_MODE_F, "surge (mode F)", 1, 0, 2, {"u'a", "u.'a"}, {"u'a [-]", "u̇'a [-]"},
 	 {"out", "in"}, {"out-of-phase", "in-phase"}, EQ_BIT(PMM_EQ_X), ""},
-	{PMM_MODE_H, "arm", "rotating arm (mode H)", 0, 0, 1, {"r'a"}, {"r' [-]"}, {"0"},
+	{PMM_MODE_H, "rotating arm (mode H)", 0, 0, 1, {"r'a"}, {"r' [-]"}, {"0"},
 	 {"against yaw rate"}, XYN, ""},
 };
 
 static const char eq_letter[PMM_EQ_COUNT] = {'X', 'Y', 'N'};
 
-const char *pmm_plot_fit_kind_name(int kind)
-{
-	return kind >= 0 && kind < PMM_PLOT_FIT_KIND_COUNT ? kinds[kind].name : "?";
-}
+/* the kinds' names, as pmm plot fit takes them */
+static const char *const kind_names[PMM_PLOT_FIT_KIND_COUNT] = {
+	[PMM_PLOT_FIT_DRIFT] = "drift", [PMM_PLOT_FIT_RUDDER] = "rudder", [PMM_PLOT_FIT_SWAY] = "sway",
+	[PMM_PLOT_FIT_YAW] = "yaw",     [PMM_PLOT_FIT_SURGE] = "surge",   [PMM_PLOT_FIT_ARM] = "arm"};
 
-int pmm_plot_fit_kind_parse(const char *name)
-{
-	for (int k = 0; name && k < PMM_PLOT_FIT_KIND_COUNT; k++)
-		if (!strcmp(name, kinds[k].name))
-			return k;
-	return -1;
-}
+PMM_NAME_PAIR(pmm_plot_fit_kind_parse, pmm_plot_fit_kind_name, kind_names, PMM_PLOT_FIT_KIND_COUNT)
 
 void pmm_plot_fit_opts_default(pmm_plot_fit_opts *o, int kind)
 {

@@ -18,15 +18,7 @@
 
 static const char *const man_names[PMM_PLOT_MAN_KIND_COUNT] = {"track", "history", "zigzag", "spiral"};
 
-const char *pmm_plot_man_kind_name(int kind)
-{
-	return kind >= 0 && kind < PMM_PLOT_MAN_KIND_COUNT ? man_names[kind] : "?";
-}
-
-int pmm_plot_man_kind_parse(const char *name)
-{
-	return pmm_name_index(name, man_names, PMM_PLOT_MAN_KIND_COUNT);
-}
+PMM_NAME_PAIR(pmm_plot_man_kind_parse, pmm_plot_man_kind_name, man_names, PMM_PLOT_MAN_KIND_COUNT)
 
 static const char *const unit_names[PMM_PLOT_UNIT_COUNT] = {
 	[PMM_PLOT_UNIT_M] = "m", [PMM_PLOT_UNIT_KM] = "km", [PMM_PLOT_UNIT_L] = "L"};

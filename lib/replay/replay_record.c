@@ -7,6 +7,7 @@
 #include <pmm/units.h>
 
 #include "cfgvalue.h"
+#include "names.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -32,7 +33,7 @@ static const char *const rec_defaults[PMM_REC_COUNT][3] = {
 
 const char *pmm_replay_record_channel_key(int ch)
 {
-	return ch >= 0 && ch < PMM_REC_COUNT ? rec_keys[ch] : "?";
+	return pmm_name_at(rec_keys, PMM_REC_COUNT, ch);
 }
 
 typedef struct map {

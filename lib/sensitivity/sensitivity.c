@@ -3,6 +3,8 @@
  * one of them changed (the others as in the model), compiled afresh and
  * sailed through every manoeuvre; the point keeps the measures, or the
  * status and message of a run that diverged. */
+#include "names.h"
+
 #include <pmm/model.h>
 #include <pmm/sim.h>
 
@@ -13,24 +15,28 @@
 #include <stdlib.h>
 #include <string.h>
 
-static const char *const eta_text[] = {"(n/n0)(U0/u)", "n/n0", "(n/n0)(U0/U)"};
-static const char *const eta_names[] = {"rate-speed", "rate", "rate-total"};
+static const char *const eta_text[PMM_ETA_COUNT] = {
+	[PMM_ETA_RATE_SPEED] = "(n/n0)(U0/u)", [PMM_ETA_RATE] = "n/n0", [PMM_ETA_RATE_TOTAL] = "(n/n0)(U0/U)"};
+static const char *const eta_names[PMM_ETA_COUNT] = {
+	[PMM_ETA_RATE_SPEED] = "rate-speed", [PMM_ETA_RATE] = "rate", [PMM_ETA_RATE_TOTAL] = "rate-total"};
 static const char *const param_names[] = {"radius of gyration k/L", "x'G", "rudder rate",
 					  "eta definition"};
 
 const char *pmm_sensitivity_eta_text(int def)
 {
-	return def >= 0 && def < 3 ? eta_text[def] : "?";
+	return pmm_name_at(eta_text, PMM_ETA_COUNT, def);
+}
+
+const char *pmm_sensitivity_eta_name(int def)
+{
+	return pmm_name_at(eta_names, PMM_ETA_COUNT, def);
 }
 
 int pmm_sensitivity_eta_parse(const char *s)
 {
 	if (s && !strcmp(s, "default"))
 		return PMM_ETA_RATE_SPEED;
-	for (int i = 0; s && i < 3; i++)
-		if (!strcmp(s, eta_names[i]))
-			return i;
-	return -1;
+	return pmm_name_index(s, eta_names, PMM_ETA_COUNT);
 }
 
 const char *pmm_sensitivity_param_name(int param)

@@ -48,15 +48,7 @@ static const char *const kind_names[PMM_SIM_KIND_COUNT] = {
 	"stop", "coast", "accel", "pullout",
 };
 
-const char *pmm_sim_kind_name(int kind)
-{
-	return kind >= 0 && kind < PMM_SIM_KIND_COUNT ? kind_names[kind] : "?";
-}
-
-int pmm_sim_kind_parse(const char *name)
-{
-	return pmm_name_index(name, kind_names, PMM_SIM_KIND_COUNT);
-}
+PMM_NAME_PAIR(pmm_sim_kind_parse, pmm_sim_kind_name, kind_names, PMM_SIM_KIND_COUNT)
 
 static const char *const stepper_names[PMM_SIM_STEPPER_COUNT] = {
 	[PMM_SIM_RK8PD] = "rk8pd", [PMM_SIM_RKF45] = "rkf45", [PMM_SIM_RKCK] = "rkck"};
