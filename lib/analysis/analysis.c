@@ -574,8 +574,7 @@ static int add_inertia(const pmm_campaign *c, const pmm_run *r, pmm_series *s,
 		}
 	}
 	d->vmax = vmax;
-	res->inertia_removed = c->remove_inertia;
-	res->inertia_included = c->forces_include_inertia && !c->remove_inertia;
+	pmm_run_inertia_flags(c, 1, res);
 	return PMM_OK;
 }
 
@@ -765,14 +764,9 @@ static int analyse_series(const pmm_campaign *c, const pmm_run *r, pmm_series *s
 	if (st == PMM_OK) {
 		res->Fn = res->U / sqrt(G_ACCEL * c->ship.lpp);
 		res->lpp = c->ship.lpp;
-		if (!pmm_mode_is_dynamic(r->mode) && res->motion.yaw_rate_const == 0) {
-			res->inertia_removed = 0;
-			res->inertia_included = 0; /* no accelerations in a steady run */
-		} else if (!pmm_mode_is_dynamic(r->mode)) {
-			/* a steady turn: the centripetal forces */
-			res->inertia_removed = c->remove_inertia;
-			res->inertia_included = c->forces_include_inertia && !c->remove_inertia;
-		}
+		/* a steady run accelerates only in a turn (the centripetal forces) */
+		if (!pmm_mode_is_dynamic(r->mode))
+			pmm_run_inertia_flags(c, res->motion.yaw_rate_const != 0, res);
 		/* its test condition (pmm/condition.h); a perturbed analysis is not
 		 * judged against the nominal speed */
 		st = pmm_run_condition_apply(c, r, res, pert == NULL, err);

@@ -46,6 +46,12 @@ void pmm_steady_turn_inertia(const pmm_campaign *c, const pmm_motion *m, double 
 	pmm_kinematics_rigid_body(&c->ship, &k, &fr[0], &fr[1], &fr[2]);
 }
 
+void pmm_run_inertia_flags(const pmm_campaign *c, int accelerated, pmm_run_result *res)
+{
+	res->inertia_removed = accelerated ? c->remove_inertia : 0;
+	res->inertia_included = accelerated ? c->forces_include_inertia && !c->remove_inertia : 0;
+}
+
 int pmm_analyse_table_run(const pmm_campaign *c, const pmm_run *r, const pmm_run_perturbation *p,
 			  pmm_run_result *res, pmm_error *err)
 {
@@ -105,13 +111,7 @@ int pmm_analyse_table_run(const pmm_campaign *c, const pmm_run *r, const pmm_run
 	}
 	res->Fn = U / sqrt(G_ACCEL * sh->lpp);
 	res->lpp = sh->lpp;
-	if (turn) { /* as the log of a steady turn (lib/analysis.c) */
-		res->inertia_removed = c->remove_inertia;
-		res->inertia_included = c->forces_include_inertia && !c->remove_inertia;
-	} else {
-		res->inertia_removed = 0;
-		res->inertia_included = 0; /* no accelerations in a steady straight-line run */
-	}
+	pmm_run_inertia_flags(c, turn, res); /* as the log of a steady run (lib/analysis.c) */
 	if (!t->sd_given)
 		snprintf(res->note, sizeof res->note,
 			 "means from a steady-force table without standard deviations: taken as exact (se 0, "

@@ -23,6 +23,13 @@ int pmm_analyse_table_run(const pmm_campaign *c, const pmm_run *r, const pmm_run
  * and a table row. */
 void pmm_steady_turn_inertia(const pmm_campaign *c, const pmm_motion *m, double fr[3]);
 
+/* The inertia flags of an analysed run (inertia_removed, inertia_included),
+ * the one place they are set, for a log (lib/analysis.c) and a table row: a
+ * run with accelerations (a harmonic run, or a steady turn's centripetal
+ * forces) has its inertia removed when campaign c removes it, else still
+ * included when c's forces include it; a steady straight-line run has none. */
+void pmm_run_inertia_flags(const pmm_campaign *c, int accelerated, pmm_run_result *res);
+
 #pragma GCC visibility pop
 
 #endif
