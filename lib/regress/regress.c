@@ -71,8 +71,9 @@ static int resolve_positive(double given, double dflt, double *out)
 	return given > 0.0 && isfinite(given);
 }
 
-int pmm_regress_check_common_(const pmm_regress_input *in,
-			      pmm_regress_opts_ *o, pmm_error *err)
+/* What does not depend on the engine (pmm_regress_begin_). */
+static int check_common(const pmm_regress_input *in,
+			pmm_regress_opts_ *o, pmm_error *err)
 {
 	if (!in || !o)
 		return pmm_error_set(err, PMM_EINVAL, NULL, 0, 0,
@@ -117,6 +118,32 @@ int pmm_regress_check_common_(const pmm_regress_input *in,
 			return pmm_error_set(err, PMM_EDATA, NULL, 0, 0,
 					     "regress: response y[%zu] is not finite", i);
 	return PMM_OK;
+}
+
+int pmm_regress_begin_(const pmm_regress_input *in, pmm_regress_result **out,
+		       pmm_regress_opts_ *o, pmm_error *err)
+{
+	if (!out)
+		return pmm_error_set(err, PMM_EINVAL, NULL, 0, 0,
+				     "regress: NULL result pointer");
+	*out = NULL;
+	return check_common(in, o, err);
+}
+
+int pmm_regress_done_(pmm_regress_result *res, int status, const char *engine,
+		      pmm_regress_result **out, pmm_error *err)
+{
+	if (status != PMM_OK && status != PMM_ESINGULAR) {
+		pmm_regress_result_free(res);
+		return pmm_error_set(err, status, NULL, 0, 0, "regress: %s in %s",
+				     pmm_error_string(status), engine);
+	}
+	if (status == PMM_ESINGULAR)
+		pmm_error_set(err, status, NULL, 0, 0,
+			      "regress: rank %zu < %zu columns (%zu aliased)",
+			      res->rank, res->ncol, res->n_aliased);
+	*out = res;
+	return status;
 }
 
 /* Copies the column names (or makes "x1".."xp") into one block owned by

@@ -617,34 +617,11 @@ static int dense_core(dense_ws *w, const pmm_regress_input *in,
 	return status;
 }
 
-/* Hands res out (PMM_OK, PMM_ESINGULAR with its message) or frees it and
- * says why (any other code). */
-static int dense_done(pmm_regress_result *res, int status, pmm_regress_result **out,
-		      pmm_error *err)
-{
-	if (status != PMM_OK && status != PMM_ESINGULAR) {
-		pmm_regress_result_free(res);
-		return pmm_error_set(err, status, NULL, 0, 0,
-				     "regress: %s in the dense QR",
-				     pmm_error_string(status));
-	}
-	if (status == PMM_ESINGULAR)
-		pmm_error_set(err, status, NULL, 0, 0,
-			      "regress: rank %zu < %zu columns (%zu aliased)",
-			      res->rank, res->ncol, res->n_aliased);
-	*out = res;
-	return status;
-}
-
 int pmm_regress_dense(const pmm_regress_input *in, pmm_regress_result **out,
 		      pmm_error *err)
 {
-	if (!out)
-		return pmm_error_set(err, PMM_EINVAL, NULL, 0, 0,
-				     "regress: NULL result pointer");
-	*out = NULL;
 	pmm_regress_opts_ o;
-	int status = pmm_regress_check_common_(in, &o, err);
+	int status = pmm_regress_begin_(in, out, &o, err);
 	if (status != PMM_OK)
 		return status;
 	if (!in->X)
@@ -683,7 +660,7 @@ int pmm_regress_dense(const pmm_regress_input *in, pmm_regress_result **out,
 	if (status == PMM_OK)
 		status = pmm_regress_finish_(res, in->y, w.colss);
 	dense_ws_free(&w);
-	return dense_done(res, status, out, err);
+	return pmm_regress_done_(res, status, "the dense QR", out, err);
 }
 
 int pmm_regress_dense_from_r_(const pmm_regress_input *in, const double *X, size_t ld,
@@ -691,9 +668,8 @@ int pmm_regress_dense_from_r_(const pmm_regress_input *in, const double *X, size
 			      const double *colss, pmm_regress_result **out,
 			      pmm_error *err)
 {
-	*out = NULL;
 	pmm_regress_opts_ o;
-	int status = pmm_regress_check_common_(in, &o, err);
+	int status = pmm_regress_begin_(in, out, &o, err);
 	if (status != PMM_OK)
 		return status;
 	if (in->has_intercept) { /* as check_design: a nonzero constant */
@@ -729,5 +705,5 @@ int pmm_regress_dense_from_r_(const pmm_regress_input *in, const double *X, size
 		pmm_regress_result_free(res);
 		return PMM_OK;
 	}
-	return dense_done(res, status, out, err);
+	return pmm_regress_done_(res, status, "the dense QR", out, err);
 }

@@ -24,10 +24,16 @@ typedef struct pmm_regress_opts_ {
 	int rows;        /* fill the n-vectors (not NO_ROW_VECTORS) */
 } pmm_regress_opts_;
 
-/* Checks what does not depend on the engine (in, y, n, p, intercept index,
- * alpha, thresholds, n <= p, finite y) and resolves the defaults. */
-int pmm_regress_check_common_(const pmm_regress_input *in,
-			      pmm_regress_opts_ *o, pmm_error *err);
+/* An engine's entry: out must be given (*out is set to NULL); then checks
+ * what does not depend on the engine (in, y, n, p, intercept index, alpha,
+ * thresholds, n <= p, finite y) and resolves the defaults into o. */
+int pmm_regress_begin_(const pmm_regress_input *in, pmm_regress_result **out,
+		       pmm_regress_opts_ *o, pmm_error *err);
+
+/* An engine's exit: hands res out (PMM_OK, PMM_ESINGULAR with its message)
+ * or frees it and says why (any other code, "in " engine). */
+int pmm_regress_done_(pmm_regress_result *res, int status, const char *engine,
+		      pmm_regress_result **out, pmm_error *err);
 
 /* A result with coef, names, cov_unscaled and (when rows) the n-vectors
  * allocated and zeroed; NULL when out of memory. */

@@ -775,12 +775,8 @@ static int sparse_core(sparse_ws *s, const pmm_regress_input *in,
 int pmm_regress_sparse(const pmm_regress_input *in, pmm_regress_result **out,
 		       pmm_error *err)
 {
-	if (!out)
-		return pmm_error_set(err, PMM_EINVAL, NULL, 0, 0,
-				     "regress: NULL result pointer");
-	*out = NULL;
 	pmm_regress_opts_ o;
-	int status = pmm_regress_check_common_(in, &o, err);
+	int status = pmm_regress_begin_(in, out, &o, err);
 	if (status != PMM_OK)
 		return status;
 	if (!in->A)
@@ -821,15 +817,5 @@ int pmm_regress_sparse(const pmm_regress_input *in, pmm_regress_result **out,
 	if (status == PMM_OK)
 		status = pmm_regress_finish_(res, in->y, s.colss);
 	sparse_ws_free(&s);
-	if (status != PMM_OK && status != PMM_ESINGULAR) {
-		pmm_regress_result_free(res);
-		return pmm_error_set(err, status, NULL, 0, 0,
-				     "regress: %s in SuiteSparseQR", pmm_error_string(status));
-	}
-	if (status == PMM_ESINGULAR)
-		pmm_error_set(err, status, NULL, 0, 0,
-			      "regress: rank %zu < %zu columns (%zu aliased)",
-			      res->rank, res->ncol, res->n_aliased);
-	*out = res;
-	return status;
+	return pmm_regress_done_(res, status, "SuiteSparseQR", out, err);
 }
