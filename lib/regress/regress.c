@@ -121,13 +121,26 @@ static int check_common(const pmm_regress_input *in,
 }
 
 int pmm_regress_begin_(const pmm_regress_input *in, pmm_regress_result **out,
-		       pmm_regress_opts_ *o, pmm_error *err)
+		       pmm_regress_opts_ *o, pmm_regress_design_check_ check, pmm_error *err)
 {
 	if (!out)
 		return pmm_error_set(err, PMM_EINVAL, NULL, 0, 0,
 				     "regress: NULL result pointer");
 	*out = NULL;
-	return check_common(in, o, err);
+	int status = check_common(in, o, err);
+	if (status == PMM_OK && check)
+		status = check(in, err);
+	if (status == PMM_OK)
+		pmm_error_gsl_quiet();
+	return status;
+}
+
+int pmm_regress_nomem_(pmm_regress_result *res, const pmm_regress_input *in, const char *what,
+		       pmm_error *err)
+{
+	pmm_regress_result_free(res);
+	return pmm_error_set(err, PMM_ENOMEM, NULL, 0, 0,
+			     "regress: out of memory for a %zu x %zu %s", in->n, in->p, what);
 }
 
 int pmm_regress_done_(pmm_regress_result *res, int status, const char *engine,

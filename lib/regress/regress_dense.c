@@ -68,9 +68,13 @@ static int dense_ws_alloc(dense_ws *w, size_t n, size_t p)
 	return PMM_OK;
 }
 
-/* Finite values, and an intercept column that really is a constant. */
+/* The design given, finite values, and an intercept column that really is
+ * a constant. */
 static int check_design(const pmm_regress_input *in, pmm_error *err)
 {
+	if (!in->X)
+		return pmm_error_set(err, PMM_EINVAL, NULL, 0, 0,
+				     "regress: NULL design X");
 	size_t n = in->n, p = in->p;
 	for (size_t i = 0; i < n; i++)
 		for (size_t j = 0; j < p; j++)
@@ -621,26 +625,15 @@ int pmm_regress_dense(const pmm_regress_input *in, pmm_regress_result **out,
 		      pmm_error *err)
 {
 	pmm_regress_opts_ o;
-	int status = pmm_regress_begin_(in, out, &o, err);
+	int status = pmm_regress_begin_(in, out, &o, check_design, err);
 	if (status != PMM_OK)
 		return status;
-	if (!in->X)
-		return pmm_error_set(err, PMM_EINVAL, NULL, 0, 0,
-				     "regress: NULL design X");
-	status = check_design(in, err);
-	if (status != PMM_OK)
-		return status;
-	pmm_error_gsl_quiet();
 
 	dense_ws w;
 	pmm_regress_result *res = pmm_regress_result_alloc_(in, &o, PMM_REGRESS_DENSE);
 	int refine_it = 0;
-	if (!res || dense_ws_alloc(&w, in->p, in->p) != PMM_OK) {
-		pmm_regress_result_free(res);
-		return pmm_error_set(err, PMM_ENOMEM, NULL, 0, 0,
-				     "regress: out of memory for a %zu x %zu fit",
-				     in->n, in->p);
-	}
+	if (!res || dense_ws_alloc(&w, in->p, in->p) != PMM_OK)
+		return pmm_regress_nomem_(res, in, "fit", err);
 	if ((o.flags & PMM_REGRESS_ALWAYS_REFINE) && !(o.flags & PMM_REGRESS_NO_REFINE))
 		refine_it = 1; /* the fast path would only find that out */
 	else
@@ -649,12 +642,8 @@ int pmm_regress_dense(const pmm_regress_input *in, pmm_regress_result **out,
 		dense_ws_free(&w);
 		pmm_regress_result_free(res);
 		res = pmm_regress_result_alloc_(in, &o, PMM_REGRESS_DENSE);
-		if (!res || dense_ws_alloc(&w, in->n, in->p) != PMM_OK) {
-			pmm_regress_result_free(res);
-			return pmm_error_set(err, PMM_ENOMEM, NULL, 0, 0,
-					     "regress: out of memory for a %zu x %zu fit",
-					     in->n, in->p);
-		}
+		if (!res || dense_ws_alloc(&w, in->n, in->p) != PMM_OK)
+			return pmm_regress_nomem_(res, in, "fit", err);
 		status = dense_core(&w, in, &o, res);
 	}
 	if (status == PMM_OK)
@@ -669,7 +658,7 @@ int pmm_regress_dense_from_r_(const pmm_regress_input *in, const double *X, size
 			      pmm_error *err)
 {
 	pmm_regress_opts_ o;
-	int status = pmm_regress_begin_(in, out, &o, err);
+	int status = pmm_regress_begin_(in, out, &o, NULL, err);
 	if (status != PMM_OK)
 		return status;
 	if (in->has_intercept) { /* as check_design: a nonzero constant */
@@ -683,15 +672,10 @@ int pmm_regress_dense_from_r_(const pmm_regress_input *in, const double *X, size
 	}
 	if (surely_refined(r, in->p, fabs(r[in->p * (in->p + 1) + in->p]), o.flags))
 		return PMM_OK; /* before allocating anything: the caller refits */
-	pmm_error_gsl_quiet();
 	dense_ws w;
 	pmm_regress_result *res = pmm_regress_result_alloc_(in, &o, PMM_REGRESS_DENSE);
-	if (!res || dense_ws_alloc(&w, in->p, in->p) != PMM_OK) {
-		pmm_regress_result_free(res);
-		return pmm_error_set(err, PMM_ENOMEM, NULL, 0, 0,
-				     "regress: out of memory for a %zu x %zu fit",
-				     in->n, in->p);
-	}
+	if (!res || dense_ws_alloc(&w, in->p, in->p) != PMM_OK)
+		return pmm_regress_nomem_(res, in, "fit", err);
 	for (size_t j = 0; j < in->p; j++) {
 		w.scale[j] = scale[map[j]];
 		w.colss[j] = colss[map[j]];

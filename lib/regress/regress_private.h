@@ -24,14 +24,23 @@ typedef struct pmm_regress_opts_ {
 	int rows;        /* fill the n-vectors (not NO_ROW_VECTORS) */
 } pmm_regress_opts_;
 
+/* An engine's design check (its matrix given, finite, a true intercept). */
+typedef int (*pmm_regress_design_check_)(const pmm_regress_input *in, pmm_error *err);
+
 /* An engine's entry: out must be given (*out is set to NULL); then checks
  * what does not depend on the engine (in, y, n, p, intercept index, alpha,
- * thresholds, n <= p, finite y) and resolves the defaults into o. */
+ * thresholds, n <= p, finite y), resolves the defaults into o, runs the
+ * engine's design check (if any) and silences GSL's error handler. */
 int pmm_regress_begin_(const pmm_regress_input *in, pmm_regress_result **out,
-		       pmm_regress_opts_ *o, pmm_error *err);
+		       pmm_regress_opts_ *o, pmm_regress_design_check_ check, pmm_error *err);
 
 /* An engine's exit: hands res out (PMM_OK, PMM_ESINGULAR with its message)
  * or frees it and says why (any other code, "in " engine). */
+/* Out of memory in an engine: frees res (may be NULL) and says so for the
+ * n x p fit of in ("a %zu x %zu " what). Returns PMM_ENOMEM. */
+int pmm_regress_nomem_(pmm_regress_result *res, const pmm_regress_input *in, const char *what,
+		       pmm_error *err);
+
 int pmm_regress_done_(pmm_regress_result *res, int status, const char *engine,
 		      pmm_regress_result **out, pmm_error *err);
 

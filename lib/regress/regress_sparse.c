@@ -86,6 +86,9 @@ void pmm_regress_csc_free(pmm_regress_csc *A)
  * in-range rows, finite values; and an intercept column full and constant. */
 static int check_csc(const pmm_regress_input *in, pmm_error *err)
 {
+	if (!in->A)
+		return pmm_error_set(err, PMM_EINVAL, NULL, 0, 0,
+				     "regress: NULL sparse design A");
 	const pmm_regress_csc *A = in->A;
 	if (A->nrow != in->n || A->ncol != in->p)
 		return pmm_error_set(err, PMM_EINVAL, NULL, 0, 0,
@@ -776,16 +779,9 @@ int pmm_regress_sparse(const pmm_regress_input *in, pmm_regress_result **out,
 		       pmm_error *err)
 {
 	pmm_regress_opts_ o;
-	int status = pmm_regress_begin_(in, out, &o, err);
+	int status = pmm_regress_begin_(in, out, &o, check_csc, err);
 	if (status != PMM_OK)
 		return status;
-	if (!in->A)
-		return pmm_error_set(err, PMM_EINVAL, NULL, 0, 0,
-				     "regress: NULL sparse design A");
-	status = check_csc(in, err);
-	if (status != PMM_OK)
-		return status;
-	pmm_error_gsl_quiet();
 
 	sparse_ws s;
 	memset(&s, 0, sizeof s);
@@ -805,10 +801,7 @@ int pmm_regress_sparse(const pmm_regress_input *in, pmm_regress_result **out,
 	if (!res || !s.scale || !s.norm || !s.colss || !s.cur || !s.rf || !s.cf ||
 	    !s.perm || !s.w || !s.bs) {
 		sparse_ws_free(&s);
-		pmm_regress_result_free(res);
-		return pmm_error_set(err, PMM_ENOMEM, NULL, 0, 0,
-				     "regress: out of memory for a %zu x %zu sparse fit",
-				     in->n, in->p);
+		return pmm_regress_nomem_(res, in, "sparse fit", err);
 	}
 	cholmod_l_start(&s.cc);
 	s.started = 1;
