@@ -750,28 +750,14 @@ static int read_file(struct reader *r, FILE *fp, const char *const *names, size_
 	return r->status;
 }
 
-/* Opens path for reading through the bounded reader's checks (a regular
- * file or a FIFO, textio.h); *size is its size when fstat knows it (0
- * otherwise). Unbuffered: the reader reads in blocks of its own, so stdio's
- * buffer would only add an allocation and a copy per file, which a campaign
- * of a few hundred small logs notices. */
-static int open_file(const char *path, FILE **fp, pmm_text_limits *lim, size_t *size, pmm_error *err)
-{
-	*size = 0;
-	int st = pmm_text_limits_get(lim, err);
-	if (st == PMM_OK)
-		st = pmm_text_open(path, lim, NULL, fp, err);
-	if (st != PMM_OK)
-		return st;
-	struct stat sb;
-	if (fstat(fileno(*fp), &sb) == 0 && sb.st_size > 0)
-		*size = (size_t)sb.st_size;
-	setvbuf(*fp, NULL, _IONBF, 0);
-	return PMM_OK;
-}
-
-static void reader_init(struct reader *r, const char *path, const pmm_series_format *fmt,
-			pmm_error *err)
+/* A reader for path in format fmt (NULL: the defaults), with path opened
+ * through the bounded reader's checks (a regular file or a FIFO, textio.h)
+ * into *fp and r->file_size its size when fstat knows it (0 otherwise).
+ * Unbuffered: the reader reads in blocks of its own, so stdio's buffer would
+ * only add an allocation and a copy per file, which a campaign of a few
+ * hundred small logs notices. */
+static int reader_open(struct reader *r, const char *path, const pmm_series_format *fmt, FILE **fp,
+		       pmm_error *err)
 {
 	memset(r, 0, sizeof *r);
 	r->path = path;
@@ -780,6 +766,16 @@ static void reader_init(struct reader *r, const char *path, const pmm_series_for
 	if (fmt)
 		r->fmt = *fmt;
 	r->dec = r->fmt.decimal == ',' ? ',' : '.';
+	int st = pmm_text_limits_get(&r->lim, err);
+	if (st == PMM_OK)
+		st = pmm_text_open(path, &r->lim, NULL, fp, err);
+	if (st != PMM_OK)
+		return st;
+	struct stat sb;
+	if (fstat(fileno(*fp), &sb) == 0 && sb.st_size > 0)
+		r->file_size = (size_t)sb.st_size;
+	setvbuf(*fp, NULL, _IONBF, 0);
+	return PMM_OK;
 }
 
 int pmm_series_read_fmt(const char *path, const pmm_series_format *fmt,
@@ -789,16 +785,11 @@ int pmm_series_read_fmt(const char *path, const pmm_series_format *fmt,
 		return pmm_error_set(err, PMM_EINVAL, path, 0, 0, "invalid arguments");
 	*out = NULL;
 	FILE *fp;
-	pmm_text_limits lim;
-	size_t size;
-	int st = open_file(path, &fp, &lim, &size, err);
+	struct reader r;
+	int st = reader_open(&r, path, fmt, &fp, err);
 	if (st != PMM_OK)
 		return st;
-	struct reader r;
-	reader_init(&r, path, fmt, err);
-	r.lim = lim;
 	r.ncol = nnames;
-	r.file_size = size;
 	r.col = calloc(nnames ? nnames : 1, sizeof *r.col);
 	if (!r.col) {
 		fclose(fp);
@@ -849,14 +840,10 @@ int pmm_series_header_fmt(const char *path, const pmm_series_format *fmt,
 		return pmm_error_set(err, PMM_EINVAL, path, 0, 0, "invalid arguments");
 	memset(info, 0, sizeof *info);
 	FILE *fp;
-	pmm_text_limits lim;
-	size_t size;
-	int st = open_file(path, &fp, &lim, &size, err);
+	struct reader r;
+	int st = reader_open(&r, path, fmt, &fp, err);
 	if (st != PMM_OK)
 		return st;
-	struct reader r;
-	reader_init(&r, path, fmt, err);
-	r.lim = lim;
 	st = read_file(&r, fp, NULL, 0, 1);
 	fclose(fp);
 	if (st != PMM_OK) {
