@@ -74,6 +74,12 @@ void pmm_plot_table_free(pmm_plot_table *t);
  * *out to NULL and reads the table into *t (as pmm_plot_table_read). */
 int pmm_plot_table_for_figure(const char *path, pmm_plot **out, pmm_plot_table **t, pmm_error *err);
 
+/* The end of such a figure p (NULL if never made) at status st: its title
+ * when st is PMM_OK, table t freed; p handed out in *out, or freed with the
+ * error kept ("out of memory" at path for PMM_ENOMEM). Returns the status. */
+int pmm_plot_table_figure_done(const char *path, pmm_plot_table *t, pmm_plot *p, int st, const char *title,
+			       pmm_plot **out, pmm_error *err);
+
 /* The index of the column named name, or -1. */
 int pmm_plot_table_find(const pmm_plot_table *t, const char *name);
 
@@ -83,6 +89,14 @@ int pmm_plot_table_find(const pmm_plot_table *t, const char *name);
  * not a number). */
 int pmm_plot_table_numbers(pmm_plot_table *t, const char *name, const double **out,
 			   pmm_error *err);
+
+/* Several columns as numbers: *c[k].v is the column named c[k].name (as
+ * pmm_plot_table_numbers), in order, up to the first that fails. */
+typedef struct pmm_plot_column_ {
+	const char *name;
+	const double **v;
+} pmm_plot_column_;
+int pmm_plot_table_columns(pmm_plot_table *t, const pmm_plot_column_ *c, size_t n, pmm_error *err);
 
 /* The last comment before line that starts with prefix (after the '#'),
  * or NULL. */

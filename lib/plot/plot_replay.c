@@ -40,29 +40,19 @@ static int pair(pmm_plot *p, int panel, const double *x, const double *ym, const
 
 int pmm_plot_replay(const char *path, pmm_plot **out, pmm_error *err)
 {
-	if (!path || !out)
-		return pmm_error_set(err, PMM_EINVAL, path, 0, 0, "invalid arguments");
-	*out = NULL;
 	pmm_plot_table *t = NULL;
-	int st = pmm_plot_table_read(path, &t, err);
+	int st = pmm_plot_table_for_figure(path, out, &t, err);
 	if (st != PMM_OK)
 		return st;
 	const double *tt = NULL, *mx = NULL, *my = NULL, *px = NULL, *py = NULL, *d = NULL;
 	if (pmm_plot_table_find(t, "predicted x0 [m]") < 0)
 		st = pmm_error_set(err, PMM_ENOTFOUND, path, t->header_line, 0,
 				   "not a `pmm replay -o series` table: no 'predicted x0 [m]' column");
+	const pmm_plot_column_ cols[] = {{"t [s]", &tt}, {"measured x0 [m]", &mx},
+					 {"measured y0 [m]", &my}, {"predicted x0 [m]", &px},
+					 {"predicted y0 [m]", &py}, {"delta [deg]", &d}};
 	if (st == PMM_OK)
-		st = pmm_plot_table_numbers(t, "t [s]", &tt, err);
-	if (st == PMM_OK)
-		st = pmm_plot_table_numbers(t, "measured x0 [m]", &mx, err);
-	if (st == PMM_OK)
-		st = pmm_plot_table_numbers(t, "measured y0 [m]", &my, err);
-	if (st == PMM_OK)
-		st = pmm_plot_table_numbers(t, "predicted x0 [m]", &px, err);
-	if (st == PMM_OK)
-		st = pmm_plot_table_numbers(t, "predicted y0 [m]", &py, err);
-	if (st == PMM_OK)
-		st = pmm_plot_table_numbers(t, "delta [deg]", &d, err);
+		st = pmm_plot_table_columns(t, cols, sizeof cols / sizeof cols[0], err);
 	pmm_plot *p = NULL;
 	if (st == PMM_OK && !(p = pmm_plot_new(3, 2)))
 		st = PMM_ENOMEM;
@@ -106,15 +96,5 @@ int pmm_plot_replay(const char *path, pmm_plot **out, pmm_error *err)
 		if (st == PMM_OK)
 			st = pmm_plot_add_series(p, 5, "rudder", tt, d, n, PMM_PLOT_LINE, 2);
 	}
-	if (st == PMM_OK)
-		st = pmm_plot_set_title(p, "Replay: measured and predicted");
-	pmm_plot_table_free(t);
-	if (st != PMM_OK) {
-		pmm_plot_free(p);
-		if (st == PMM_ENOMEM)
-			pmm_error_set(err, st, path, 0, 0, "out of memory");
-		return st;
-	}
-	*out = p;
-	return PMM_OK;
+	return pmm_plot_table_figure_done(path, t, p, st, "Replay: measured and predicted", out, err);
 }

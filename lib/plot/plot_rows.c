@@ -36,14 +36,10 @@ int pmm_plot_rows(const char *path, pmm_plot **out, pmm_error *err)
 				   "not a `pmm fit --write-rows` file: no 'row_kind' column");
 	else if (t->nrow == 0)
 		st = pmm_error_set(err, PMM_EDATA, path, t->header_line, 0, "no rows: nothing to plot");
+	const pmm_plot_column_ cols[] = {
+		{"fitted", &fitted}, {"residual", &resid}, {"leverage", &lev}, {"studentized_residual", &stud}};
 	if (st == PMM_OK)
-		st = pmm_plot_table_numbers(t, "fitted", &fitted, err);
-	if (st == PMM_OK)
-		st = pmm_plot_table_numbers(t, "residual", &resid, err);
-	if (st == PMM_OK)
-		st = pmm_plot_table_numbers(t, "leverage", &lev, err);
-	if (st == PMM_OK)
-		st = pmm_plot_table_numbers(t, "studentized_residual", &stud, err);
+		st = pmm_plot_table_columns(t, cols, sizeof cols / sizeof cols[0], err);
 	pmm_plot *p = NULL;
 	double *xs = NULL, *ys = NULL;
 	if (st == PMM_OK && (!(p = pmm_plot_new(1, 2)) || !(xs = malloc(t->nrow * sizeof *xs)) ||
@@ -63,15 +59,7 @@ int pmm_plot_rows(const char *path, pmm_plot **out, pmm_error *err)
 		for (size_t kind = 0; kind < NKIND && st == PMM_OK; kind++)
 			st = add_kind(p, k, t, ck, k ? lev : fitted, k ? stud : resid, kind, xs, ys);
 	}
-	if (st == PMM_OK)
-		st = pmm_plot_set_title(p, "Rows of the fit: residuals");
 	free(xs);
 	free(ys);
-	pmm_plot_table_free(t);
-	if (st != PMM_OK) {
-		pmm_plot_free(p);
-		return st;
-	}
-	*out = p;
-	return PMM_OK;
+	return pmm_plot_table_figure_done(path, t, p, st, "Rows of the fit: residuals", out, err);
 }

@@ -84,12 +84,9 @@ int pmm_plot_sensitivity(const char *path, pmm_plot **out, pmm_error *err)
 	if (cp < 0 || cv < 0)
 		st = pmm_error_set(err, PMM_ENOTFOUND, path, t->header_line, 0,
 				   "not a `pmm sensitivity -f csv` table: no 'parameter' or 'value' column");
+	const pmm_plot_column_ cols[] = {{"h/T", &h}, {"x'G", &xg}, {measures[0], &y[0]}, {measures[1], &y[1]}};
 	if (st == PMM_OK)
-		st = pmm_plot_table_numbers(t, "h/T", &h, err);
-	if (st == PMM_OK)
-		st = pmm_plot_table_numbers(t, "x'G", &xg, err);
-	for (int k = 0; k < 2 && st == PMM_OK; k++)
-		st = pmm_plot_table_numbers(t, measures[k], &y[k], err);
+		st = pmm_plot_table_columns(t, cols, sizeof cols / sizeof cols[0], err);
 	pmm_plot *p = NULL;
 	if (st == PMM_OK && !(p = pmm_plot_new(2, 3)))
 		st = PMM_ENOMEM;
@@ -107,15 +104,6 @@ int pmm_plot_sensitivity(const char *path, pmm_plot **out, pmm_error *err)
 			for (size_t d = 0; d < nd && st == PMM_OK; d++)
 				st = add_panel_series(p, t, cp, cv, h, xg, y[r], dep[d], c, panel, (int)d);
 		}
-	if (st == PMM_OK)
-		st = pmm_plot_set_title(p, "Sensitivity of the manoeuvres to what was not measured");
-	pmm_plot_table_free(t);
-	if (st != PMM_OK) {
-		pmm_plot_free(p);
-		if (st == PMM_ENOMEM)
-			pmm_error_set(err, st, path, 0, 0, "out of memory");
-		return st;
-	}
-	*out = p;
-	return PMM_OK;
+	return pmm_plot_table_figure_done(path, t, p, st, "Sensitivity of the manoeuvres to what was not measured",
+					  out, err);
 }

@@ -302,3 +302,27 @@ int pmm_plot_table_for_figure(const char *path, pmm_plot **out, pmm_plot_table *
 	*out = NULL;
 	return pmm_plot_table_read(path, t, err);
 }
+
+int pmm_plot_table_columns(pmm_plot_table *t, const pmm_plot_column_ *c, size_t n, pmm_error *err)
+{
+	int st = PMM_OK;
+	for (size_t k = 0; st == PMM_OK && k < n; k++)
+		st = pmm_plot_table_numbers(t, c[k].name, c[k].v, err);
+	return st;
+}
+
+int pmm_plot_table_figure_done(const char *path, pmm_plot_table *t, pmm_plot *p, int st, const char *title,
+			       pmm_plot **out, pmm_error *err)
+{
+	if (st == PMM_OK)
+		st = pmm_plot_set_title(p, title);
+	pmm_plot_table_free(t);
+	if (st != PMM_OK) {
+		pmm_plot_free(p);
+		if (st == PMM_ENOMEM)
+			pmm_error_set(err, st, path, 0, 0, "out of memory");
+		return st;
+	}
+	*out = p;
+	return PMM_OK;
+}
