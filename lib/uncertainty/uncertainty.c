@@ -134,6 +134,20 @@ int unc_ws_new(const unc_eng *E, unc_ws **out)
 	return PMM_OK;
 }
 
+int unc_job_ws_new(void *user, void **ws)
+{
+	const unc_eng *const *E = user;
+	unc_ws *w;
+	int st = unc_ws_new(*E, &w);
+	*ws = st == PMM_OK ? w : NULL;
+	return st;
+}
+
+void unc_job_ws_free(void *ws)
+{
+	unc_ws_free(ws);
+}
+
 void unc_ws_free(unc_ws *w)
 {
 	if (!w)
@@ -202,20 +216,7 @@ typedef struct lin_ctx {
 	double **dcomp;    /* per input: nrun x PMM_UNC_NCOMP half differences */
 	int *status;
 } lin_ctx;
-
-static int lin_ws_new(void *user, void **ws)
-{
-	const lin_ctx *L = user;
-	unc_ws *w;
-	int st = unc_ws_new(L->E, &w);
-	*ws = st == PMM_OK ? w : NULL;
-	return st;
-}
-
-static void lin_ws_free(void *ws)
-{
-	unc_ws_free(ws);
-}
+_Static_assert(offsetof(lin_ctx, E) == 0, "unc_job_ws_new reads the engine first");
 
 /* One task: both signs, errors into *err (NULL in the threads). */
 static int lin_one(const lin_ctx *L, unc_ws *w, size_t t, pmm_error *err)
@@ -269,7 +270,7 @@ static int lin_task_fn(void *user, void *ws, size_t t)
 static int linear(const unc_eng *E, const pmm_unc_opts *o, lin_ctx *L, size_t ntask, pmm_error *err)
 {
 	pmm_parallel_job job = {.n = ntask, .chunk = 1, .nthreads = o->nthreads, .fn = lin_task_fn,
-				.user = L, .ws_new = lin_ws_new, .ws_free = lin_ws_free};
+				.user = L, .ws_new = unc_job_ws_new, .ws_free = unc_job_ws_free};
 	int st = pmm_parallel_run(&job, NULL);
 	if (st != PMM_OK)
 		return pmm_error_set(err, st, NULL, 0, 0, "the linear propagation could not run (%s)",

@@ -13,20 +13,6 @@
 
 /* ---- the Monte Carlo method ---- */
 
-static int mc_ws_new(void *user, void **ws)
-{
-	const mc_ctx *M = user;
-	unc_ws *w;
-	int st = unc_ws_new(M->E, &w);
-	*ws = st == PMM_OK ? w : NULL;
-	return st;
-}
-
-static void mc_ws_free(void *ws)
-{
-	unc_ws_free(ws);
-}
-
 /* The errors of draw i: every stated input common to all runs. */
 static void draw_errors(const unc_eng *E, uint64_t seed, uint64_t i, double *e)
 {
@@ -86,7 +72,7 @@ int unc_monte_carlo(const unc_eng *E, const pmm_unc_opts *o, mc_ctx *M, pmm_unc_
 		       pmm_error *err)
 {
 	pmm_parallel_job job = {.n = o->ndraws, .chunk = 4, .nthreads = o->nthreads, .fn = mc_task_fn,
-				.user = M, .ws_new = mc_ws_new, .ws_free = mc_ws_free,
+				.user = M, .ws_new = unc_job_ws_new, .ws_free = unc_job_ws_free,
 				.progress = o->progress, .puser = o->user};
 	int st = pmm_parallel_run(&job, NULL);
 	if (st == PMM_EFAILED && o->progress)

@@ -5,6 +5,8 @@
 
 #include <pmm/uncertainty.h>
 
+#include <stddef.h>
+
 #pragma GCC visibility push(hidden)
 
 /* A condition's coefficients: the chosen ones (pmm_campaign_fit_ncoef's
@@ -40,6 +42,11 @@ typedef struct unc_ws {
 
 int unc_ws_new(const unc_eng *E, unc_ws **out);
 void unc_ws_free(unc_ws *w);
+/* The threaded loops' workspace callbacks (pmm_parallel_job's
+ * ws_new, ws_free): user is a context whose first member is the engine
+ * (const unc_eng *E, as lin_ctx and mc_ctx). */
+int unc_job_ws_new(void *user, void **ws);
+void unc_job_ws_free(void *ws);
 int unc_eval(const unc_eng *E, unc_ws *w, const double *e, const double *erun, long only_run,
 	     double *b, pmm_error *err);
 /* Puts the nominal results and rows back for the runs an evaluation of
@@ -55,6 +62,7 @@ typedef struct mc_ctx {
 	double *values;        /* ndraws x nall */
 	int *status;
 } mc_ctx;
+_Static_assert(offsetof(mc_ctx, E) == 0, "unc_job_ws_new reads the engine first");
 
 /* Runs o->ndraws draws into M->values; counts the failed ones in R
  * (n_failed, first_failure) and sets R->ndraws. */
