@@ -282,19 +282,22 @@ int pmm_quality_steady_mode(const pmm_campaign *c, const pmm_run *r, const pmm_s
 					     "%.4g deg/s, r' %.4g > %g)", amp / DEG,
 					     amp * L / U, STEADY_RATE_TOL);
 	}
-	if (ch[PMM_CH_RUDDER] && !mode_identifies(r->mode, PMM_F_D)) {
-		double d = logged(pmm_window_stats(t, ch[PMM_CH_RUDDER], i0, i1).mean, PMM_CH_RUDDER, p);
-		if (fabs(d) > STEADY_ANGLE_TOL)
-			return contradiction(r, err, "its logged rudder angle is %.4g deg on average "
-					     "(more than %g deg): its fit has no rudder term and would ignore "
-					     "it (a static drift and rudder run is mode G)", d / DEG, STEADY_ANGLE_TOL / DEG);
-	}
-	if (ch[PMM_CH_YAW] && !mode_identifies(r->mode, PMM_F_V)) {
-		double b = logged(pmm_window_stats(t, ch[PMM_CH_YAW], i0, i1).mean, PMM_CH_YAW, p);
-		if (fabs(b) > STEADY_ANGLE_TOL)
-			return contradiction(r, err, "its logged yaw angle gives a drift angle of %.4g deg "
-					     "(more than %g deg): its fit has no drift term and would ignore "
-					     "it (a static drift and rudder run is mode G)", b / DEG, STEADY_ANGLE_TOL / DEG);
+	/* an angle the mode's fit has no term for: the rudder, the drift (yaw) */
+	static const struct {
+		int ch, factor;
+		const char *what, *after, *term;
+	} angles[] = {{PMM_CH_RUDDER, PMM_F_D, "rudder angle is", " on average", "rudder"},
+		      {PMM_CH_YAW, PMM_F_V, "yaw angle gives a drift angle of", "", "drift"}};
+	for (size_t k = 0; k < sizeof angles / sizeof angles[0]; k++) {
+		const int id = angles[k].ch;
+		if (!ch[id] || mode_identifies(r->mode, angles[k].factor))
+			continue;
+		double angle = logged(pmm_window_stats(t, ch[id], i0, i1).mean, id, p);
+		if (fabs(angle) > STEADY_ANGLE_TOL)
+			return contradiction(r, err, "its logged %s %.4g deg%s (more than %g deg): its fit has no %s "
+					     "term and would ignore it (a static drift and rudder run is mode G)",
+					     angles[k].what, angle / DEG, angles[k].after, STEADY_ANGLE_TOL / DEG,
+					     angles[k].term);
 	}
 	return PMM_OK;
 }
