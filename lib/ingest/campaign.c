@@ -863,6 +863,24 @@ static const char run_keys[] =
 	"decimal, encoding, zero_window, zero, input, X, Y, N, X', Y', N', sd_X, sd_Y, sd_N, sd_X', sd_Y', "
 	"sd_N', samples";
 
+/* Room for one more of n elements of size bytes in arr (*cap allocated;
+ * first: the first capacity, doubled after): arr, moved if it grew, or
+ * NULL with the out-of-memory error set (arr is kept). */
+static void *grow(struct parse *p, void *arr, size_t n, size_t *cap, size_t size, size_t first)
+{
+	if (n < *cap)
+		return arr;
+	size_t c = *cap ? 2 * *cap : first;
+	void *a = realloc(arr, c * size);
+	if (!a) {
+		pmm_error_set(p->err, PMM_ENOMEM, p->path, p->line, 0, "out of memory");
+		p->status = PMM_ENOMEM;
+		return NULL;
+	}
+	*cap = c;
+	return a;
+}
+
 static pmm_run *new_run(struct parse *p, const char *id)
 {
 	pmm_campaign *c = p->c;
@@ -874,17 +892,10 @@ static pmm_run *new_run(struct parse *p, const char *id)
 			p->status = PMM_EDATA;
 			return NULL;
 		}
-	if (c->nrun == p->run_cap) {
-		size_t cap = p->run_cap ? 2 * p->run_cap : 32;
-		pmm_run *r = realloc(c->run, cap * sizeof *r);
-		if (!r) {
-			pmm_error_set(p->err, PMM_ENOMEM, p->path, p->line, 0, "out of memory");
-			p->status = PMM_ENOMEM;
-			return NULL;
-		}
-		c->run = r;
-		p->run_cap = cap;
-	}
+	pmm_run *runs = grow(p, c->run, c->nrun, &p->run_cap, sizeof *runs, 32);
+	if (!runs)
+		return NULL;
+	c->run = runs;
 	pmm_run *r = &c->run[c->nrun++];
 	memset(r, 0, sizeof *r);
 	snprintf(r->id, sizeof r->id, "%s", id);
@@ -953,17 +964,10 @@ static pmm_test_condition *new_condition(struct parse *p, const char *name)
 		p->status = PMM_EPARSE;
 		return NULL;
 	}
-	if (c->ncond == p->cond_cap) {
-		size_t cap = p->cond_cap ? 2 * p->cond_cap : 8;
-		pmm_test_condition *t = realloc(c->cond, cap * sizeof *t);
-		if (!t) {
-			pmm_error_set(p->err, PMM_ENOMEM, p->path, p->line, 0, "out of memory");
-			p->status = PMM_ENOMEM;
-			return NULL;
-		}
-		c->cond = t;
-		p->cond_cap = cap;
-	}
+	pmm_test_condition *conds = grow(p, c->cond, c->ncond, &p->cond_cap, sizeof *conds, 8);
+	if (!conds)
+		return NULL;
+	c->cond = conds;
 	pmm_test_condition *t = &c->cond[c->ncond++];
 	*t = (pmm_test_condition){.h_T = NAN, .speed = NAN, .propeller_rate = NAN, .line = p->section_line};
 	snprintf(t->name, sizeof t->name, "%s", name);
