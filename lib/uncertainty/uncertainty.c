@@ -308,7 +308,10 @@ static void eng_free(unc_eng *E)
 	free(E->nc);
 	if (E->cinfo)
 		for (size_t k = 0; k < E->ncond; k++)
+{
 			free(E->cinfo[k].keep);
+			free(E->cinfo[k].kept);
+		}
 	free(E->cinfo);
 }
 
@@ -338,7 +341,8 @@ static int eng_init(unc_eng *E, const pmm_campaign *c, const pmm_unc_spec *sp,
 		E->nall += E->nc[k];
 		unc_cond *C = &E->cinfo[k];
 		C->keep = malloc((E->nc[k] + 1) * sizeof *C->keep);
-		if (!C->keep)
+		C->kept = malloc((E->nc[k] + 1) * sizeof *C->kept);
+		if (!C->keep || !C->kept)
 			return pmm_error_set(err, PMM_ENOMEM, NULL, 0, 0, "out of memory");
 		const pmm_fit_condition *fc = &fit->cond[k];
 		size_t q = 0;
@@ -349,9 +353,11 @@ static int eng_init(unc_eng *E, const pmm_campaign *c, const pmm_unc_spec *sp,
 				for (size_t j = 0, idx = 0; j < fs->design->p; j++) {
 					if (!fs->chosen[j])
 						continue;
-					if (!r->coef[idx].aliased)
+					const pmm_regress_coef *rc = &r->coef[idx++];
+					if (!rc->aliased) {
+						C->kept[C->nkeep] = (unc_coef){e, fs, j, rc};
 						C->keep[C->nkeep++] = q;
-					idx++;
+					}
 					q++;
 				}
 			}
@@ -415,60 +421,50 @@ static int assemble(const unc_eng *E, const lin_ctx *L, const lin_task *task, si
 	R->ncond = E->ncond;
 	for (size_t k = 0; k < E->ncond; k++) {
 		const unc_cond *C = &E->cinfo[k];
-		const pmm_fit_condition *fc = &fit->cond[k];
 		R->cond_first[k] = R->ncoef;
 		R->cond_n[k] = C->nkeep;
-		/* the chosen coefficients of the condition, in order */
-		size_t q = 0;
-		for (int e = 0; e < 3; e++)
-			for (int s = 0; s < fc->nstage[e]; s++) {
-				const pmm_fit_stage *fs = &fc->stage[e][s];
-				const pmm_regress_result *r = pmm_campaign_fit_stage_result(fs);
-				for (size_t j = 0, idx = 0; j < fs->design->p; j++) {
-					if (!fs->chosen[j])
-						continue;
-					const pmm_regress_coef *rc = &r->coef[idx++];
-					size_t qq = q++;
-					if (rc->aliased)
-						continue;
-					pmm_unc_coef *u = &R->coef[R->ncoef++];
-					u->cond = k;
-					u->eq = e;
-					snprintf(u->stage, sizeof u->stage, "%s", fs->name);
-					u->term = fs->design->term[j];
-					u->value = rc->value;
-					u->fit_se = rc->se;
-					double bias2 = 0, run2 = 0;
-					for (int src = 0; src < PMM_UNC_COUNT; src++) {
-						const pmm_unc_input *in = &E->sp->in[src];
-						if (!in->set || !(in->u > 0))
-							continue;
-						double v2 = 0;
-						if (!in->per_run) {
-							double d = L->dall[src][E->first[k] + qq];
-							v2 = d * d;
-							bias2 += v2;
-						} else {
-							for (size_t t = 0; t < ntask; t++)
-								if (task[t].src == src && E->cond_of[task[t].run] == k) {
-									double d = L->drun[t][qq];
-									v2 += d * d;
-								}
-							run2 += v2;
+		/* the estimable coefficients of the condition, in order */
+		for (size_t a = 0; a < C->nkeep; a++) {
+			const unc_coef *ch = &C->kept[a];
+			const pmm_regress_coef *rc = ch->rc;
+			const size_t qq = C->keep[a];
+			pmm_unc_coef *u = &R->coef[R->ncoef++];
+			u->cond = k;
+			u->eq = ch->eq;
+			snprintf(u->stage, sizeof u->stage, "%s", ch->stage->name);
+			u->term = ch->stage->design->term[ch->j];
+			u->value = rc->value;
+			u->fit_se = rc->se;
+			double bias2 = 0, run2 = 0;
+			for (int src = 0; src < PMM_UNC_COUNT; src++) {
+				const pmm_unc_input *in = &E->sp->in[src];
+				if (!in->set || !(in->u > 0))
+					continue;
+				double v2 = 0;
+				if (!in->per_run) {
+					double d = L->dall[src][E->first[k] + qq];
+					v2 = d * d;
+					bias2 += v2;
+				} else {
+					for (size_t t = 0; t < ntask; t++)
+						if (task[t].src == src && E->cond_of[task[t].run] == k) {
+							double d = L->drun[t][qq];
+							v2 += d * d;
 						}
-						u->contrib[src] = sqrt(v2);
-					}
-					u->bias = sqrt(bias2);
-					u->per_run = sqrt(run2);
-					u->precision = sqrt(fmax(P[k][qq * E->nc[k] + qq], 0));
-					u->u = sqrt(bias2 + u->precision * u->precision);
-					u->U = R->k * u->u;
-					u->mc.name = u->mc.unit = "";
-					u->mc.nominal = u->value;
-					if (ndraws)
-						pmm_mc_summarise(values + E->first[k] + qq, ndraws, E->nall, work, &u->mc);
+					run2 += v2;
 				}
+				u->contrib[src] = sqrt(v2);
 			}
+			u->bias = sqrt(bias2);
+			u->per_run = sqrt(run2);
+			u->precision = sqrt(fmax(P[k][qq * E->nc[k] + qq], 0));
+			u->u = sqrt(bias2 + u->precision * u->precision);
+			u->U = R->k * u->u;
+			u->mc.name = u->mc.unit = "";
+			u->mc.nominal = u->value;
+			if (ndraws)
+				pmm_mc_summarise(values + E->first[k] + qq, ndraws, E->nall, work, &u->mc);
+		}
 		/* the combined covariance: bias inputs' outer products plus P */
 		size_t n = C->nkeep;
 		if (n == 0)

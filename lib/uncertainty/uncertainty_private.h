@@ -9,11 +9,22 @@
 
 #pragma GCC visibility push(hidden)
 
+/* An estimable coefficient of a condition: its equation, stage, column of
+ * the stage's design and its value in the stage's fit. */
+typedef struct unc_coef {
+	int eq;
+	const pmm_fit_stage *stage;
+	size_t j;
+	const pmm_regress_coef *rc;
+} unc_coef;
+
 /* A condition's coefficients: the chosen ones (pmm_campaign_fit_ncoef's
- * order), of which keep[0..nkeep) are estimable (pmm_mc_source_coef's). */
+ * order), of which keep[0..nkeep) are estimable (pmm_mc_source_coef's),
+ * kept[a] the coefficient keep[a]. */
 typedef struct unc_cond {
 	size_t nkeep;
 	size_t *keep;
+	unc_coef *kept;
 } unc_cond;
 
 typedef struct unc_eng {
