@@ -3,6 +3,7 @@
  * ends in libcsv's row callback, where the collected fields are handed on.
  * A UTF-8 byte-order mark at the start of the file is skipped. */
 #include "csvtext.h"
+#include "grow.h"
 #include "textio.h"
 
 #include <csv.h>
@@ -25,16 +26,12 @@ static void on_field(void *s, size_t len, void *data)
 	struct rows *r = data;
 	if (r->status != PMM_OK)
 		return;
-	if (r->n == r->cap) {
-		size_t cap = r->cap ? 2 * r->cap : 16;
-		char **f = realloc(r->field, cap * sizeof *f);
-		if (!f) {
-			r->status = PMM_ENOMEM;
-			return;
-		}
-		r->field = f;
-		r->cap = cap;
+	char **f = pmm_grow(r->field, r->n, &r->cap, sizeof *f, 16);
+	if (!f) {
+		r->status = PMM_ENOMEM;
+		return;
 	}
+	r->field = f;
 	const char *p = s ? s : "";
 	if (!s)
 		len = 0;

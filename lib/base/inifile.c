@@ -6,6 +6,7 @@
  * and records sections; the handler trampoline records the keys of the
  * current section. Keys are only compared within a section because a
  * section may be given once. */
+#include "grow.h"
 #include "inifile.h"
 #include "textio.h"
 
@@ -62,16 +63,12 @@ static const struct seen *seen_add(struct pmm_ini_state *s, struct seen_list *l,
 	for (size_t i = 0; i < l->n; i++)
 		if (strlen(l->v[i].name) == len && !memcmp(l->v[i].name, name, len))
 			return &l->v[i];
-	if (l->n == l->cap) {
-		size_t cap = l->cap ? 2 * l->cap : 16;
-		struct seen *v = realloc(l->v, cap * sizeof *v);
-		if (!v) {
-			s->status = pmm_error_set(s->err, PMM_ENOMEM, NULL, line, 0, "out of memory");
-			return NULL;
-		}
-		l->v = v;
-		l->cap = cap;
+	struct seen *v = pmm_grow(l->v, l->n, &l->cap, sizeof *v, 16);
+	if (!v) {
+		s->status = pmm_error_set(s->err, PMM_ENOMEM, NULL, line, 0, "out of memory");
+		return NULL;
 	}
+	l->v = v;
 	char *d = malloc(len + 1);
 	if (!d) {
 		s->status = pmm_error_set(s->err, PMM_ENOMEM, NULL, line, 0, "out of memory");

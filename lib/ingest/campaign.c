@@ -8,6 +8,7 @@
  * drift angle ends up in a fitted derivative. */
 #include "cfgvalue.h"
 #include "csvtext.h"
+#include "grow.h"
 #include "inifile.h"
 #include "textio.h"
 #include "namematch.h"
@@ -863,21 +864,15 @@ static const char run_keys[] =
 	"decimal, encoding, zero_window, zero, input, X, Y, N, X', Y', N', sd_X, sd_Y, sd_N, sd_X', sd_Y', "
 	"sd_N', samples";
 
-/* Room for one more of n elements of size bytes in arr (*cap allocated;
- * first: the first capacity, doubled after): arr, moved if it grew, or
- * NULL with the out-of-memory error set (arr is kept). */
+/* Room for one more of n elements in arr (pmm_grow), or NULL with the
+ * out-of-memory error set (arr is kept). */
 static void *grow(struct parse *p, void *arr, size_t n, size_t *cap, size_t size, size_t first)
 {
-	if (n < *cap)
-		return arr;
-	size_t c = *cap ? 2 * *cap : first;
-	void *a = realloc(arr, c * size);
+	void *a = pmm_grow(arr, n, cap, size, first);
 	if (!a) {
 		pmm_error_set(p->err, PMM_ENOMEM, p->path, p->line, 0, "out of memory");
 		p->status = PMM_ENOMEM;
-		return NULL;
 	}
-	*cap = c;
 	return a;
 }
 

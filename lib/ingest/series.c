@@ -7,6 +7,7 @@
  * in blocks, so memory is the columns kept plus one block. */
 #include <pmm/series.h>
 
+#include "grow.h"
 #include "textio.h"
 
 #include <csv.h>
@@ -91,16 +92,12 @@ static int strlist_add(struct strlist *l, char *s)
 {
 	if (!s)
 		return PMM_ENOMEM;
-	if (l->n == l->cap) {
-		size_t cap = l->cap ? 2 * l->cap : 16;
-		char **v = realloc(l->v, cap * sizeof *v);
-		if (!v) {
-			free(s);
-			return PMM_ENOMEM;
-		}
-		l->v = v;
-		l->cap = cap;
+	char **v = pmm_grow(l->v, l->n, &l->cap, sizeof *v, 16);
+	if (!v) {
+		free(s);
+		return PMM_ENOMEM;
 	}
+	l->v = v;
 	l->v[l->n++] = s;
 	return PMM_OK;
 }

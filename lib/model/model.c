@@ -5,6 +5,7 @@
  * warnings. Files are lib/model_io.c, evaluation lib/model_eval.c. */
 #include <pmm/model.h>
 
+#include "grow.h"
 #include "names.h"
 
 #include <math.h>
@@ -154,14 +155,10 @@ int pmm_model_find(const pmm_model *m, double h_T, double Fn, int regime,
 
 static int grow_conditions(pmm_model *m)
 {
-	if (m->ncond < m->capcond)
-		return PMM_OK;
-	size_t cap = m->capcond ? 2 * m->capcond : 4;
-	pmm_condition *p = realloc(m->cond, cap * sizeof *p);
+	pmm_condition *p = pmm_grow(m->cond, m->ncond, &m->capcond, sizeof *p, 4);
 	if (!p)
 		return PMM_ENOMEM;
 	m->cond = p;
-	m->capcond = cap;
 	return PMM_OK;
 }
 
@@ -261,14 +258,10 @@ static long coef_index(const pmm_condition *c, int eq, const pmm_term *t)
 
 static int grow_coefs(pmm_condition *c, int eq)
 {
-	if (c->ncoef[eq] < c->cap_[eq])
-		return PMM_OK;
-	size_t cap = c->cap_[eq] ? 2 * c->cap_[eq] : 16;
-	pmm_coef *p = realloc(c->coef[eq], cap * sizeof *p);
+	pmm_coef *p = pmm_grow(c->coef[eq], c->ncoef[eq], &c->cap_[eq], sizeof *p, 16);
 	if (!p)
 		return PMM_ENOMEM;
 	c->coef[eq] = p;
-	c->cap_[eq] = cap;
 	return PMM_OK;
 }
 

@@ -9,6 +9,7 @@
  * failure names file, line, the CSV field (as column) and what was expected. */
 #include <pmm/model.h>
 
+#include "grow.h"
 #include "textio.h"
 
 #include <csv.h>
@@ -459,16 +460,12 @@ static void on_field(void *data, size_t len, void *ctx)
 	reader *r = ctx;
 	if (r->status)
 		return;
-	if (r->nfield == r->capfield) {
-		size_t cap = r->capfield ? 2 * r->capfield : 16;
-		char **p = realloc(r->field, cap * sizeof *p);
-		if (!p) {
-			fail(r, PMM_ENOMEM, -1, "out of memory");
-			return;
-		}
-		r->field = p;
-		r->capfield = cap;
+	char **p = pmm_grow(r->field, r->nfield, &r->capfield, sizeof *p, 16);
+	if (!p) {
+		fail(r, PMM_ENOMEM, -1, "out of memory");
+		return;
 	}
+	r->field = p;
 	char *copy = malloc(len + 1);
 	if (!copy) {
 		fail(r, PMM_ENOMEM, -1, "out of memory");

@@ -4,6 +4,7 @@
  * (PLplot exits the process on some bad arguments); the drawing itself is
  * plot_render.c. Also: output formats by file extension and the PLplot
  * device chosen for each among those installed. */
+#include "grow.h"
 #include "plot_private.h"
 
 #include <math.h>
@@ -155,14 +156,10 @@ int pmm_plot_add_series(pmm_plot *p, int panel, const char *label, const double 
 	    (draw & ~(PMM_PLOT_LINE_MARKERS | PMM_PLOT_THIN)) || style < 0)
 		return PMM_EINVAL;
 	struct pmm_plot_panel *pn = &p->panel[panel];
-	if (pn->ns == pn->cap) {
-		size_t cap = pn->cap ? 2 * pn->cap : 8;
-		struct pmm_plot_series *s = realloc(pn->s, cap * sizeof *s);
-		if (!s)
-			return PMM_ENOMEM;
-		pn->s = s;
-		pn->cap = cap;
-	}
+	struct pmm_plot_series *grown = pmm_grow(pn->s, pn->ns, &pn->cap, sizeof *grown, 8);
+	if (!grown)
+		return PMM_ENOMEM;
+	pn->s = grown;
 	struct pmm_plot_series s = {dup_or_null(label), draw, style % PMM_PLOT_STYLES, n,
 				    copy_values(x, n), copy_values(y, n)};
 	if (!s.x || !s.y || (label && *label && !s.label)) {

@@ -7,6 +7,7 @@
  * r' the steady rudder angle (and speed, drift) solved from the equations of
  * motion with zero accelerations, Newton with continuation in r'; that curve
  * goes through the unstable branch, so its folds give the loop exactly. */
+#include "grow.h"
 #include "sim_private.h"
 
 #include <math.h>
@@ -17,14 +18,10 @@
 
 static int add_point(pmm_sim_result *r, const pmm_sim_spiral_point *p)
 {
-	if (r->nspiral == r->cap_spiral_) {
-		size_t nc = r->cap_spiral_ ? 2 * r->cap_spiral_ : 64;
-		void *q = realloc(r->spiral, nc * sizeof *r->spiral);
-		if (!q)
-			return sim_fail(r, PMM_ENOMEM, "out of memory for the spiral");
-		r->spiral = q;
-		r->cap_spiral_ = nc;
-	}
+	pmm_sim_spiral_point *q = pmm_grow(r->spiral, r->nspiral, &r->cap_spiral_, sizeof *q, 64);
+	if (!q)
+		return sim_fail(r, PMM_ENOMEM, "out of memory for the spiral");
+	r->spiral = q;
 	r->spiral[r->nspiral++] = *p;
 	return PMM_OK;
 }

@@ -6,6 +6,7 @@
 #include <pmm/trials.h>
 
 #include "csvtext.h"
+#include "grow.h"
 
 #include <errno.h>
 #include <math.h>
@@ -151,14 +152,10 @@ static int on_row(void *user, long line, char **f, size_t n)
 	if ((int)n <= maxcol)
 		return pmm_error_set(rd->err, PMM_EPARSE, rd->path, line, (long)n,
 				     "%zu fields, the header has more", n);
-	if (rd->t->n == rd->cap) {
-		size_t nc = rd->cap ? 2 * rd->cap : 16;
-		pmm_trial *p = realloc(rd->t->row, nc * sizeof *p);
-		if (!p)
-			return pmm_error_set(rd->err, PMM_ENOMEM, rd->path, line, 0, "out of memory");
-		rd->t->row = p;
-		rd->cap = nc;
-	}
+	pmm_trial *p = pmm_grow(rd->t->row, rd->t->n, &rd->cap, sizeof *p, 16);
+	if (!p)
+		return pmm_error_set(rd->err, PMM_ENOMEM, rd->path, line, 0, "out of memory");
+	rd->t->row = p;
 	pmm_trial *t = &rd->t->row[rd->t->n];
 	memset(t, 0, sizeof *t);
 	t->line = line;

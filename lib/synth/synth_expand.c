@@ -8,6 +8,8 @@
 #include <pmm/mode.h>
 #include <pmm/synth.h>
 
+#include "grow.h"
+
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -102,14 +104,10 @@ static void amplitudes(const pmm_synth_grid *g, const double a[3], double L, pmm
 
 static int push(struct expansion *e, const pmm_synth_planned *r)
 {
-	if (e->n == e->cap) {
-		size_t cap = e->cap ? 2 * e->cap : 64;
-		pmm_synth_planned *p = realloc(e->run, cap * sizeof *p);
-		if (!p)
-			return PMM_ENOMEM;
-		e->run = p;
-		e->cap = cap;
-	}
+	pmm_synth_planned *p = pmm_grow(e->run, e->n, &e->cap, sizeof *p, 64);
+	if (!p)
+		return PMM_ENOMEM;
+	e->run = p;
 	e->run[e->n++] = *r;
 	return PMM_OK;
 }
