@@ -4,6 +4,7 @@
  * within every step), events located on their crossing by Illinois regula
  * falsi on exact re-steps from the start of the step that crossed, the
  * divergence checks after every step, and the time-history recording. */
+#include "grow.h"
 #include "sim_private.h"
 
 #include <gsl/gsl_errno.h>
@@ -128,24 +129,13 @@ void sim_run_sample(const sim_run *R, pmm_sim_sample *s)
 	s->rp = y[S_R] * e->L / fmax(s->U, e->u_floor);
 }
 
-static int grow(void **p, size_t *cap, size_t n, size_t size)
-{
-	if (n < *cap)
-		return PMM_OK;
-	size_t nc = *cap ? 2 * *cap : 256;
-	void *q = realloc(*p, nc * size);
-	if (!q)
-		return PMM_ENOMEM;
-	*p = q;
-	*cap = nc;
-	return PMM_OK;
-}
-
 static int record(sim_run *R)
 {
 	pmm_sim_result *r = R->res;
-	if (grow((void **)&r->sample, &r->cap_sample_, r->nsample, sizeof *r->sample))
+	pmm_sim_sample *s = pmm_grow(r->sample, r->nsample, &r->cap_sample_, sizeof *s, 256);
+	if (!s)
 		return sim_fail(r, PMM_ENOMEM, "out of memory for the time history");
+	r->sample = s;
 	sim_run_sample(R, &r->sample[r->nsample++]);
 	return PMM_OK;
 }
@@ -153,8 +143,10 @@ static int record(sim_run *R)
 int sim_run_mark(sim_run *R, int kind)
 {
 	pmm_sim_result *r = R->res;
-	if (grow((void **)&r->event, &r->cap_event_, r->nevent, sizeof *r->event))
+	pmm_sim_event *e = pmm_grow(r->event, r->nevent, &r->cap_event_, sizeof *e, 256);
+	if (!e)
 		return sim_fail(r, PMM_ENOMEM, "out of memory for the events");
+	r->event = e;
 	pmm_sim_event *ev = &r->event[r->nevent++];
 	ev->kind = kind;
 	sim_run_sample(R, &ev->at);
