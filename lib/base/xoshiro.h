@@ -5,6 +5,7 @@
 #ifndef PMM_XOSHIRO_H
 #define PMM_XOSHIRO_H
 
+#include <math.h>
 #include <stdint.h>
 
 static inline uint64_t pmm_splitmix64(uint64_t *x)
@@ -31,6 +32,29 @@ static inline uint64_t pmm_xoshiro_next(uint64_t s[4])
 	s[2] ^= t;
 	s[3] = pmm_rotl64(s[3], 45);
 	return out;
+}
+
+/* A standard normal deviate by Marsaglia's polar method (log and sqrt only,
+ * no sin/cos) from state s, sym mapping an output of xoshiro256** into
+ * (-1, 1) (each stream keeps its own mapping). The deviates come in pairs:
+ * the second waits in *spare while *have_spare. */
+static inline double pmm_xoshiro_polar(uint64_t s[4], double (*sym)(uint64_t), int *have_spare,
+				       double *spare)
+{
+	if (*have_spare) {
+		*have_spare = 0;
+		return *spare;
+	}
+	double u, v, q;
+	do {
+		u = sym(pmm_xoshiro_next(s));
+		v = sym(pmm_xoshiro_next(s));
+		q = u * u + v * v;
+	} while (q >= 1.0 || q == 0.0);
+	double f = sqrt(-2.0 * log(q) / q);
+	*spare = v * f;
+	*have_spare = 1;
+	return u * f;
 }
 
 #endif

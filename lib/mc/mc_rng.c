@@ -40,20 +40,13 @@ uint64_t pmm_mc_rng_below(pmm_mc_rng *r, uint64_t n)
 	return x % n;
 }
 
+/* An output as 2 U - 1, U = pmm_mc_rng_uniform's mapping of it. */
+static double symmetric(uint64_t x)
+{
+	return 2.0 * ((double)(x >> 11) * 0x1.0p-53) - 1.0;
+}
+
 double pmm_mc_rng_normal(pmm_mc_rng *r)
 {
-	if (r->have_spare) {
-		r->have_spare = 0;
-		return r->spare;
-	}
-	double u, v, q;
-	do {
-		u = 2.0 * pmm_mc_rng_uniform(r) - 1.0;
-		v = 2.0 * pmm_mc_rng_uniform(r) - 1.0;
-		q = u * u + v * v;
-	} while (q >= 1.0 || q == 0.0);
-	double f = sqrt(-2.0 * log(q) / q);
-	r->spare = v * f;
-	r->have_spare = 1;
-	return u * f;
+	return pmm_xoshiro_polar(r->s, symmetric, &r->have_spare, &r->spare);
 }

@@ -210,34 +210,16 @@ static void rng_seed(rng *g, uint64_t seed)
 	g->spare = 0.0;
 }
 
-static uint64_t rng_next(rng *g)
+/* An output as a uniform in (-1, 1): 53 random bits, centred. */
+static double rng_sym(uint64_t x)
 {
-	return pmm_xoshiro_next(g->s);
+	return ((double)(x >> 11) + 0.5) * (2.0 / 9007199254740992.0) - 1.0;
 }
 
-/* Uniform in (-1, 1): 53 random bits, centred. */
-static double rng_sym(rng *g)
-{
-	return ((double)(rng_next(g) >> 11) + 0.5) * (2.0 / 9007199254740992.0) - 1.0;
-}
-
-/* A standard normal deviate (polar method: log and sqrt only, no sin/cos). */
+/* A standard normal deviate (polar method, pmm_xoshiro_polar). */
 static double rng_gauss(rng *g)
 {
-	if (g->has_spare) {
-		g->has_spare = 0;
-		return g->spare;
-	}
-	double a, b, r2;
-	do {
-		a = rng_sym(g);
-		b = rng_sym(g);
-		r2 = a * a + b * b;
-	} while (r2 >= 1.0 || r2 == 0.0);
-	double f = sqrt(-2.0 * log(r2) / r2);
-	g->spare = b * f;
-	g->has_spare = 1;
-	return a * f;
+	return pmm_xoshiro_polar(g->s, rng_sym, &g->has_spare, &g->spare);
 }
 
 uint64_t pmm_synth_run_seed(uint64_t plan_seed, const char *run_id)
