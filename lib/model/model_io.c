@@ -202,6 +202,28 @@ static int no_statistics(reader *r, const char *record)
 	return st ? st : parse_empty(r, COL_T, record);
 }
 
+/* A record of a declared condition that carries no statistics (mass,
+ * range): the condition's index, or an error. */
+static int declared_plain(reader *r, const char *record, size_t *ci)
+{
+	int st = find_declared(r, ci);
+	return st ? st : no_statistics(r, record);
+}
+
+/* The row's value and its source, which must be src_a or src_b (what: the
+ * record in the message, expected: the two sources' names). */
+static int value_and_source(reader *r, const char *what, int src_a, int src_b, const char *expected,
+			    double *value, int *source)
+{
+	int st = parse_number(r, COL_VALUE, 1, value);
+	if (!st)
+		st = parse_source(r, source);
+	if (!st && *source != src_a && *source != src_b)
+		st = fail(r, PMM_EPARSE, COL_SOURCE, "source of %s: expected %s, found \"%s\"", what, expected,
+			  fld(r, COL_SOURCE));
+	return st;
+}
+
 /* ---- records ---- */
 
 static int record_ship(reader *r)
@@ -291,9 +313,7 @@ static int record_condition(reader *r)
 static int record_mass(reader *r)
 {
 	size_t ci;
-	int st = find_declared(r, &ci);
-	if (!st)
-		st = no_statistics(r, "mass");
+	int st = declared_plain(r, "mass", &ci);
 	if (st)
 		return st;
 	int which = lookup(fld(r, COL_NAME), mass_names, PMM_MASS_COUNT);
@@ -307,13 +327,8 @@ static int record_mass(reader *r)
 			    mass_names[which], q->line);
 	double value;
 	int source;
-	st = parse_number(r, COL_VALUE, 1, &value);
-	if (!st)
-		st = parse_source(r, &source);
-	if (!st && source != PMM_SOURCE_MEASURED && source != PMM_SOURCE_ASSUMED)
-		st = fail(r, PMM_EPARSE, COL_SOURCE,
-			  "source of a mass property: expected measured or assumed, found \"%s\"",
-			  fld(r, COL_SOURCE));
+	st = value_and_source(r, "a mass property", PMM_SOURCE_MEASURED, PMM_SOURCE_ASSUMED, "measured or assumed",
+			      &value, &source);
 	if (st)
 		return st;
 	st = pmm_model_set_mass(r->m, ci, which, value, source,
@@ -325,9 +340,7 @@ static int record_mass(reader *r)
 static int record_range(reader *r)
 {
 	size_t ci;
-	int st = find_declared(r, &ci);
-	if (!st)
-		st = no_statistics(r, "range");
+	int st = declared_plain(r, "range", &ci);
 	if (st)
 		return st;
 	const char *name = fld(r, COL_NAME);
@@ -351,13 +364,8 @@ static int record_range(reader *r)
 			    "range %s given twice for this condition (first at line %ld)", name, old->line);
 	double value;
 	int source;
-	st = parse_number(r, COL_VALUE, 1, &value);
-	if (!st)
-		st = parse_source(r, &source);
-	if (!st && source != PMM_SOURCE_NONE && source != PMM_SOURCE_MEASURED)
-		st = fail(r, PMM_EPARSE, COL_SOURCE,
-			  "source of a range bound: expected measured or empty, found \"%s\"",
-			  fld(r, COL_SOURCE));
+	st = value_and_source(r, "a range bound", PMM_SOURCE_NONE, PMM_SOURCE_MEASURED, "measured or empty",
+			      &value, &source);
 	if (st)
 		return st;
 	st = pmm_model_set_range(r->m, ci, which, upper ? NAN : value, upper ? value : NAN, r->line);
@@ -402,12 +410,9 @@ static int record_coef(reader *r, int eq)
 static int process_record(reader *r)
 {
 	const char *rec = fld(r, COL_RECORD);
-	if (strcmp(rec, "X") == 0)
-		return record_coef(r, PMM_EQ_X);
-	if (strcmp(rec, "Y") == 0)
-		return record_coef(r, PMM_EQ_Y);
-	if (strcmp(rec, "N") == 0)
-		return record_coef(r, PMM_EQ_N);
+	const int eq = pmm_term_eq_parse(rec); /* a coefficient of X, Y or N */
+	if (eq >= 0)
+		return record_coef(r, eq);
 	if (strcmp(rec, "condition") == 0)
 		return record_condition(r);
 	if (strcmp(rec, "mass") == 0)
