@@ -142,6 +142,16 @@ int main(void)
 	check_names("record channel key", pmm_replay_record_channel_key, PMM_REC_COUNT, records);
 	check_names("SI unit", units_si, PMM_Q_COUNT, si);
 	check_names("quantity", dimension_name, PMM_Q_COUNT, dims);
+	/* the swept parameters, and the model as it is (-1) */
+	static const char *const params[] = {"radius of gyration k/L", "x'G", "rudder rate", "eta definition"};
+	for (int v = 0; v < PMM_SENS_PARAMS; v++) {
+		const char *n = pmm_sensitivity_param_name(v);
+		CHECK(n && !strcmp(n, params[v]), "sensitivity parameter %d is named '%s'", v, n ? n : "(none)");
+	}
+	CHECK(pmm_sensitivity_param_name(PMM_SENS_BASE) && !strcmp(pmm_sensitivity_param_name(PMM_SENS_BASE), "baseline"),
+	      "the baseline is not named 'baseline'");
+	CHECK(pmm_sensitivity_param_name(PMM_SENS_PARAMS) == NULL && pmm_sensitivity_param_name(-2) == NULL,
+	      "an out-of-range sensitivity parameter has a name");
 	/* the values the enums had before they were named: files and options keep them */
 	CHECK(PMM_REPORT_TEXT == 0 && PMM_REPORT_CSV == 2, "report format values moved");
 	CHECK(PMM_FIT_SEQUENTIAL == 0 && PMM_FIT_JOINT == 1, "procedure values moved");

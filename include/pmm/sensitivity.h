@@ -40,7 +40,8 @@ const char *pmm_sensitivity_eta_text(int def);
  * back: _parse also takes "default" (rate-speed); -1 if unknown. */
 const char *pmm_sensitivity_eta_name(int def);
 int pmm_sensitivity_eta_parse(const char *s);
-/* "radius of gyration k/L", "x'G", "rudder rate", "eta definition". */
+/* "radius of gyration k/L", "x'G", "rudder rate", "eta definition";
+ * "baseline" for PMM_SENS_BASE, NULL out of range. */
 const char *pmm_sensitivity_param_name(int param);
 
 /* pmm_sim_run with another definition of eta (turn, zig-zag and straight

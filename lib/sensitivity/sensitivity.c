@@ -19,8 +19,9 @@ static const char *const eta_text[PMM_ETA_COUNT] = {
 	[PMM_ETA_RATE_SPEED] = "(n/n0)(U0/u)", [PMM_ETA_RATE] = "n/n0", [PMM_ETA_RATE_TOTAL] = "(n/n0)(U0/U)"};
 static const char *const eta_names[PMM_ETA_COUNT] = {
 	[PMM_ETA_RATE_SPEED] = "rate-speed", [PMM_ETA_RATE] = "rate", [PMM_ETA_RATE_TOTAL] = "rate-total"};
-static const char *const param_names[] = {"radius of gyration k/L", "x'G", "rudder rate",
-					  "eta definition"};
+static const char *const param_names[PMM_SENS_PARAMS] = {
+	[PMM_SENS_GYRATION] = "radius of gyration k/L", [PMM_SENS_XG] = "x'G",
+	[PMM_SENS_RUDDER_RATE] = "rudder rate", [PMM_SENS_ETA] = "eta definition"};
 
 const char *pmm_sensitivity_eta_text(int def)
 {
@@ -41,7 +42,7 @@ int pmm_sensitivity_eta_parse(const char *s)
 
 const char *pmm_sensitivity_param_name(int param)
 {
-	return param >= 0 && param < PMM_SENS_PARAMS ? param_names[param] : "baseline";
+	return param == PMM_SENS_BASE ? "baseline" : pmm_name_at(param_names, PMM_SENS_PARAMS, param);
 }
 
 double pmm_sensitivity_get(const pmm_sensitivity_point *p, size_t k, const char *name)
