@@ -617,12 +617,38 @@ enum { LOGS_SKIP = 1, LOGS_HEADER = 2, LOGS_UNITS = 4, LOGS_SEP = 8, LOGS_DEC = 
 static const char logs_keys[] =
 	"header_line, skip_lines, header, units_row, separator, decimal, encoding";
 
-static int is_one_of(const char *v, const char *const *set)
+/* The layout keys that choose among spellings (matched ignoring case):
+ * each spelling's value, the key's bit and the message for any other. */
+struct logs_spelling {
+	const char *spelling;
+	int value;
+};
+static const struct logs_choice {
+	const char *key;
+	unsigned mask;
+	const char *expected;
+	struct logs_spelling opt[12]; /* NULL-ended */
+} logs_choices[] = {
+	{"header", LOGS_HEADER, "expected 'none' (columns known by number: time = #1 s) or 'yes'",
+	 {{"none", 1}, {"no", 1}, {"yes", 0}, {"first", 0}}},
+	{"separator", LOGS_SEP, "expected comma, semicolon, tab, whitespace or auto",
+	 {{"auto", 0}, {"detect", 0}, {",", ','}, {"comma", ','}, {"semicolon", ';'}, {"tab", '\t'}, {"\\t", '\t'},
+	  {"whitespace", ' '}, {"blank", ' '}, {"blanks", ' '}, {"space", ' '}}},
+	{"decimal", LOGS_DEC, "expected ',' (decimal comma) or '.' (decimal point)",
+	 {{",", ','}, {"comma", ','}, {".", '.'}, {"point", '.'}}},
+	{"encoding", LOGS_ENC, "expected utf-8 or latin1",
+	 {{"latin1", 1}, {"latin-1", 1}, {"iso-8859-1", 1}, {"iso8859-1", 1}, {"utf-8", 0}, {"utf8", 0}}},
+};
+
+/* Puts a chosen value in the field of the key whose bit is which. */
+static void logs_put(pmm_series_format *f, unsigned which, int v)
 {
-	for (; *set; set++)
-		if (!strcasecmp(v, *set))
-			return 1;
-	return 0;
+	switch (which) {
+	case LOGS_HEADER: f->no_header = v; break;
+	case LOGS_SEP: f->separator = (char)v; break;
+	case LOGS_DEC: f->decimal = (char)v; break;
+	default: f->latin1 = v; break; /* LOGS_ENC */
+	}
 }
 
 /* Sets one layout key. Returns 0, -1 (bad value, msg says why) or -2 (not a
@@ -643,65 +669,24 @@ static int logs_set(pmm_series_format *f, unsigned *mask, const char *key, const
 		*mask |= LOGS_SKIP;
 		return 0;
 	}
-	if (!strcmp(key, "header")) {
-		if (is_one_of(value, (const char *const[]){"none", "no", NULL}))
-			f->no_header = 1;
-		else if (is_one_of(value, (const char *const[]){"yes", "first", NULL}))
-			f->no_header = 0;
-		else {
-			snprintf(msg, msgsize, "expected 'none' (columns known by number: time = #1 s) or 'yes'");
-			return -1;
-		}
-		*mask |= LOGS_HEADER;
-		return 0;
-	}
 	if (!strcmp(key, "units_row")) {
 		if (pmm_cfg_flag(value, &f->units_row, msg, msgsize) != 0)
 			return -1;
 		*mask |= LOGS_UNITS;
 		return 0;
 	}
-	if (!strcmp(key, "separator")) {
-		if (is_one_of(value, (const char *const[]){"auto", "detect", NULL}))
-			f->separator = 0;
-		else if (is_one_of(value, (const char *const[]){",", "comma", NULL}))
-			f->separator = ',';
-		else if (is_one_of(value, (const char *const[]){"semicolon", NULL}))
-			f->separator = ';';
-		else if (is_one_of(value, (const char *const[]){"tab", "\\t", NULL}))
-			f->separator = '\t';
-		else if (is_one_of(value, (const char *const[]){"whitespace", "blank", "blanks", "space", NULL}))
-			f->separator = ' ';
-		else {
-			snprintf(msg, msgsize, "expected comma, semicolon, tab, whitespace or auto");
-			return -1;
-		}
-		*mask |= LOGS_SEP;
-		return 0;
-	}
-	if (!strcmp(key, "decimal")) {
-		if (is_one_of(value, (const char *const[]){",", "comma", NULL}))
-			f->decimal = ',';
-		else if (is_one_of(value, (const char *const[]){".", "point", NULL}))
-			f->decimal = '.';
-		else {
-			snprintf(msg, msgsize, "expected ',' (decimal comma) or '.' (decimal point)");
-			return -1;
-		}
-		*mask |= LOGS_DEC;
-		return 0;
-	}
-	if (!strcmp(key, "encoding")) {
-		if (is_one_of(value, (const char *const[]){"latin1", "latin-1", "iso-8859-1", "iso8859-1", NULL}))
-			f->latin1 = 1;
-		else if (is_one_of(value, (const char *const[]){"utf-8", "utf8", NULL}))
-			f->latin1 = 0;
-		else {
-			snprintf(msg, msgsize, "expected utf-8 or latin1");
-			return -1;
-		}
-		*mask |= LOGS_ENC;
-		return 0;
+	for (size_t k = 0; k < sizeof logs_choices / sizeof logs_choices[0]; k++) {
+		const struct logs_choice *c = &logs_choices[k];
+		if (strcmp(key, c->key))
+			continue;
+		for (const struct logs_spelling *o = c->opt; o->spelling; o++)
+			if (!strcasecmp(value, o->spelling)) {
+				logs_put(f, c->mask, o->value);
+				*mask |= c->mask;
+				return 0;
+			}
+		snprintf(msg, msgsize, "%s", c->expected);
+		return -1;
 	}
 	return -2;
 }
