@@ -15,6 +15,7 @@
 #include <pmm/units.h>
 
 #include <math.h>
+#include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -314,26 +315,30 @@ static int ship_key(struct reader *r, const char *name, const char *value)
 	pmm_ship *s = &r->p->ship;
 	if (!once(r, name, keys, sizeof keys / sizeof keys[0]))
 		return 0;
+	/* the ship's quantities, each in its default unit */
+	static const struct {
+		const char *key;
+		pmm_dimension q;
+		const char *unit;
+		size_t offset;
+	} qty[] = {
+		{"lpp", PMM_Q_LENGTH, "m", offsetof(pmm_ship, lpp)},
+		{"beam", PMM_Q_LENGTH, "m", offsetof(pmm_ship, beam)},
+		{"draught", PMM_Q_LENGTH, "m", offsetof(pmm_ship, draught)},
+		{"mass", PMM_Q_MASS, "kg", offsetof(pmm_ship, mass)},
+		{"iz", PMM_Q_INERTIA, "kg*m^2", offsetof(pmm_ship, iz)},
+		{"radius_of_gyration", PMM_Q_LENGTH, "m", offsetof(pmm_ship, kzz)},
+		{"xg", PMM_Q_LENGTH, "m", offsetof(pmm_ship, xg)},
+		{"rho", PMM_Q_DENSITY, "kg/m^3", offsetof(pmm_ship, rho)},
+	};
+	for (size_t k = 0; k < sizeof qty / sizeof qty[0]; k++)
+		if (!strcmp(name, qty[k].key))
+			return quantity(r, name, value, qty[k].q, qty[k].unit,
+					(double *)((char *)s + qty[k].offset));
 	if (!strcmp(name, "name"))
 		snprintf(s->name, sizeof s->name, "%s", value);
 	else if (!strcmp(name, "note"))
 		snprintf(r->p->ship_note, sizeof r->p->ship_note, "%s", value);
-	else if (!strcmp(name, "lpp"))
-		return quantity(r, name, value, PMM_Q_LENGTH, "m", &s->lpp);
-	else if (!strcmp(name, "beam"))
-		return quantity(r, name, value, PMM_Q_LENGTH, "m", &s->beam);
-	else if (!strcmp(name, "draught"))
-		return quantity(r, name, value, PMM_Q_LENGTH, "m", &s->draught);
-	else if (!strcmp(name, "mass"))
-		return quantity(r, name, value, PMM_Q_MASS, "kg", &s->mass);
-	else if (!strcmp(name, "iz"))
-		return quantity(r, name, value, PMM_Q_INERTIA, "kg*m^2", &s->iz);
-	else if (!strcmp(name, "radius_of_gyration"))
-		return quantity(r, name, value, PMM_Q_LENGTH, "m", &s->kzz);
-	else if (!strcmp(name, "xg"))
-		return quantity(r, name, value, PMM_Q_LENGTH, "m", &s->xg);
-	else if (!strcmp(name, "rho"))
-		return quantity(r, name, value, PMM_Q_DENSITY, "kg/m^3", &s->rho);
 	else if (!strcmp(name, "scale"))
 		return number(r, name, value, &s->scale);
 	else if (!strcmp(name, "cb"))
