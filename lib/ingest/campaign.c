@@ -8,9 +8,11 @@
  * drift angle ends up in a fitted derivative. */
 #include "cfgvalue.h"
 #include "csvtext.h"
+#include "grow.h"
 #include "inifile.h"
 #include "textio.h"
 #include "namematch.h"
+#include "names.h"
 #include "runtable.h"
 
 #include <pmm/campaign.h>
@@ -37,7 +39,7 @@ static const pmm_dimension channel_quantity[PMM_CH_COUNT] = {
 
 const char *pmm_campaign_channel_key(pmm_channel_id id)
 {
-	return (unsigned)id < PMM_CH_COUNT ? channel_keys[id] : "?";
+	return pmm_name_at(channel_keys, PMM_CH_COUNT, (int)id);
 }
 
 pmm_dimension pmm_campaign_channel_quantity(pmm_channel_id id)
@@ -615,12 +617,38 @@ enum { LOGS_SKIP = 1, LOGS_HEADER = 2, LOGS_UNITS = 4, LOGS_SEP = 8, LOGS_DEC = 
 static const char logs_keys[] =
 	"header_line, skip_lines, header, units_row, separator, decimal, encoding";
 
-static int is_one_of(const char *v, const char *const *set)
+/* The layout keys that choose among spellings (matched ignoring case):
+ * each spelling's value, the key's bit and the message for any other. */
+struct logs_spelling {
+	const char *spelling;
+	int value;
+};
+static const struct logs_choice {
+	const char *key;
+	unsigned mask;
+	const char *expected;
+	struct logs_spelling opt[12]; /* NULL-ended */
+} logs_choices[] = {
+	{"header", LOGS_HEADER, "expected 'none' (columns known by number: time = #1 s) or 'yes'",
+	 {{"none", 1}, {"no", 1}, {"yes", 0}, {"first", 0}}},
+	{"separator", LOGS_SEP, "expected comma, semicolon, tab, whitespace or auto",
+	 {{"auto", 0}, {"detect", 0}, {",", ','}, {"comma", ','}, {"semicolon", ';'}, {"tab", '\t'}, {"\\t", '\t'},
+	  {"whitespace", ' '}, {"blank", ' '}, {"blanks", ' '}, {"space", ' '}}},
+	{"decimal", LOGS_DEC, "expected ',' (decimal comma) or '.' (decimal point)",
+	 {{",", ','}, {"comma", ','}, {".", '.'}, {"point", '.'}}},
+	{"encoding", LOGS_ENC, "expected utf-8 or latin1",
+	 {{"latin1", 1}, {"latin-1", 1}, {"iso-8859-1", 1}, {"iso8859-1", 1}, {"utf-8", 0}, {"utf8", 0}}},
+};
+
+/* Puts a chosen value in the field of the key whose bit is which. */
+static void logs_put(pmm_series_format *f, unsigned which, int v)
 {
-	for (; *set; set++)
-		if (!strcasecmp(v, *set))
-			return 1;
-	return 0;
+	switch (which) {
+	case LOGS_HEADER: f->no_header = v; break;
+	case LOGS_SEP: f->separator = (char)v; break;
+	case LOGS_DEC: f->decimal = (char)v; break;
+	default: f->latin1 = v; break; /* LOGS_ENC */
+	}
 }
 
 /* Sets one layout key. Returns 0, -1 (bad value, msg says why) or -2 (not a
@@ -641,65 +669,24 @@ static int logs_set(pmm_series_format *f, unsigned *mask, const char *key, const
 		*mask |= LOGS_SKIP;
 		return 0;
 	}
-	if (!strcmp(key, "header")) {
-		if (is_one_of(value, (const char *const[]){"none", "no", NULL}))
-			f->no_header = 1;
-		else if (is_one_of(value, (const char *const[]){"yes", "first", NULL}))
-			f->no_header = 0;
-		else {
-			snprintf(msg, msgsize, "expected 'none' (columns known by number: time = #1 s) or 'yes'");
-			return -1;
-		}
-		*mask |= LOGS_HEADER;
-		return 0;
-	}
 	if (!strcmp(key, "units_row")) {
 		if (pmm_cfg_flag(value, &f->units_row, msg, msgsize) != 0)
 			return -1;
 		*mask |= LOGS_UNITS;
 		return 0;
 	}
-	if (!strcmp(key, "separator")) {
-		if (is_one_of(value, (const char *const[]){"auto", "detect", NULL}))
-			f->separator = 0;
-		else if (is_one_of(value, (const char *const[]){",", "comma", NULL}))
-			f->separator = ',';
-		else if (is_one_of(value, (const char *const[]){"semicolon", NULL}))
-			f->separator = ';';
-		else if (is_one_of(value, (const char *const[]){"tab", "\\t", NULL}))
-			f->separator = '\t';
-		else if (is_one_of(value, (const char *const[]){"whitespace", "blank", "blanks", "space", NULL}))
-			f->separator = ' ';
-		else {
-			snprintf(msg, msgsize, "expected comma, semicolon, tab, whitespace or auto");
-			return -1;
-		}
-		*mask |= LOGS_SEP;
-		return 0;
-	}
-	if (!strcmp(key, "decimal")) {
-		if (is_one_of(value, (const char *const[]){",", "comma", NULL}))
-			f->decimal = ',';
-		else if (is_one_of(value, (const char *const[]){".", "point", NULL}))
-			f->decimal = '.';
-		else {
-			snprintf(msg, msgsize, "expected ',' (decimal comma) or '.' (decimal point)");
-			return -1;
-		}
-		*mask |= LOGS_DEC;
-		return 0;
-	}
-	if (!strcmp(key, "encoding")) {
-		if (is_one_of(value, (const char *const[]){"latin1", "latin-1", "iso-8859-1", "iso8859-1", NULL}))
-			f->latin1 = 1;
-		else if (is_one_of(value, (const char *const[]){"utf-8", "utf8", NULL}))
-			f->latin1 = 0;
-		else {
-			snprintf(msg, msgsize, "expected utf-8 or latin1");
-			return -1;
-		}
-		*mask |= LOGS_ENC;
-		return 0;
+	for (size_t k = 0; k < sizeof logs_choices / sizeof logs_choices[0]; k++) {
+		const struct logs_choice *c = &logs_choices[k];
+		if (strcmp(key, c->key))
+			continue;
+		for (const struct logs_spelling *o = c->opt; o->spelling; o++)
+			if (!strcasecmp(value, o->spelling)) {
+				logs_put(f, c->mask, o->value);
+				*mask |= c->mask;
+				return 0;
+			}
+		snprintf(msg, msgsize, "%s", c->expected);
+		return -1;
 	}
 	return -2;
 }
@@ -862,6 +849,18 @@ static const char run_keys[] =
 	"decimal, encoding, zero_window, zero, input, X, Y, N, X', Y', N', sd_X, sd_Y, sd_N, sd_X', sd_Y', "
 	"sd_N', samples";
 
+/* Room for one more of n elements in arr (pmm_grow), or NULL with the
+ * out-of-memory error set (arr is kept). */
+static void *grow(struct parse *p, void *arr, size_t n, size_t *cap, size_t size, size_t first)
+{
+	void *a = pmm_grow(arr, n, cap, size, first);
+	if (!a) {
+		pmm_error_set(p->err, PMM_ENOMEM, p->path, p->line, 0, "out of memory");
+		p->status = PMM_ENOMEM;
+	}
+	return a;
+}
+
 static pmm_run *new_run(struct parse *p, const char *id)
 {
 	pmm_campaign *c = p->c;
@@ -873,17 +872,10 @@ static pmm_run *new_run(struct parse *p, const char *id)
 			p->status = PMM_EDATA;
 			return NULL;
 		}
-	if (c->nrun == p->run_cap) {
-		size_t cap = p->run_cap ? 2 * p->run_cap : 32;
-		pmm_run *r = realloc(c->run, cap * sizeof *r);
-		if (!r) {
-			pmm_error_set(p->err, PMM_ENOMEM, p->path, p->line, 0, "out of memory");
-			p->status = PMM_ENOMEM;
-			return NULL;
-		}
-		c->run = r;
-		p->run_cap = cap;
-	}
+	pmm_run *runs = grow(p, c->run, c->nrun, &p->run_cap, sizeof *runs, 32);
+	if (!runs)
+		return NULL;
+	c->run = runs;
 	pmm_run *r = &c->run[c->nrun++];
 	memset(r, 0, sizeof *r);
 	snprintf(r->id, sizeof r->id, "%s", id);
@@ -952,17 +944,10 @@ static pmm_test_condition *new_condition(struct parse *p, const char *name)
 		p->status = PMM_EPARSE;
 		return NULL;
 	}
-	if (c->ncond == p->cond_cap) {
-		size_t cap = p->cond_cap ? 2 * p->cond_cap : 8;
-		pmm_test_condition *t = realloc(c->cond, cap * sizeof *t);
-		if (!t) {
-			pmm_error_set(p->err, PMM_ENOMEM, p->path, p->line, 0, "out of memory");
-			p->status = PMM_ENOMEM;
-			return NULL;
-		}
-		c->cond = t;
-		p->cond_cap = cap;
-	}
+	pmm_test_condition *conds = grow(p, c->cond, c->ncond, &p->cond_cap, sizeof *conds, 8);
+	if (!conds)
+		return NULL;
+	c->cond = conds;
 	pmm_test_condition *t = &c->cond[c->ncond++];
 	*t = (pmm_test_condition){.h_T = NAN, .speed = NAN, .propeller_rate = NAN, .line = p->section_line};
 	snprintf(t->name, sizeof t->name, "%s", name);

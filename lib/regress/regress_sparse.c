@@ -86,6 +86,9 @@ void pmm_regress_csc_free(pmm_regress_csc *A)
  * in-range rows, finite values; and an intercept column full and constant. */
 static int check_csc(const pmm_regress_input *in, pmm_error *err)
 {
+	if (!in->A)
+		return pmm_error_set(err, PMM_EINVAL, NULL, 0, 0,
+				     "regress: NULL sparse design A");
 	const pmm_regress_csc *A = in->A;
 	if (A->nrow != in->n || A->ncol != in->p)
 		return pmm_error_set(err, PMM_EINVAL, NULL, 0, 0,
@@ -775,21 +778,10 @@ static int sparse_core(sparse_ws *s, const pmm_regress_input *in,
 int pmm_regress_sparse(const pmm_regress_input *in, pmm_regress_result **out,
 		       pmm_error *err)
 {
-	if (!out)
-		return pmm_error_set(err, PMM_EINVAL, NULL, 0, 0,
-				     "regress: NULL result pointer");
-	*out = NULL;
 	pmm_regress_opts_ o;
-	int status = pmm_regress_check_common_(in, &o, err);
+	int status = pmm_regress_begin_(in, out, &o, check_csc, err);
 	if (status != PMM_OK)
 		return status;
-	if (!in->A)
-		return pmm_error_set(err, PMM_EINVAL, NULL, 0, 0,
-				     "regress: NULL sparse design A");
-	status = check_csc(in, err);
-	if (status != PMM_OK)
-		return status;
-	pmm_error_gsl_quiet();
 
 	sparse_ws s;
 	memset(&s, 0, sizeof s);
@@ -809,10 +801,7 @@ int pmm_regress_sparse(const pmm_regress_input *in, pmm_regress_result **out,
 	if (!res || !s.scale || !s.norm || !s.colss || !s.cur || !s.rf || !s.cf ||
 	    !s.perm || !s.w || !s.bs) {
 		sparse_ws_free(&s);
-		pmm_regress_result_free(res);
-		return pmm_error_set(err, PMM_ENOMEM, NULL, 0, 0,
-				     "regress: out of memory for a %zu x %zu sparse fit",
-				     in->n, in->p);
+		return pmm_regress_nomem_(res, in, "sparse fit", err);
 	}
 	cholmod_l_start(&s.cc);
 	s.started = 1;
@@ -821,15 +810,5 @@ int pmm_regress_sparse(const pmm_regress_input *in, pmm_regress_result **out,
 	if (status == PMM_OK)
 		status = pmm_regress_finish_(res, in->y, s.colss);
 	sparse_ws_free(&s);
-	if (status != PMM_OK && status != PMM_ESINGULAR) {
-		pmm_regress_result_free(res);
-		return pmm_error_set(err, status, NULL, 0, 0,
-				     "regress: %s in SuiteSparseQR", pmm_error_string(status));
-	}
-	if (status == PMM_ESINGULAR)
-		pmm_error_set(err, status, NULL, 0, 0,
-			      "regress: rank %zu < %zu columns (%zu aliased)",
-			      res->rank, res->ncol, res->n_aliased);
-	*out = res;
-	return status;
+	return pmm_regress_done_(res, status, "SuiteSparseQR", out, err);
 }
