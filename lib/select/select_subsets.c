@@ -21,6 +21,7 @@
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_linalg.h>
 
+#include <float.h>
 #include <math.h>
 #include <stdint.h>
 #include <stdlib.h>
@@ -59,6 +60,7 @@ typedef struct search {
 	double *scratch;     /* L x L */
 	double *crss;        /* nf: the children's RSS of a node */
 	size_t *order;       /* nf: the droppable columns of a node, sorted */
+	double *acc;         /* 2 (nf + 2): score_by_inverse's row and 1 / r_tt */
 	size_t small;        /* sizes up to this were enumerated exhaustively */
 } search;
 
@@ -531,22 +533,117 @@ static void reorder(search *s, double *r, size_t *pos, size_t m, size_t k)
 			r[i * L + c] = a[i * L + c];
 }
 
-/* Scores every child of the node (keeping the ones that qualify) and sorts
- * the droppable columns by the RSS their removal leaves, largest first
- * (ties to the lower design column); crss[k..m-1] then holds the
- * children's RSS in the new order. */
-static void preorder(search *s, size_t level, size_t m, size_t k)
+/* A bound on the relative rounding of the children's RSS from the inverse
+ * of the trailing block (score_by_inverse), eps kappa_F (l + 1), above
+ * which the node's children are scored by Givens instead: a hundredth of
+ * the margin of the bound (PRUNE_REL), so that no subtree is cut by it. */
+#define INVERSE_ERR 1e-11
+
+/* The RSS of every child of the node (crss[j], j = k..m-1, unit-scaled) in
+ * O(l^3 / 6) for the l = m - k droppable columns, without building the
+ * children's triangles: the RSS of S without column j is RSS(S) + b_j^2 /
+ * c_jj, b the coefficients (R b = r_y) and c_jj = [(R'R)^-1]_jj, and for
+ * j >= k both come from the trailing l x l block of R alone: row j of its
+ * inverse u_j (u_j R_22 = e_j') gives c_jj = |u_j|^2 and b_j = u_j r_y.
+ * Givens rotations (drop_tail) cost O(l^3). Returns 0 (crss undefined)
+ * when that is not accurate enough, by the condition number estimate
+ * kappa_F = |R_22|_F |R_22^-1|_F (INVERSE_ERR), or when a child's new
+ * pivots could be collinear: its pivot of column i is at least the
+ * squared residual of column i on all the other columns of S, 1 / c_ii,
+ * so max c_ii < 1 / (2 SUBSET_PIVOT_TOL) means no child is refused for
+ * its new pivots. */
+static int score_by_inverse(search *s, const double *r, size_t m, size_t k, double *crss)
+{
+	size_t L = s->L;
+	double *acc = s->acc, *inv = s->acc + L + 1;
+	double rn2 = 0.0, cn2 = 0.0, cmax = 0.0, e = r[m * L + m];
+	for (size_t t = k; t < m; t++) {
+		const double *row = r + t * L;
+		if (row[t] == 0.0)
+			return 0;
+		inv[t] = 1.0 / row[t];
+		for (size_t q = t; q < m; q++)
+			rn2 += row[q] * row[q];
+	}
+	for (size_t j = k; j < m; j++) {
+		for (size_t q = j; q <= m; q++)
+			acc[q] = 0.0;
+		acc[j] = 1.0;
+		double c = 0.0;
+		for (size_t t = j; t < m; t++) { /* u_t, then subtract u_t R[t][.] */
+			double u = acc[t] * inv[t];
+			const double *row = r + t * L;
+			c += u * u;
+			for (size_t q = t + 1; q <= m; q++)
+				acc[q] -= u * row[q];
+		}
+		double b = -acc[m]; /* -sum_t u_t r_y[t] */
+		cn2 += c;
+		if (c > cmax)
+			cmax = c;
+		crss[j] = e * e + b * b / c;
+	}
+	return DBL_EPSILON * sqrt(rn2 * cn2) * (double)(m - k + 1) <= INVERSE_ERR &&
+	       cmax < 0.5 / SUBSET_PIVOT_TOL;
+}
+
+/* Whether a model of this size and (approximate, unit-scaled) RSS could
+ * enter the kept list, by the margin of the bound. */
+static int may_keep(const search *s, size_t size, double rss)
+{
+	if (s->nkeep[size] < s->K)
+		return 1;
+	double y2 = s->yscale * s->yscale, worst = s->keep[size * s->K + s->K - 1].score;
+	return rss * y2 <= worst + PRUNE_REL * worst + PRUNE_ABS * y2;
+}
+
+/* The RSS of every child of a node into crss[k..m-1], recording the
+ * children that may be kept. By the inverse (score_by_inverse) where that
+ * is accurate: a child that may be kept (may_keep) is then re-scored by
+ * Givens, so that the kept lists hold the Givens RSS, as when every child
+ * is scored so, and the inverse's RSS only decide what is cut, far inside
+ * the bound's margin. */
+static void score_children(search *s, size_t level, size_t m, size_t k)
 {
 	double *r = tri_at(s, level), *child = tri_at(s, level + 1);
-	size_t *pos = s->pos + level * s->nf;
-	double *crss = s->crss + level * s->nf, sorted[PMM_SELECT_SUBSETS_MAX_FREE];
-	size_t *order = s->order, good = good_prefix(r, s->L, m);
+	const size_t *pos = s->pos + level * s->nf;
+	double *crss = s->crss + level * s->nf;
+	size_t good = good_prefix(r, s->L, m);
 	uint64_t mask = mask_of(pos, m);
+	int ok;
+	if (score_by_inverse(s, r, m, k, crss)) {
+		size_t size = s->kb + m - 1;
+		for (size_t j = k; j < m; j++) {
+			if (size <= s->small)
+				break; /* the small sizes are enumerated, not searched */
+			s->visited++;
+			uint64_t cmask = mask & ~((uint64_t)1 << pos[j]);
+			if (size > s->maxk || good < j || !may_keep(s, size, crss[j]) ||
+			    (s->c->o.hierarchy && !hierarchical(s, cmask)))
+				continue;
+			double rss = drop_tail(r, s->L, m, j, child, &ok);
+			if (ok) /* always, by the bound on c_ii */
+				keep_model(s, size, rss * s->yscale * s->yscale, cmask);
+		}
+		return;
+	}
 	for (size_t j = k; j < m; j++) {
-		int ok;
 		crss[j] = drop_tail(r, s->L, m, j, child, &ok);
 		consider(s, ok && good >= j, mask & ~((uint64_t)1 << pos[j]), m - 1, crss[j]);
 	}
+}
+
+/* Scores every child of the node (score_children) and sorts the droppable
+ * columns by the RSS their removal leaves, largest first (ties to the
+ * lower design column); crss[k..m-1] then holds the children's RSS in the
+ * new order. */
+static void preorder(search *s, size_t level, size_t m, size_t k)
+{
+	double *r = tri_at(s, level);
+	size_t *pos = s->pos + level * s->nf;
+	double *crss = s->crss + level * s->nf, sorted[PMM_SELECT_SUBSETS_MAX_FREE];
+	size_t *order = s->order;
+	score_children(s, level, m, k);
 	int moved = 0;
 	for (size_t j = k; j < m; j++) {
 		size_t at = j - k;
@@ -575,30 +672,17 @@ static void branch(search *s, size_t level, size_t m, size_t k)
 	double *r = tri_at(s, level), *child = tri_at(s, level + 1);
 	size_t *pos = s->pos + level * s->nf, *cpos = s->pos + (level + 1) * s->nf;
 	const double *crss = s->crss + level * s->nf;
-	int sorted = m - k >= PREORDER_MIN;
-	size_t good = m;
-	uint64_t mask = 0;
-	if (sorted) {
+	if (m - k >= PREORDER_MIN)
 		preorder(s, level, m, k);
-	} else {
-		good = good_prefix(r, s->L, m);
-		mask = mask_of(pos, m);
-	}
+	else
+		score_children(s, level, m, k);
 	for (size_t j = m; j-- > k;) {
 		for (size_t c = 0; c + 1 < m; c++)
 			cpos[c] = pos[c < j ? c : c + 1];
-		double rss;
-		int ok = 0;
-		if (sorted) {
-			rss = crss[j];
-		} else {
-			rss = drop_tail(r, s->L, m, j, child, &ok);
-			consider(s, ok && good >= j, mask & ~((uint64_t)1 << pos[j]), m - 1, rss);
-		}
-		if (!worth_entering(s, cpos, m - 1, j, rss))
+		if (!worth_entering(s, cpos, m - 1, j, crss[j]))
 			continue;
-		if (sorted)
-			drop_tail(r, s->L, m, j, child, &ok);
+		int ok;
+		drop_tail(r, s->L, m, j, child, &ok);
 		drop_head(r, s->L, m, j, child);
 		branch(s, level + 1, m - 1, j);
 	}
@@ -793,6 +877,7 @@ static void free_search(search *s)
 	free(s->scratch);
 	free(s->crss);
 	free(s->order);
+	free(s->acc);
 }
 
 static int alloc_search(search *s)
@@ -833,7 +918,8 @@ static int alloc_search(search *s)
 	s->scratch = malloc(L * L * sizeof *s->scratch);
 	s->crss = malloc((s->nf + 1) * L * sizeof *s->crss);
 	s->order = malloc(L * sizeof *s->order);
-	if (!s->tri || !s->pos || !s->scratch || !s->crss || !s->order)
+	s->acc = malloc(2 * (L + 1) * sizeof *s->acc);
+	if (!s->tri || !s->pos || !s->scratch || !s->crss || !s->order || !s->acc)
 		return PMM_ENOMEM;
 	return PMM_OK;
 }
