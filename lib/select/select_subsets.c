@@ -57,9 +57,7 @@ typedef struct search {
 	size_t L;            /* nf + 1, the stride of a triangle */
 	double *tri;         /* (nf + 1) levels of L x L, row-major */
 	size_t *pos;         /* (nf + 1) levels of nf free positions, R's order */
-	double *scratch;     /* L x L */
 	double *crss;        /* nf: the children's RSS of a node */
-	size_t *order;       /* nf: the droppable columns of a node, sorted */
 	double *acc;         /* 2 (nf + 2): score_by_inverse's row and 1 / r_tt */
 	size_t small;        /* sizes up to this were enumerated exhaustively */
 } search;
@@ -319,8 +317,10 @@ static void enumerate(search *s, size_t level, size_t start, uint64_t mask, size
  * model below a node is a subset of it, so its RSS is at least the node's
  * (the bound of Furnival and Wilson's leaps and bounds): a child whose RSS
  * already exceeds the worst kept model of every size its subtree can reach
- * is not entered. A child is R of its parent with one column deleted and
- * re-triangularised by Givens rotations, O(|S|^2). At the larger nodes the
+ * is not entered. The children's RSS come from the inverse of the
+ * trailing block of the node's triangle (score_children); a child that is
+ * entered is R of its parent with one column deleted and
+ * re-triangularised by Givens rotations, O(|S|^2). At every node the
  * droppable columns are first sorted by the RSS their removal costs, most
  * costly first, and the children are entered from the last: the strong
  * models fill the kept lists early, and the expensive subtrees (those that
@@ -331,8 +331,6 @@ static void enumerate(search *s, size_t level, size_t start, uint64_t mask, size
  * the unit-scaled RSS), so that ties are still searched. */
 #define PRUNE_REL 1e-9
 #define PRUNE_ABS 1e-13
-/* Nodes with at least this many droppable columns are sorted first. */
-#define PREORDER_MIN 6
 
 static double *tri_at(const search *s, size_t level)
 {
@@ -487,50 +485,18 @@ static int worth_entering(const search *s, const size_t *pos, size_t m, size_t k
 	return 0;
 }
 
-/* Puts the droppable columns k..m-1 of the node's triangle in the order of
- * s->order (a permutation of k..m-1) and re-triangularises rows k..m by
- * Householder reflections. */
-static void reorder(search *s, double *r, size_t *pos, size_t m, size_t k)
+/* Swaps columns c and c + 1 of a triangle of m columns and y (stride L)
+ * and restores it by one Givens rotation of rows c, c + 1: O(m). */
+static void swap_columns(double *r, size_t L, size_t m, size_t c)
 {
-	size_t L = s->L;
-	double *a = s->scratch;
-	size_t tmp[PMM_SELECT_SUBSETS_MAX_FREE];
-	for (size_t i = 0; i <= m; i++)
-		for (size_t c = k; c <= m; c++) {
-			size_t from = c < m ? s->order[c - k] : m;
-			a[i * L + c] = i <= from ? r[i * L + from] : 0.0;
-		}
-	for (size_t c = k; c < m; c++)
-		tmp[c - k] = pos[s->order[c - k]];
-	for (size_t c = k; c < m; c++)
-		pos[c] = tmp[c - k];
-	for (size_t c = k; c < m; c++) { /* Householder on rows c..m of column c */
-		double nrm = 0.0;
-		for (size_t i = c; i <= m; i++)
-			nrm += a[i * L + c] * a[i * L + c];
-		nrm = sqrt(nrm); /* unit-scaled entries: no overflow */
-		if (nrm == 0.0)
-			continue;
-		double alpha = a[c * L + c] > 0.0 ? -nrm : nrm;
-		double v0 = a[c * L + c] - alpha, vtv = v0 * v0;
-		for (size_t i = c + 1; i <= m; i++)
-			vtv += a[i * L + c] * a[i * L + c];
-		for (size_t l = c + 1; l <= m; l++) {
-			double t = v0 * a[c * L + l];
-			for (size_t i = c + 1; i <= m; i++)
-				t += a[i * L + c] * a[i * L + l];
-			t = 2.0 * t / vtv;
-			a[c * L + l] -= t * v0;
-			for (size_t i = c + 1; i <= m; i++)
-				a[i * L + l] -= t * a[i * L + c];
-		}
-		a[c * L + c] = alpha;
-		for (size_t i = c + 1; i <= m; i++)
-			a[i * L + c] = 0.0;
+	for (size_t i = 0; i <= c; i++) {
+		double t = r[i * L + c];
+		r[i * L + c] = r[i * L + c + 1];
+		r[i * L + c + 1] = t;
 	}
-	for (size_t i = 0; i <= m; i++)
-		for (size_t c = k; c <= m; c++)
-			r[i * L + c] = a[i * L + c];
+	r[(c + 1) * L + c] = r[(c + 1) * L + c + 1]; /* below the diagonal: not kept */
+	r[(c + 1) * L + c + 1] = 0.0;
+	givens(r, L, c, c, m + 1);
 }
 
 /* A bound on the relative rounding of the children's RSS from the inverse
@@ -635,36 +601,28 @@ static void score_children(search *s, size_t level, size_t m, size_t k)
 
 /* Scores every child of the node (score_children) and sorts the droppable
  * columns by the RSS their removal leaves, largest first (ties to the
- * lower design column); crss[k..m-1] then holds the children's RSS in the
- * new order. */
+ * lower design column), by insertion: each step swaps two adjacent
+ * columns of the triangle (swap_columns), so that a node whose order is
+ * already nearly its parent's costs little; crss[k..m-1] then holds the
+ * children's RSS in the new order. */
 static void preorder(search *s, size_t level, size_t m, size_t k)
 {
 	double *r = tri_at(s, level);
 	size_t *pos = s->pos + level * s->nf;
-	double *crss = s->crss + level * s->nf, sorted[PMM_SELECT_SUBSETS_MAX_FREE];
-	size_t *order = s->order;
+	double *crss = s->crss + level * s->nf;
 	score_children(s, level, m, k);
-	int moved = 0;
-	for (size_t j = k; j < m; j++) {
-		size_t at = j - k;
-		while (at > 0) {
-			size_t o = order[at - 1];
-			int after = crss[o] < crss[j] ||
-				    (crss[o] == crss[j] && s->fcol[pos[o]] > s->fcol[pos[j]]);
-			if (!after)
+	for (size_t j = k + 1; j < m; j++)
+		for (size_t at = j; at > k; at--) {
+			double a = crss[at - 1], b = crss[at];
+			if (!(a < b || (a == b && s->fcol[pos[at - 1]] > s->fcol[pos[at]])))
 				break;
-			order[at] = o;
-			at--;
-			moved = 1;
+			swap_columns(r, s->L, m, at - 1);
+			crss[at - 1] = b;
+			crss[at] = a;
+			size_t t = pos[at - 1];
+			pos[at - 1] = pos[at];
+			pos[at] = t;
 		}
-		order[at] = j;
-	}
-	if (!moved)
-		return;
-	for (size_t j = k; j < m; j++)
-		sorted[j - k] = crss[order[j - k]];
-	memcpy(crss + k, sorted, (m - k) * sizeof *sorted);
-	reorder(s, r, pos, m, k);
 }
 
 static void branch(search *s, size_t level, size_t m, size_t k)
@@ -672,10 +630,7 @@ static void branch(search *s, size_t level, size_t m, size_t k)
 	double *r = tri_at(s, level), *child = tri_at(s, level + 1);
 	size_t *pos = s->pos + level * s->nf, *cpos = s->pos + (level + 1) * s->nf;
 	const double *crss = s->crss + level * s->nf;
-	if (m - k >= PREORDER_MIN)
-		preorder(s, level, m, k);
-	else
-		score_children(s, level, m, k);
+	preorder(s, level, m, k);
 	for (size_t j = m; j-- > k;) {
 		for (size_t c = 0; c + 1 < m; c++)
 			cpos[c] = pos[c < j ? c : c + 1];
@@ -874,9 +829,7 @@ static void free_search(search *s)
 	free(s->nkeep);
 	free(s->tri);
 	free(s->pos);
-	free(s->scratch);
 	free(s->crss);
-	free(s->order);
 	free(s->acc);
 }
 
@@ -915,11 +868,9 @@ static int alloc_search(search *s)
 	size_t L = s->L = s->nf + 1;
 	s->tri = malloc((s->nf + 1) * L * L * sizeof *s->tri);
 	s->pos = malloc((s->nf + 1) * (s->nf + 1) * sizeof *s->pos);
-	s->scratch = malloc(L * L * sizeof *s->scratch);
 	s->crss = malloc((s->nf + 1) * L * sizeof *s->crss);
-	s->order = malloc(L * sizeof *s->order);
 	s->acc = malloc(2 * (L + 1) * sizeof *s->acc);
-	if (!s->tri || !s->pos || !s->scratch || !s->crss || !s->order || !s->acc)
+	if (!s->tri || !s->pos || !s->crss || !s->acc)
 		return PMM_ENOMEM;
 	return PMM_OK;
 }
