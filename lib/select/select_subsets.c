@@ -18,8 +18,9 @@
  * statistics. */
 #include "select_private.h"
 
-#include <gsl/gsl_errno.h>
-#include <gsl/gsl_linalg.h>
+#include "regress_private.h"
+
+#include <gsl/gsl_matrix.h>
 
 #include <float.h>
 #include <math.h>
@@ -159,6 +160,13 @@ static int order_columns(search *s)
 	return PMM_OK;
 }
 
+/* The design column behind column col of [X_forced X_free y] (m columns),
+ * or SIZE_MAX for y. */
+static size_t design_column(const search *s, size_t col, size_t m)
+{
+	return col < s->kb ? s->bcol[col] : col < m - 1 ? s->fcol[col - s->kb] : SIZE_MAX;
+}
+
 /* The unit-scaled [X_forced X_free y] as an n x m GSL matrix. */
 static gsl_matrix *scaled_columns(search *s)
 {
@@ -168,10 +176,10 @@ static gsl_matrix *scaled_columns(search *s)
 	if (!a)
 		return NULL;
 	for (size_t col = 0; col < m; col++) {
-		size_t j = col < s->kb ? s->bcol[col] : col < m - 1 ? s->fcol[col - s->kb] : 0;
+		size_t j = design_column(s, col, m);
 		double ss = 0.0;
 		for (size_t i = 0; i < n; i++) {
-			double v = col < m - 1 ? d->X[i * d->p + j] : d->y[i];
+			double v = j != SIZE_MAX ? d->X[i * d->p + j] : d->y[i];
 			gsl_matrix_set(a, i, col, v);
 			ss += v * v;
 		}
@@ -184,27 +192,64 @@ static gsl_matrix *scaled_columns(search *s)
 	return a;
 }
 
-/* Column col of the working basis: the scaled data, or R of their QR when
- * that is shorter (RSS only: PRESS needs the rows). */
+/* R of the QR of the unit-scaled [X_forced X_free y] (m columns), by the
+ * regression engine's row blocks (pmm_tsqr_), into v (column col at v +
+ * col * m, zero below the diagonal). */
+static int compressed_vectors(search *s, double *v)
+{
+	const pmm_design *d = s->c->d;
+	size_t n = d->n, p = d->p, m = s->kb + s->nf + 1;
+	size_t *src = s->c->cols; /* p scratch: m - 1 <= p */
+	double *invs = malloc(m * sizeof *invs);
+	pmm_tsqr_ *t = pmm_tsqr_alloc_(m);
+	if (!invs || !t) {
+		free(invs);
+		pmm_tsqr_free_(t);
+		return PMM_ENOMEM;
+	}
+	for (size_t col = 0; col < m; col++) {
+		size_t j = design_column(s, col, m);
+		double ss = j == SIZE_MAX ? pmm_regress_uss_(d->y, n, 1) : pmm_regress_uss_(d->X + j, n, p);
+		double scale = ss > 0.0 ? sqrt(ss) : 1.0;
+		if (j == SIZE_MAX)
+			s->yscale = scale;
+		else
+			src[col] = j;
+		invs[col] = 1.0 / scale;
+	}
+	for (size_t i0 = 0; i0 < n; i0 += PMM_TSQR_BLOCK_) {
+		size_t k = n - i0 < PMM_TSQR_BLOCK_ ? n - i0 : PMM_TSQR_BLOCK_;
+		double *rows = pmm_tsqr_rows_(t, k);
+		for (size_t i = 0; i < k; i++) {
+			const double *x = d->X + (i0 + i) * p;
+			double *row = rows + i * m;
+			for (size_t col = 0; col + 1 < m; col++)
+				row[col] = x[src[col]] * invs[col];
+			row[m - 1] = d->y[i0 + i] * invs[m - 1];
+		}
+	}
+	const double *r = pmm_tsqr_finish_(t);
+	for (size_t col = 0; col < m; col++)
+		for (size_t i = 0; i < m; i++)
+			v[col * m + i] = i <= col ? r[i * m + col] : 0.0;
+	pmm_tsqr_free_(t);
+	free(invs);
+	return PMM_OK;
+}
+
+/* Column col of the working basis: R of the QR of the scaled data when
+ * that is shorter (RSS only: PRESS needs the rows), else the scaled data. */
 static int working_vectors(search *s, double *v)
 {
 	size_t n = s->c->n, m = s->kb + s->nf + 1;
+	if (s->dim < n) /* as decided by alloc_search: dim = m */
+		return compressed_vectors(s, v);
 	gsl_matrix *a = scaled_columns(s);
 	if (!a)
 		return PMM_ENOMEM;
-	int compress = s->dim < n; /* as decided by alloc_search */
-	if (compress) {
-		gsl_vector *tau = gsl_vector_alloc(m);
-		int ok = tau && gsl_linalg_QR_decomp(a, tau) == GSL_SUCCESS;
-		gsl_vector_free(tau);
-		if (!ok) {
-			gsl_matrix_free(a);
-			return tau ? PMM_EFAILED : PMM_ENOMEM;
-		}
-	}
 	for (size_t col = 0; col < m; col++)
 		for (size_t i = 0; i < s->dim; i++)
-			v[col * s->dim + i] = compress && i > col ? 0.0 : gsl_matrix_get(a, i, col);
+			v[col * s->dim + i] = gsl_matrix_get(a, i, col);
 	gsl_matrix_free(a);
 	return PMM_OK;
 }
