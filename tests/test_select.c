@@ -1115,6 +1115,53 @@ static void test_branch_and_bound(void)
 	pmm_design_free(d);
 }
 
+/* Polynomial terms of random manoeuvring states, the kind of design of
+ * bench_select: v, v|v| and vvv (r, d alike) are strongly correlated, so
+ * the branch and bound scores its children from the inverse of each
+ * node's trailing block at large condition numbers (the near-collinear
+ * design of test_branch_and_bound is the one where it falls back to
+ * Givens rotations, at the nodes that hold the 1e-9 pair). The
+ * kept models must be the exhaustive search's, with 1 and 3 per size,
+ * hierarchy on, and y nearly exact (R^2 about 1 - 1e-6: the RSS of the
+ * children are small differences of the node's). */
+static void test_branch_and_bound_polynomial(void)
+{
+	static const char *const names[16] = {"0",   "n",    "v",    "r",    "d",   "vn",
+					      "rn",  "dn",   "v|v|", "r|r|", "d|d|", "vvr",
+					      "vrr", "vvv",  "rrr",  "ddd"};
+	pmm_select_opts o;
+	pmm_select_default(&o);
+	o.method = PMM_SELECT_SUBSETS;
+	o.parity = 0;
+	o.intercept_col = 0;
+	for (int noise = 0; noise < 2; noise++) {
+		pmm_design *d = make_design(PMM_EQ_N, names, 16, 150);
+		rng g = {2024 + (uint64_t)noise};
+		for (size_t i = 0; d && i < d->n; i++) {
+			pmm_state st = {0};
+			st.v = 0.3 * (2.0 * rng_u01(&g) - 1.0);
+			st.r = 0.6 * (2.0 * rng_u01(&g) - 1.0);
+			st.d = 0.6 * (2.0 * rng_u01(&g) - 1.0);
+			st.n = 0.5 + rng_u01(&g);
+			for (size_t j = 0; j < d->p; j++)
+				d->X[i * d->p + j] = pmm_term_value(&d->term[j], &st);
+			d->y[i] = -2e-5 - 1680e-5 * st.v - 348e-5 * st.r - 160e-5 * st.d +
+				  135e-5 * st.v * st.n + 364e-5 * st.v * fabs(st.v) -
+				  3000e-5 * st.v * st.v * st.r +
+				  (noise ? 1e-4 : 1e-6) * rng_gauss(&g);
+		}
+		o.best_per_size = 1;
+		o.hierarchy = 0;
+		same_as_exhaustive(d, &o, noise ? "polynomial terms" : "polynomial terms, nearly exact");
+		o.best_per_size = 3;
+		same_as_exhaustive(d, &o, noise ? "polynomial terms, 3 per size"
+						: "polynomial terms, nearly exact, 3 per size");
+		o.hierarchy = 1;
+		same_as_exhaustive(d, &o, "polynomial terms, hierarchy");
+		pmm_design_free(d);
+	}
+}
+
 /* ---- refits from the updated QR against refits from scratch ---- */
 
 /* The updated QR (regress_update.c) against the workspace's QR of each
@@ -1369,6 +1416,7 @@ int main(void)
 	test_bounds_and_cp();
 	test_subsets_brute_force();
 	test_branch_and_bound();
+	test_branch_and_bound_polynomial();
 	test_qr_update();
 	test_updated_refits();
 	return CHECK_DONE();
