@@ -557,8 +557,9 @@ static void swap_columns(double *r, size_t L, size_t m, size_t c)
  * j >= k both come from the trailing l x l block of R alone: row j of its
  * inverse u_j (u_j R_22 = e_j') gives c_jj = |u_j|^2 and b_j = u_j r_y.
  * Givens rotations (drop_tail) cost O(l^3). Returns 0 (crss undefined)
- * when that is not accurate enough, by the condition number estimate
- * kappa_F = |R_22|_F |R_22^-1|_F (INVERSE_ERR), or when a child's new
+ * when that is not accurate enough, by the condition number bound
+ * kappa_F = |R_22|_F |R_22^-1|_F <= sqrt(l) |R_22^-1|_F (INVERSE_ERR; the
+ * columns of R are unit columns rotated, so |R_22|_F^2 <= l), or when a child's new
  * pivots could be collinear: its pivot of column i is at least the
  * squared residual of column i on all the other columns of S, 1 / c_ii,
  * so max c_ii < 1 / (2 SUBSET_PIVOT_TOL) means no child is refused for
@@ -567,14 +568,11 @@ static int score_by_inverse(search *s, const double *r, size_t m, size_t k, doub
 {
 	size_t L = s->L;
 	double *acc = s->acc, *inv = s->acc + L + 1;
-	double rn2 = 0.0, cn2 = 0.0, cmax = 0.0, e = r[m * L + m];
+	double cn2 = 0.0, cmax = 0.0, e = r[m * L + m];
 	for (size_t t = k; t < m; t++) {
-		const double *row = r + t * L;
-		if (row[t] == 0.0)
+		if (r[t * L + t] == 0.0)
 			return 0;
-		inv[t] = 1.0 / row[t];
-		for (size_t q = t; q < m; q++)
-			rn2 += row[q] * row[q];
+		inv[t] = 1.0 / r[t * L + t];
 	}
 	for (size_t j = k; j < m; j++) {
 		for (size_t q = j; q <= m; q++)
@@ -594,7 +592,9 @@ static int score_by_inverse(search *s, const double *r, size_t m, size_t k, doub
 			cmax = c;
 		crss[j] = e * e + b * b / c;
 	}
-	return DBL_EPSILON * sqrt(rn2 * cn2) * (double)(m - k + 1) <= INVERSE_ERR &&
+	/* |R_22|_F^2 <= l: R's columns are those of unit columns, rotated */
+	double l = (double)(m - k);
+	return DBL_EPSILON * sqrt(l * cn2) * (l + 1.0) <= INVERSE_ERR &&
 	       cmax < 0.5 / SUBSET_PIVOT_TOL;
 }
 
@@ -901,7 +901,13 @@ static int alloc_search(search *s)
 		s->maxk = n - 1;
 	if (c->o.max_size > 0 && s->maxk > c->o.max_size)
 		s->maxk = c->o.max_size > s->kb ? c->o.max_size : s->kb;
-	s->w = malloc((s->nf + 1) * s->stride * sizeof *s->w);
+	/* the levels of s->w: every depth for the enumerations; for the branch
+	 * and bound those of the small sizes, and at least two (greedy_seed) */
+	size_t levels = s->press || c->exhaustive ? s->nf + 1
+			: (s->nf < SMALL_SIZES ? s->nf : SMALL_SIZES) + 1;
+	if (levels < 2)
+		levels = 2;
+	s->w = malloc(levels * s->stride * sizeof *s->w);
 	s->h = s->press ? calloc((s->nf + 1) * n, sizeof *s->h) : NULL;
 	s->q = malloc(dim * sizeof *s->q);
 	s->keep = malloc((s->maxk + 1) * s->K * sizeof *s->keep);
