@@ -111,14 +111,20 @@ static int cmp_double(const void *a, const void *b)
 enum { RUN_SELECT, RUN_EXHAUSTIVE, RUN_RSS_ONLY };
 
 /* Median time of `rounds` runs of the all-subsets search, best model of
- * each size (leaps' nbest = 1). */
-static double median_subsets(const pmm_design *d, int mode, int rounds, size_t *visited)
+ * each size (leaps' nbest = 1). The constant (column 0) is a candidate like
+ * the others (leaps: intercept = FALSE, all the columns), or forced in
+ * (leaps' default intercept = TRUE on the other columns). */
+static double median_subsets(const pmm_design *d, int mode, int rounds, int force_constant,
+			     size_t *visited)
 {
 	pmm_select_opts o;
 	pmm_select_default(&o);
 	o.method = PMM_SELECT_SUBSETS;
 	o.intercept_col = 0;
 	o.best_per_size = 1;
+	unsigned char force[PMAX] = {1}; /* the constant, term "0" */
+	if (force_constant)
+		o.force_in = force;
 	double t[64];
 	for (int k = 0; k < rounds; k++) {
 		pmm_select_result *r = NULL;
@@ -225,15 +231,16 @@ static int time_one(const pmm_design *d, const char *label, pmm_select_opts *o)
 	return 0;
 }
 
-/* Usage: bench_select [--csv DIR] [--only P] [--rounds R] [--paths]. --csv
- * writes the designs of 20, 24 and 30 candidates to DIR/subsets_P.csv;
- * --only times the all-subsets search of P candidates alone (for
- * bench-compare); --paths times stepwise and backward alone, on designs
- * of --rows rows (200). */
+/* Usage: bench_select [--csv DIR] [--only P] [--rounds R] [--force-constant]
+ * [--paths]. --csv writes the designs of 20, 24 and 30 candidates to
+ * DIR/subsets_P.csv; --only times the all-subsets search of P candidates
+ * alone (for bench-compare); --force-constant forces the constant in (P - 1
+ * candidates searched, as leaps' default intercept); --paths times stepwise
+ * and backward alone, on designs of --rows rows (200). */
 int main(int argc, char **argv)
 {
 	const char *csv = NULL;
-	int only = 0, rounds = 5, paths = 0, rows = 200;
+	int only = 0, rounds = 5, paths = 0, rows = 200, force_constant = 0;
 	for (int a = 1; a < argc; a++) {
 		if (strcmp(argv[a], "--csv") == 0 && a + 1 < argc)
 			csv = argv[++a];
@@ -243,10 +250,12 @@ int main(int argc, char **argv)
 			rounds = atoi(argv[++a]);
 		else if (strcmp(argv[a], "--paths") == 0)
 			paths = 1;
+		else if (strcmp(argv[a], "--force-constant") == 0)
+			force_constant = 1;
 		else if (strcmp(argv[a], "--rows") == 0 && a + 1 < argc)
 			rows = atoi(argv[++a]);
 		else {
-			fprintf(stderr, "usage: bench_select [--csv DIR] [--only 1..30] [--rounds 1..63] [--paths [--rows N]]\n");
+			fprintf(stderr, "usage: bench_select [--csv DIR] [--only 1..30] [--rounds 1..63] [--force-constant] [--paths [--rows N]]\n");
 			return 2;
 		}
 	}
@@ -276,15 +285,16 @@ int main(int argc, char **argv)
 			}
 		}
 		size_t visited = 0;
-		double t = median_subsets(d, RUN_SELECT, rounds, &visited);
-		printf("subsets %zu candidates, 200 rows, best of each size: %.6f s "
-		       "(branch and bound, median of %d, %zu models)\n", p, t, rounds, visited);
-		double ts = median_subsets(d, RUN_RSS_ONLY, rounds, &visited);
-		printf("subsets %zu candidates, 200 rows, best of each size, RSS only: %.6f s "
-		       "(search, no refits, median of %d, %zu models)\n", p, ts, rounds, visited);
+		double t = median_subsets(d, RUN_SELECT, rounds, force_constant, &visited);
+		const char *fc = force_constant ? " (constant forced in)" : "";
+		printf("subsets %zu candidates%s, 200 rows, best of each size: %.6f s "
+		       "(branch and bound, median of %d, %zu models)\n", p, fc, t, rounds, visited);
+		double ts = median_subsets(d, RUN_RSS_ONLY, rounds, force_constant, &visited);
+		printf("subsets %zu candidates%s, 200 rows, best of each size, RSS only: %.6f s "
+		       "(search, no refits, median of %d, %zu models)\n", p, fc, ts, rounds, visited);
 		bad |= isnan(ts);
 		if (!only && p == 20) {
-			double te = median_subsets(d, RUN_EXHAUSTIVE, 1, &visited);
+			double te = median_subsets(d, RUN_EXHAUSTIVE, 1, 0, &visited);
 			printf("subsets %zu candidates, exhaustive reference: %.6f s (%zu models)\n",
 			       p, te, visited);
 		}

@@ -15,6 +15,8 @@
 #            on the system's BLAS and, when this exists, on OpenBLAS too
 #            (OPENBLAS_NUM_THREADS=1).
 #   ONLY     dense, subsets or stacked: that part alone (default: all)
+#   CONSTANT subsets: candidate (default: the constant term searched like the
+#            others, leaps with intercept = FALSE), forced (in both), or both
 #   CLOCK    cpu (default): every figure is process CPU time (pmm's
 #            PMM_BENCH_CLOCK=cpu, R's user + system, Python's process_time),
 #            fair on a shared machine; wall: elapsed time.
@@ -77,12 +79,16 @@ fits <- 0; t0 <- tm()
 repeat { s <- summary(lm(y ~ Xs)); fits <- fits + 1; t <- tm() - t0; if (t >= 0.5) break }
 cat(sprintf("%.1f\n", fits / t))
 EOF
+# leaps solves pmm's problem: with "candidate" the constant (column 1, term
+# "0") is a column like the others (intercept = FALSE), as in pmm's default;
+# with "forced" it is leaps' intercept and pmm forces it in (--force-constant).
 cat >"$work/leaps.R" <<'EOF'
 suppressMessages(library(leaps))
-a <- commandArgs(TRUE); d <- read.csv(a[1])
+a <- commandArgs(TRUE); d <- read.csv(a[1]); forced <- a[2] == "forced"
 tm <- function() { t <- proc.time(); if (Sys.getenv("PMM_BENCH_CLOCK") == "cpu") t[["user.self"]] + t[["sys.self"]] else t[["elapsed"]] }
-X <- as.matrix(d[, -c(1, ncol(d))]); y <- d$y   # column 1 is the constant: leaps' intercept
-one <- function() summary(regsubsets(X, y, nvmax = ncol(X), nbest = 1, method = "exhaustive", really.big = TRUE))
+X <- as.matrix(if (forced) d[, -c(1, ncol(d))] else d[, -ncol(d)]); y <- d$y
+one <- function() summary(regsubsets(X, y, nvmax = ncol(X), nbest = 1, method = "exhaustive",
+                                     really.big = TRUE, intercept = forced))
 s <- one() # warm up
 k <- 0; t0 <- tm()  # repeated for 0.5 s: proc.time ticks in ms
 repeat { s <- one(); k <- k + 1; t <- tm() - t0; if (t >= 0.5) break }
@@ -144,21 +150,28 @@ if want subsets; then
 # return (the best model of each size, its RSS, R^2, Cp, BIC): like for
 # like. "refitted" is pmm_select as users get it, every kept model refitted
 # by the dense engine with full statistics (t, VIF, leverages, PRESS, cond).
+# CONSTANT=candidate (default), forced or both: the constant searched like
+# the other candidates (2^p - 1 subsets), or forced in (2^(p-1)); both
+# programs solve the same problem and keep the same models.
 echo "== all subsets, 200 rows, best model of each size (s, lower is better)"
+for c in $(if [ "${CONSTANT:-candidate}" = both ]; then echo candidate forced; else echo "${CONSTANT:-candidate}"; fi); do
 for p in 20 24 30; do
 	: >"$work/s.pmm"; : >"$work/s.rss"; : >"$work/s.leaps"
+	flag=""; label="subsets $p"
+	[ "$c" = forced ] && { flag="--force-constant"; label="subsets $p, constant in"; }
 	for k in $(seq "$ROUNDS"); do
-		$pin "$build/bench/bench_select" --only "$p" --rounds 5 >"$work/s.out"
+		$pin "$build/bench/bench_select" --only "$p" --rounds 5 $flag >"$work/s.out"
 		sed -n 's/.*each size: \([0-9.]*\) s (branch.*/\1/p' "$work/s.out" >>"$work/s.pmm"
 		sed -n 's/.*RSS only: \([0-9.]*\) s (search.*/\1/p' "$work/s.out" >>"$work/s.rss"
-		[ $have_leaps = 1 ] && $pin Rscript "$work/leaps.R" "$work/subsets_$p.csv" >>"$work/s.leaps"
+		[ $have_leaps = 1 ] && $pin Rscript "$work/leaps.R" "$work/subsets_$p.csv" "$c" >>"$work/s.leaps"
 	done
 	if [ $have_leaps = 1 ]; then
-		row "subsets $p, RSS only" "$(median <"$work/s.rss")" "leaps::regsubsets" "$(median <"$work/s.leaps")" time
-		row "subsets $p, refitted" "$(median <"$work/s.pmm")" "leaps::regsubsets" "$(median <"$work/s.leaps")" time
+		row "$label, RSS only" "$(median <"$work/s.rss")" "leaps::regsubsets" "$(median <"$work/s.leaps")" time
+		row "$label, refitted" "$(median <"$work/s.pmm")" "leaps::regsubsets" "$(median <"$work/s.leaps")" time
 	else
-		echo "subsets of $p: pmm $(median <"$work/s.rss") s RSS only, $(median <"$work/s.pmm") s refitted; leaps not installed (r-cran-leaps)"
+		echo "$label: pmm $(median <"$work/s.rss") s RSS only, $(median <"$work/s.pmm") s refitted; leaps not installed (r-cran-leaps)"
 	fi
+done
 done
 
 fi
