@@ -18,9 +18,11 @@
  * statistics. */
 #include "select_private.h"
 
-#include <gsl/gsl_errno.h>
-#include <gsl/gsl_linalg.h>
+#include "regress_private.h"
 
+#include <gsl/gsl_matrix.h>
+
+#include <float.h>
 #include <math.h>
 #include <stdint.h>
 #include <stdlib.h>
@@ -56,9 +58,8 @@ typedef struct search {
 	size_t L;            /* nf + 1, the stride of a triangle */
 	double *tri;         /* (nf + 1) levels of L x L, row-major */
 	size_t *pos;         /* (nf + 1) levels of nf free positions, R's order */
-	double *scratch;     /* L x L */
 	double *crss;        /* nf: the children's RSS of a node */
-	size_t *order;       /* nf: the droppable columns of a node, sorted */
+	double *acc;         /* 2 (nf + 2): score_by_inverse's row and 1 / r_tt */
 	size_t small;        /* sizes up to this were enumerated exhaustively */
 } search;
 
@@ -159,6 +160,13 @@ static int order_columns(search *s)
 	return PMM_OK;
 }
 
+/* The design column behind column col of [X_forced X_free y] (m columns),
+ * or SIZE_MAX for y. */
+static size_t design_column(const search *s, size_t col, size_t m)
+{
+	return col < s->kb ? s->bcol[col] : col < m - 1 ? s->fcol[col - s->kb] : SIZE_MAX;
+}
+
 /* The unit-scaled [X_forced X_free y] as an n x m GSL matrix. */
 static gsl_matrix *scaled_columns(search *s)
 {
@@ -168,10 +176,10 @@ static gsl_matrix *scaled_columns(search *s)
 	if (!a)
 		return NULL;
 	for (size_t col = 0; col < m; col++) {
-		size_t j = col < s->kb ? s->bcol[col] : col < m - 1 ? s->fcol[col - s->kb] : 0;
+		size_t j = design_column(s, col, m);
 		double ss = 0.0;
 		for (size_t i = 0; i < n; i++) {
-			double v = col < m - 1 ? d->X[i * d->p + j] : d->y[i];
+			double v = j != SIZE_MAX ? d->X[i * d->p + j] : d->y[i];
 			gsl_matrix_set(a, i, col, v);
 			ss += v * v;
 		}
@@ -184,27 +192,64 @@ static gsl_matrix *scaled_columns(search *s)
 	return a;
 }
 
-/* Column col of the working basis: the scaled data, or R of their QR when
- * that is shorter (RSS only: PRESS needs the rows). */
+/* R of the QR of the unit-scaled [X_forced X_free y] (m columns), by the
+ * regression engine's row blocks (pmm_tsqr_), into v (column col at v +
+ * col * m, zero below the diagonal). */
+static int compressed_vectors(search *s, double *v)
+{
+	const pmm_design *d = s->c->d;
+	size_t n = d->n, p = d->p, m = s->kb + s->nf + 1;
+	size_t *src = s->c->cols; /* p scratch: m - 1 <= p */
+	double *invs = malloc(m * sizeof *invs);
+	pmm_tsqr_ *t = pmm_tsqr_alloc_(m);
+	if (!invs || !t) {
+		free(invs);
+		pmm_tsqr_free_(t);
+		return PMM_ENOMEM;
+	}
+	for (size_t col = 0; col < m; col++) {
+		size_t j = design_column(s, col, m);
+		double ss = j == SIZE_MAX ? pmm_regress_uss_(d->y, n, 1) : pmm_regress_uss_(d->X + j, n, p);
+		double scale = ss > 0.0 ? sqrt(ss) : 1.0;
+		if (j == SIZE_MAX)
+			s->yscale = scale;
+		else
+			src[col] = j;
+		invs[col] = 1.0 / scale;
+	}
+	for (size_t i0 = 0; i0 < n; i0 += PMM_TSQR_BLOCK_) {
+		size_t k = n - i0 < PMM_TSQR_BLOCK_ ? n - i0 : PMM_TSQR_BLOCK_;
+		double *rows = pmm_tsqr_rows_(t, k);
+		for (size_t i = 0; i < k; i++) {
+			const double *x = d->X + (i0 + i) * p;
+			double *row = rows + i * m;
+			for (size_t col = 0; col + 1 < m; col++)
+				row[col] = x[src[col]] * invs[col];
+			row[m - 1] = d->y[i0 + i] * invs[m - 1];
+		}
+	}
+	const double *r = pmm_tsqr_finish_(t);
+	for (size_t col = 0; col < m; col++)
+		for (size_t i = 0; i < m; i++)
+			v[col * m + i] = i <= col ? r[i * m + col] : 0.0;
+	pmm_tsqr_free_(t);
+	free(invs);
+	return PMM_OK;
+}
+
+/* Column col of the working basis: R of the QR of the scaled data when
+ * that is shorter (RSS only: PRESS needs the rows), else the scaled data. */
 static int working_vectors(search *s, double *v)
 {
 	size_t n = s->c->n, m = s->kb + s->nf + 1;
+	if (s->dim < n) /* as decided by alloc_search: dim = m */
+		return compressed_vectors(s, v);
 	gsl_matrix *a = scaled_columns(s);
 	if (!a)
 		return PMM_ENOMEM;
-	int compress = s->dim < n; /* as decided by alloc_search */
-	if (compress) {
-		gsl_vector *tau = gsl_vector_alloc(m);
-		int ok = tau && gsl_linalg_QR_decomp(a, tau) == GSL_SUCCESS;
-		gsl_vector_free(tau);
-		if (!ok) {
-			gsl_matrix_free(a);
-			return tau ? PMM_EFAILED : PMM_ENOMEM;
-		}
-	}
 	for (size_t col = 0; col < m; col++)
 		for (size_t i = 0; i < s->dim; i++)
-			v[col * s->dim + i] = compress && i > col ? 0.0 : gsl_matrix_get(a, i, col);
+			v[col * s->dim + i] = gsl_matrix_get(a, i, col);
 	gsl_matrix_free(a);
 	return PMM_OK;
 }
@@ -317,8 +362,10 @@ static void enumerate(search *s, size_t level, size_t start, uint64_t mask, size
  * model below a node is a subset of it, so its RSS is at least the node's
  * (the bound of Furnival and Wilson's leaps and bounds): a child whose RSS
  * already exceeds the worst kept model of every size its subtree can reach
- * is not entered. A child is R of its parent with one column deleted and
- * re-triangularised by Givens rotations, O(|S|^2). At the larger nodes the
+ * is not entered. The children's RSS come from the inverse of the
+ * trailing block of the node's triangle (score_children); a child that is
+ * entered is R of its parent with one column deleted and
+ * re-triangularised by Givens rotations, O(|S|^2). At every node the
  * droppable columns are first sorted by the RSS their removal costs, most
  * costly first, and the children are entered from the last: the strong
  * models fill the kept lists early, and the expensive subtrees (those that
@@ -329,8 +376,6 @@ static void enumerate(search *s, size_t level, size_t start, uint64_t mask, size
  * the unit-scaled RSS), so that ties are still searched. */
 #define PRUNE_REL 1e-9
 #define PRUNE_ABS 1e-13
-/* Nodes with at least this many droppable columns are sorted first. */
-#define PREORDER_MIN 6
 
 static double *tri_at(const search *s, size_t level)
 {
@@ -485,89 +530,144 @@ static int worth_entering(const search *s, const size_t *pos, size_t m, size_t k
 	return 0;
 }
 
-/* Puts the droppable columns k..m-1 of the node's triangle in the order of
- * s->order (a permutation of k..m-1) and re-triangularises rows k..m by
- * Householder reflections. */
-static void reorder(search *s, double *r, size_t *pos, size_t m, size_t k)
+/* Swaps columns c and c + 1 of a triangle of m columns and y (stride L)
+ * and restores it by one Givens rotation of rows c, c + 1: O(m). */
+static void swap_columns(double *r, size_t L, size_t m, size_t c)
 {
-	size_t L = s->L;
-	double *a = s->scratch;
-	size_t tmp[PMM_SELECT_SUBSETS_MAX_FREE];
-	for (size_t i = 0; i <= m; i++)
-		for (size_t c = k; c <= m; c++) {
-			size_t from = c < m ? s->order[c - k] : m;
-			a[i * L + c] = i <= from ? r[i * L + from] : 0.0;
-		}
-	for (size_t c = k; c < m; c++)
-		tmp[c - k] = pos[s->order[c - k]];
-	for (size_t c = k; c < m; c++)
-		pos[c] = tmp[c - k];
-	for (size_t c = k; c < m; c++) { /* Householder on rows c..m of column c */
-		double nrm = 0.0;
-		for (size_t i = c; i <= m; i++)
-			nrm += a[i * L + c] * a[i * L + c];
-		nrm = sqrt(nrm); /* unit-scaled entries: no overflow */
-		if (nrm == 0.0)
-			continue;
-		double alpha = a[c * L + c] > 0.0 ? -nrm : nrm;
-		double v0 = a[c * L + c] - alpha, vtv = v0 * v0;
-		for (size_t i = c + 1; i <= m; i++)
-			vtv += a[i * L + c] * a[i * L + c];
-		for (size_t l = c + 1; l <= m; l++) {
-			double t = v0 * a[c * L + l];
-			for (size_t i = c + 1; i <= m; i++)
-				t += a[i * L + c] * a[i * L + l];
-			t = 2.0 * t / vtv;
-			a[c * L + l] -= t * v0;
-			for (size_t i = c + 1; i <= m; i++)
-				a[i * L + l] -= t * a[i * L + c];
-		}
-		a[c * L + c] = alpha;
-		for (size_t i = c + 1; i <= m; i++)
-			a[i * L + c] = 0.0;
+	for (size_t i = 0; i <= c; i++) {
+		double t = r[i * L + c];
+		r[i * L + c] = r[i * L + c + 1];
+		r[i * L + c + 1] = t;
 	}
-	for (size_t i = 0; i <= m; i++)
-		for (size_t c = k; c <= m; c++)
-			r[i * L + c] = a[i * L + c];
+	r[(c + 1) * L + c] = r[(c + 1) * L + c + 1]; /* below the diagonal: not kept */
+	r[(c + 1) * L + c + 1] = 0.0;
+	givens(r, L, c, c, m + 1);
 }
 
-/* Scores every child of the node (keeping the ones that qualify) and sorts
- * the droppable columns by the RSS their removal leaves, largest first
- * (ties to the lower design column); crss[k..m-1] then holds the
- * children's RSS in the new order. */
-static void preorder(search *s, size_t level, size_t m, size_t k)
+/* A bound on the relative rounding of the children's RSS from the inverse
+ * of the trailing block (score_by_inverse), eps kappa_F (l + 1), above
+ * which the node's children are scored by Givens instead: a hundredth of
+ * the margin of the bound (PRUNE_REL), so that no subtree is cut by it. */
+#define INVERSE_ERR 1e-11
+
+/* The RSS of every child of the node (crss[j], j = k..m-1, unit-scaled) in
+ * O(l^3 / 6) for the l = m - k droppable columns, without building the
+ * children's triangles: the RSS of S without column j is RSS(S) + b_j^2 /
+ * c_jj, b the coefficients (R b = r_y) and c_jj = [(R'R)^-1]_jj, and for
+ * j >= k both come from the trailing l x l block of R alone: row j of its
+ * inverse u_j (u_j R_22 = e_j') gives c_jj = |u_j|^2 and b_j = u_j r_y.
+ * Givens rotations (drop_tail) cost O(l^3). Returns 0 (crss undefined)
+ * when that is not accurate enough, by the condition number bound
+ * kappa_F = |R_22|_F |R_22^-1|_F <= sqrt(l) |R_22^-1|_F (INVERSE_ERR; the
+ * columns of R are unit columns rotated, so |R_22|_F^2 <= l), or when a child's new
+ * pivots could be collinear: its pivot of column i is at least the
+ * squared residual of column i on all the other columns of S, 1 / c_ii,
+ * so max c_ii < 1 / (2 SUBSET_PIVOT_TOL) means no child is refused for
+ * its new pivots. */
+static int score_by_inverse(search *s, const double *r, size_t m, size_t k, double *crss)
+{
+	size_t L = s->L;
+	double *acc = s->acc, *inv = s->acc + L + 1;
+	double cn2 = 0.0, cmax = 0.0, e = r[m * L + m];
+	for (size_t t = k; t < m; t++) {
+		if (r[t * L + t] == 0.0)
+			return 0;
+		inv[t] = 1.0 / r[t * L + t];
+	}
+	for (size_t j = k; j < m; j++) {
+		for (size_t q = j; q <= m; q++)
+			acc[q] = 0.0;
+		acc[j] = 1.0;
+		double c = 0.0;
+		for (size_t t = j; t < m; t++) { /* u_t, then subtract u_t R[t][.] */
+			double u = acc[t] * inv[t];
+			const double *row = r + t * L;
+			c += u * u;
+			for (size_t q = t + 1; q <= m; q++)
+				acc[q] -= u * row[q];
+		}
+		double b = -acc[m]; /* -sum_t u_t r_y[t] */
+		cn2 += c;
+		if (c > cmax)
+			cmax = c;
+		crss[j] = e * e + b * b / c;
+	}
+	/* |R_22|_F^2 <= l: R's columns are those of unit columns, rotated */
+	double l = (double)(m - k);
+	return DBL_EPSILON * sqrt(l * cn2) * (l + 1.0) <= INVERSE_ERR &&
+	       cmax < 0.5 / SUBSET_PIVOT_TOL;
+}
+
+/* Whether a model of this size and (approximate, unit-scaled) RSS could
+ * enter the kept list, by the margin of the bound. */
+static int may_keep(const search *s, size_t size, double rss)
+{
+	if (s->nkeep[size] < s->K)
+		return 1;
+	double y2 = s->yscale * s->yscale, worst = s->keep[size * s->K + s->K - 1].score;
+	return rss * y2 <= worst + PRUNE_REL * worst + PRUNE_ABS * y2;
+}
+
+/* The RSS of every child of a node into crss[k..m-1], recording the
+ * children that may be kept. By the inverse (score_by_inverse) where that
+ * is accurate: a child that may be kept (may_keep) is then re-scored by
+ * Givens, so that the kept lists hold the Givens RSS, as when every child
+ * is scored so, and the inverse's RSS only decide what is cut, far inside
+ * the bound's margin. */
+static void score_children(search *s, size_t level, size_t m, size_t k)
 {
 	double *r = tri_at(s, level), *child = tri_at(s, level + 1);
-	size_t *pos = s->pos + level * s->nf;
-	double *crss = s->crss + level * s->nf, sorted[PMM_SELECT_SUBSETS_MAX_FREE];
-	size_t *order = s->order, good = good_prefix(r, s->L, m);
+	const size_t *pos = s->pos + level * s->nf;
+	double *crss = s->crss + level * s->nf;
+	size_t good = good_prefix(r, s->L, m);
 	uint64_t mask = mask_of(pos, m);
+	int ok;
+	if (score_by_inverse(s, r, m, k, crss)) {
+		size_t size = s->kb + m - 1;
+		for (size_t j = k; j < m; j++) {
+			if (size <= s->small)
+				break; /* the small sizes are enumerated, not searched */
+			s->visited++;
+			uint64_t cmask = mask & ~((uint64_t)1 << pos[j]);
+			if (size > s->maxk || good < j || !may_keep(s, size, crss[j]) ||
+			    (s->c->o.hierarchy && !hierarchical(s, cmask)))
+				continue;
+			double rss = drop_tail(r, s->L, m, j, child, &ok);
+			if (ok) /* always, by the bound on c_ii */
+				keep_model(s, size, rss * s->yscale * s->yscale, cmask);
+		}
+		return;
+	}
 	for (size_t j = k; j < m; j++) {
-		int ok;
 		crss[j] = drop_tail(r, s->L, m, j, child, &ok);
 		consider(s, ok && good >= j, mask & ~((uint64_t)1 << pos[j]), m - 1, crss[j]);
 	}
-	int moved = 0;
-	for (size_t j = k; j < m; j++) {
-		size_t at = j - k;
-		while (at > 0) {
-			size_t o = order[at - 1];
-			int after = crss[o] < crss[j] ||
-				    (crss[o] == crss[j] && s->fcol[pos[o]] > s->fcol[pos[j]]);
-			if (!after)
+}
+
+/* Scores every child of the node (score_children) and sorts the droppable
+ * columns by the RSS their removal leaves, largest first (ties to the
+ * lower design column), by insertion: each step swaps two adjacent
+ * columns of the triangle (swap_columns), so that a node whose order is
+ * already nearly its parent's costs little; crss[k..m-1] then holds the
+ * children's RSS in the new order. */
+static void preorder(search *s, size_t level, size_t m, size_t k)
+{
+	double *r = tri_at(s, level);
+	size_t *pos = s->pos + level * s->nf;
+	double *crss = s->crss + level * s->nf;
+	score_children(s, level, m, k);
+	for (size_t j = k + 1; j < m; j++)
+		for (size_t at = j; at > k; at--) {
+			double a = crss[at - 1], b = crss[at];
+			if (!(a < b || (a == b && s->fcol[pos[at - 1]] > s->fcol[pos[at]])))
 				break;
-			order[at] = o;
-			at--;
-			moved = 1;
+			swap_columns(r, s->L, m, at - 1);
+			crss[at - 1] = b;
+			crss[at] = a;
+			size_t t = pos[at - 1];
+			pos[at - 1] = pos[at];
+			pos[at] = t;
 		}
-		order[at] = j;
-	}
-	if (!moved)
-		return;
-	for (size_t j = k; j < m; j++)
-		sorted[j - k] = crss[order[j - k]];
-	memcpy(crss + k, sorted, (m - k) * sizeof *sorted);
-	reorder(s, r, pos, m, k);
 }
 
 static void branch(search *s, size_t level, size_t m, size_t k)
@@ -575,30 +675,14 @@ static void branch(search *s, size_t level, size_t m, size_t k)
 	double *r = tri_at(s, level), *child = tri_at(s, level + 1);
 	size_t *pos = s->pos + level * s->nf, *cpos = s->pos + (level + 1) * s->nf;
 	const double *crss = s->crss + level * s->nf;
-	int sorted = m - k >= PREORDER_MIN;
-	size_t good = m;
-	uint64_t mask = 0;
-	if (sorted) {
-		preorder(s, level, m, k);
-	} else {
-		good = good_prefix(r, s->L, m);
-		mask = mask_of(pos, m);
-	}
+	preorder(s, level, m, k);
 	for (size_t j = m; j-- > k;) {
 		for (size_t c = 0; c + 1 < m; c++)
 			cpos[c] = pos[c < j ? c : c + 1];
-		double rss;
-		int ok = 0;
-		if (sorted) {
-			rss = crss[j];
-		} else {
-			rss = drop_tail(r, s->L, m, j, child, &ok);
-			consider(s, ok && good >= j, mask & ~((uint64_t)1 << pos[j]), m - 1, rss);
-		}
-		if (!worth_entering(s, cpos, m - 1, j, rss))
+		if (!worth_entering(s, cpos, m - 1, j, crss[j]))
 			continue;
-		if (sorted)
-			drop_tail(r, s->L, m, j, child, &ok);
+		int ok;
+		drop_tail(r, s->L, m, j, child, &ok);
 		drop_head(r, s->L, m, j, child);
 		branch(s, level + 1, m - 1, j);
 	}
@@ -790,9 +874,8 @@ static void free_search(search *s)
 	free(s->nkeep);
 	free(s->tri);
 	free(s->pos);
-	free(s->scratch);
 	free(s->crss);
-	free(s->order);
+	free(s->acc);
 }
 
 static int alloc_search(search *s)
@@ -818,7 +901,13 @@ static int alloc_search(search *s)
 		s->maxk = n - 1;
 	if (c->o.max_size > 0 && s->maxk > c->o.max_size)
 		s->maxk = c->o.max_size > s->kb ? c->o.max_size : s->kb;
-	s->w = malloc((s->nf + 1) * s->stride * sizeof *s->w);
+	/* the levels of s->w: every depth for the enumerations; for the branch
+	 * and bound those of the small sizes, and at least two (greedy_seed) */
+	size_t levels = s->press || c->exhaustive ? s->nf + 1
+			: (s->nf < SMALL_SIZES ? s->nf : SMALL_SIZES) + 1;
+	if (levels < 2)
+		levels = 2;
+	s->w = malloc(levels * s->stride * sizeof *s->w);
 	s->h = s->press ? calloc((s->nf + 1) * n, sizeof *s->h) : NULL;
 	s->q = malloc(dim * sizeof *s->q);
 	s->keep = malloc((s->maxk + 1) * s->K * sizeof *s->keep);
@@ -830,10 +919,9 @@ static int alloc_search(search *s)
 	size_t L = s->L = s->nf + 1;
 	s->tri = malloc((s->nf + 1) * L * L * sizeof *s->tri);
 	s->pos = malloc((s->nf + 1) * (s->nf + 1) * sizeof *s->pos);
-	s->scratch = malloc(L * L * sizeof *s->scratch);
 	s->crss = malloc((s->nf + 1) * L * sizeof *s->crss);
-	s->order = malloc(L * sizeof *s->order);
-	if (!s->tri || !s->pos || !s->scratch || !s->crss || !s->order)
+	s->acc = malloc(2 * (L + 1) * sizeof *s->acc);
+	if (!s->tri || !s->pos || !s->crss || !s->acc)
 		return PMM_ENOMEM;
 	return PMM_OK;
 }
