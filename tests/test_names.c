@@ -5,6 +5,7 @@
 #include "check.h"
 
 #include <pmm/campaignfit.h>
+#include <pmm/design.h>
 #include <pmm/mc.h>
 #include <pmm/plot.h>
 #include <pmm/report.h>
@@ -56,6 +57,7 @@ int main(void)
 	static const char *const mc_methods[] = {"covariance", "bootstrap"};
 	static const char *const procedures[] = {"sequential", "joint"};
 	static const char *const units[] = {"m", "km", "L"};
+	static const char *const rows_kinds[] = {"harmonic", "rebuilt", "samples"};
 	const struct pair pairs[] = {
 		{"report format", pmm_report_format_name, pmm_report_format_parse, PMM_REPORT_FORMAT_COUNT, formats,
 		 format_alias, format_alias_value},
@@ -69,6 +71,8 @@ int main(void)
 		{"fit procedure", pmm_campaign_fit_procedure_name, pmm_campaign_fit_procedure_parse,
 		 PMM_FIT_PROCEDURE_COUNT, procedures, NULL, NULL},
 		{"length unit", pmm_plot_length_unit_name, pmm_plot_length_unit_parse, PMM_PLOT_UNIT_COUNT, units,
+		 NULL, NULL},
+		{"row kind", pmm_design_rows_kind_name, pmm_design_rows_kind_parse, PMM_ROWS_KIND_COUNT, rows_kinds,
 		 NULL, NULL},
 	};
 	for (size_t i = 0; i < sizeof pairs / sizeof pairs[0]; i++)

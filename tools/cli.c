@@ -4,7 +4,9 @@
 #include "commands.h"
 
 #include <pmm/analysis.h>
+#include <pmm/campaign.h>
 #include <pmm/campaignfit.h>
+#include <pmm/model.h>
 #include <pmm/parallel.h>
 #include <pmm/sim.h>
 
@@ -151,6 +153,19 @@ int pmm_cli_parse_procedure(const char *cmd, const char *s, int *procedure)
 		return pmm_cli_usage_error(cmd, "--procedure: unknown procedure '%s' (sequential or joint)", s);
 	*procedure = p;
 	return 0;
+}
+
+int pmm_cli_model_write(const pmm_model *m, const char *path, pmm_error *err)
+{
+	char tmp[PMM_PATH_MAX + 16];
+	if ((size_t)snprintf(tmp, sizeof tmp, "%s.tmp", path) >= sizeof tmp)
+		return pmm_error_set(err, PMM_EIO, path, 0, 0, "path too long");
+	int st = pmm_model_write(m, tmp, err);
+	if (st == PMM_OK && rename(tmp, path) != 0)
+		st = pmm_error_set(err, PMM_EIO, path, 0, 0, "cannot rename %s into place", tmp);
+	if (st != PMM_OK)
+		remove(tmp);
+	return st;
 }
 
 void pmm_cli_run_notes(const char *cmd, const pmm_run_result *res, size_t n)

@@ -119,7 +119,7 @@ struct opts {
 	const char *terms;
 	pmm_select_opts sel;
 	pmm_report_opts rep;
-	int rows;            /* 'h' harmonic, 'r' rebuilt, 's' samples */
+	pmm_rows_kind rows;  /* --rows */
 	int K;
 	double h_T;          /* NAN: all */
 	const char *condition; /* --condition NAME or h/T,Fn: only that one */
@@ -248,12 +248,13 @@ static int equation_option(int ch, struct opts *o)
 	case OPT_COND:
 		o->condition = optarg;
 		return 0;
-	case 'r':
-		if (!strcmp(optarg, "harmonic") || !strcmp(optarg, "rebuilt") || !strcmp(optarg, "samples"))
-			o->rows = optarg[0] == 'h' ? 'h' : optarg[0] == 'r' ? 'r' : 's';
-		else
+	case 'r': {
+		int kind = pmm_design_rows_kind_parse(optarg);
+		if (kind < 0)
 			return pmm_cli_usage_error("fit", "unknown row kind '%s' (harmonic, rebuilt, samples)", optarg);
+		o->rows = (pmm_rows_kind)kind;
 		return 0;
+	}
 	case 'k':
 		if (pmm_cli_parse_int(optarg, 1, 8, &k))
 			return pmm_cli_usage_error("fit", "expected a number of harmonics 1-8, found '%s'", optarg);
@@ -469,39 +470,106 @@ static int same_condition(const pmm_run_result *r, const struct condition *c)
 	return pmm_condition_has_run(r, c->h_T, c->Fn);
 }
 
-/* Selects the terms of design d (with the forced terms of o), prints its
- * report, and writes its rows with --write-rows; keys are the leading CSV
- * columns (names and values) of both. c (may be NULL) is the campaign of
- * the results, for the repeat marks. */
-static int select_and_report(const pmm_design *d, const pmm_campaign *c, const pmm_run_result *res,
-			     const char *title,
-			     const char *note_rows, const char *key_names, const char *key_values,
-			     const char *lacks, const struct opts *o, size_t nres, const size_t *label)
+/* One design to select and report: what its report and notes say of it,
+ * and where its rows' repeat runs are. */
+struct fit_job {
+	const pmm_design *d;
+	const char *title;      /* the report's title, before every message */
+	const char *note_rows;  /* what its rows are, for the report's note */
+	const char *key_names, *key_values; /* the leading CSV columns, or NULL */
+	const char *lacks;      /* what the condition lacks, after a too-few-rows note, or NULL */
+	/* the repeat marks: the results res[0..nres) of campaign c and each
+	 * row's repeat label; label NULL: no repeats (c and res may be NULL) */
+	const pmm_campaign *c;
+	const pmm_run_result *res;
+	size_t nres;
+	const size_t *label;
+};
+
+/* The selection options of job j's design: o's, with its forced terms
+ * (fin, fout: one flag a column). 0, or PMM_EXIT_USAGE after the message. */
+static int job_selection(const struct fit_job *j, const struct opts *o, unsigned char *fin, unsigned char *fout,
+			 pmm_select_opts *so)
 {
-	unsigned char fin[MAXTERMS] = {0}, fout[MAXTERMS] = {0};
 	for (int pass = 0; pass < 2; pass++)
 		for (int i = 0; i < (pass ? o->nout : o->nin); i++) {
-			int j = term_index(d, pass ? o->force_out[i] : o->force_in[i], pass ? "--force-out" : "--force-in");
-			if (j < 0)
+			int col = term_index(j->d, pass ? o->force_out[i] : o->force_in[i],
+					     pass ? "--force-out" : "--force-in");
+			if (col < 0)
 				return PMM_EXIT_USAGE;
-			(pass ? fout : fin)[j] = 1;
+			(pass ? fout : fin)[col] = 1;
 		}
-	pmm_select_opts so = o->sel;
-	so.force_in = fin;
-	so.force_out = fout;
-	so.intercept_col = pmm_design_intercept(d);
+	*so = o->sel;
+	so->force_in = fin;
+	so->force_out = fout;
+	so->intercept_col = pmm_design_intercept(j->d);
+	return 0;
+}
+
+/* Prints the report of job j's selection sel (with its repeat runs' pure
+ * error pe when it has them) and writes its rows with --write-rows. Returns
+ * the exit code. */
+static int job_report(const struct fit_job *j, const pmm_select_result *sel, const pmm_pure_error *pe,
+		      const char *note, const struct opts *o)
+{
+	const pmm_design *d = j->d;
+	int code = PMM_EXIT_OK;
+	pmm_report_opts ro = o->rep;
+	ro.title = j->title;
+	ro.note = note;
+	ro.key_names = j->key_names;
+	ro.key_values = j->key_values;
+	ro.no_header = *o->csv_started;
+	if (pmm_report_table2(stdout, d, sel, &ro) != PMM_OK)
+		code = PMM_EXIT_FAIL;
+	if (ro.format == PMM_REPORT_CSV)
+		*o->csv_started = 1;
+	else
+		printf("\n");
+	if (j->label && pe->dof > 0) {  /* CSV: on stderr, so that stdout stays one table */
+		FILE *to = ro.format == PMM_REPORT_CSV ? stderr : stdout;
+		const int md = ro.format == PMM_REPORT_MARKDOWN;
+		char what[240];
+		if (pmm_fit_print_repeats(to, j->c, j->res, j->nres, j->label, md, "the rows of the report above") !=
+		    PMM_OK)
+			code = PMM_EXIT_FAIL;
+		snprintf(what, sizeof what, "equation %c", "XYN"[d->eq]);
+		pmm_fit_print_precision(to, what, pe, md);
+		fprintf(to, "\n");
+	}
+	if (o->rows_out) {
+		ro.no_header = *o->rows_started;
+		if (pmm_report_rows(o->rows_out, d, sel->step[sel->chosen].fit, j->res, o->rows_cols, o->nrows_cols,
+				    &ro) != PMM_OK)
+			code = PMM_EXIT_FAIL;
+		*o->rows_started = 1;
+	}
+	return code;
+}
+
+/* Selects the terms of job j's design (with the forced terms of o), prints
+ * its report and writes its rows with --write-rows. Returns the exit code,
+ * or LEFT_OUT after the note when a condition's rows do not outnumber its
+ * terms. */
+static int select_and_report(const struct fit_job *j, const struct opts *o)
+{
+	const pmm_design *d = j->d;
+	unsigned char fin[MAXTERMS] = {0}, fout[MAXTERMS] = {0};
+	pmm_select_opts so;
+	if (job_selection(j, o, fin, fout, &so))
+		return PMM_EXIT_USAGE;
 	size_t neligible = 0;
-	for (size_t j = 0; j < d->p; j++)
-		neligible += !fout[j];
+	for (size_t k = 0; k < d->p; k++)
+		neligible += !fout[k];
 	if (d->n <= neligible && neligible > 0) {
 		fprintf(stderr, "pmm fit: %s: %zu observation rows for %zu terms: too few %s for the model "
-				"(need more rows than terms)%s%s\n", title, d->n, neligible, d->named ? "rows" : "runs",
-			lacks ? "; " : "", lacks ? lacks : "");
+				"(need more rows than terms)%s%s\n", j->title, d->n, neligible, d->named ? "rows" : "runs",
+			j->lacks ? "; " : "", j->lacks ? j->lacks : "");
 		return d->named ? PMM_EXIT_USAGE : LEFT_OUT;
 	}
 	char note[400];
 	snprintf(note, sizeof note, "pmm %s fit; %s; rows: %s; alpha %g; R^2 %s", pmm_version(),
-		 d->named ? "table columns as given" : "prime system (SNAME)", note_rows, so.alpha,
+		 d->named ? "table columns as given" : "prime system (SNAME)", j->note_rows, so.alpha,
 		 so.intercept_col >= 0 ? "centred (constant term present)" : "uncentred (no constant term)");
 	pmm_select_result *sel = NULL;
 	pmm_error err = {0};
@@ -509,48 +577,19 @@ static int select_and_report(const pmm_design *d, const pmm_campaign *c, const p
 	int code = PMM_EXIT_OK;
 	/* repeat runs: their pure error where it is the larger estimate */
 	pmm_pure_error pe = {.dof = 0};
-	if (st == PMM_OK && label && pmm_pure_error_rows(d, label, &pe) == PMM_OK)
+	if (st == PMM_OK && j->label && pmm_pure_error_rows(d, j->label, &pe) == PMM_OK)
 		pmm_pure_error_apply(sel->step[sel->chosen].fit, &pe);
-	if (sel) {
-		pmm_report_opts ro = o->rep;
-		ro.title = title;
-		ro.note = note;
-		ro.key_names = key_names;
-		ro.key_values = key_values;
-		ro.no_header = *o->csv_started;
-		if (pmm_report_table2(stdout, d, sel, &ro) != PMM_OK)
-			code = PMM_EXIT_FAIL;
-		if (ro.format == PMM_REPORT_CSV)
-			*o->csv_started = 1;
-		else
-			printf("\n");
-		if (label && pe.dof > 0) {  /* CSV: on stderr, so that stdout stays one table */
-			FILE *to = ro.format == PMM_REPORT_CSV ? stderr : stdout;
-			const int md = ro.format == PMM_REPORT_MARKDOWN;
-			char what[240];
-			if (pmm_fit_print_repeats(to, c, res, nres, label, md, "the rows of the report above") != PMM_OK)
-				code = PMM_EXIT_FAIL;
-			snprintf(what, sizeof what, "equation %c", "XYN"[d->eq]);
-			pmm_fit_print_precision(to, what, &pe, md);
-			fprintf(to, "\n");
-		}
-		if (o->rows_out) {
-			ro.no_header = *o->rows_started;
-			if (pmm_report_rows(o->rows_out, d, sel->step[sel->chosen].fit, res, o->rows_cols, o->nrows_cols,
-					    &ro) != PMM_OK)
-				code = PMM_EXIT_FAIL;
-			*o->rows_started = 1;
-		}
-	}
+	if (sel)
+		code = job_report(j, sel, &pe, note, o);
 	if (st == PMM_ESINGULAR && sel && sel->nstep > 0) {
 		char buf[512];
 		pmm_regress_aliased_text(sel->step[0].fit, buf, sizeof buf);
-		fprintf(stderr, "pmm fit: %s: collinear terms: %s\n", title, buf);
+		fprintf(stderr, "pmm fit: %s: collinear terms: %s\n", j->title, buf);
 		code = PMM_EXIT_USAGE;
 	} else if (st != PMM_OK) {
 		/* the selection's message, with the condition's title before it */
 		pmm_error named = err;
-		snprintf(named.text, sizeof named.text, "%.200s: %.300s", title, err.text);
+		snprintf(named.text, sizeof named.text, "%.200s: %.300s", j->title, err.text);
 		code = pmm_cli_report("fit", st, &named);
 	}
 	pmm_select_result_free(sel);
@@ -567,7 +606,7 @@ static int fit_condition(const pmm_campaign *c, const pmm_run_result *res, size_
 	pmm_error err = {0};
 	pmm_rows_opts ro;
 	pmm_design_rows_default(&ro);
-	ro.kind = o->rows == 'h' ? PMM_ROWS_HARMONIC : o->rows == 'r' ? PMM_ROWS_REBUILT : PMM_ROWS_SAMPLES;
+	ro.kind = o->rows;
 	ro.K = o->K;
 	ro.modes = o->modes;
 	size_t nruns = 0;
@@ -577,7 +616,7 @@ static int fit_condition(const pmm_campaign *c, const pmm_run_result *res, size_
 		pmm_design_free(d);
 		return pmm_cli_report("fit", st, &err);
 	}
-	if (K_used && K_used < o->K && o->rows != 's')
+	if (K_used && K_used < o->K && o->rows != PMM_ROWS_SAMPLES)
 		fprintf(stderr, "pmm fit: %s: runs analysed with %d harmonics: their rows use %d "
 				"(not -k %d)\n", cond->label, K_used, K_used, o->K);
 	const pmm_test_condition *tc = pmm_campaign_condition_find(cond->c, cond->h_T, cond->Fn);
@@ -592,8 +631,10 @@ static int fit_condition(const pmm_campaign *c, const pmm_run_result *res, size_
 	snprintf(kn, sizeof kn, "equation,modes,h_T,Fn");
 	snprintf(kv, sizeof kv, "%c,%s,%s,%s", "XYN"[o->eq], o->modes, pmm_number_text(h, sizeof h, cond->h_T),
 		 pmm_number_text(f, sizeof f, cond->Fn));
-	const char *rows = o->rows == 'h' ? "steady means and harmonic components"
-			   : o->rows == 'r' ? "rebuilt time rows" : "logged samples";
+	static const char *const rows_text[PMM_ROWS_KIND_COUNT] = {
+		[PMM_ROWS_HARMONIC] = "steady means and harmonic components",
+		[PMM_ROWS_REBUILT] = "rebuilt time rows", [PMM_ROWS_SAMPLES] = "logged samples"};
+	const char *rows = rows_text[o->rows];
 	/* the repeat runs among the condition's rows (time rows are not pooled) */
 	size_t *label = malloc((nres ? nres : 1) * sizeof *label);
 	unsigned char *use = malloc(nres ? nres : 1);
@@ -607,7 +648,9 @@ static int fit_condition(const pmm_campaign *c, const pmm_run_result *res, size_
 		use[k] = !res[k].flags && pmm_condition_has_run(&res[k], cond->h_T, cond->Fn) &&
 			 strchr(o->modes, res[k].mode);
 	int nrep = pmm_repeat_labels(c, res, nres, use, label) > 0;
-	int code = select_and_report(d, c, res, title, rows, kn, kv, lacks, o, nres, nrep ? label : NULL);
+	const struct fit_job job = {.d = d, .title = title, .note_rows = rows, .key_names = kn, .key_values = kv,
+				    .lacks = lacks, .c = c, .res = res, .nres = nres, .label = nrep ? label : NULL};
+	int code = select_and_report(&job, o);
 	free(label);
 	free(use);
 	pmm_design_free(d);
@@ -628,7 +671,8 @@ static int fit_table(const struct opts *o)
 	/* a table's columns are its own numbers: no 1e5 factor */
 	struct opts to = *o;
 	to.rep.scale = 1;
-	int code = select_and_report(d, NULL, NULL, title, "the table's rows", NULL, NULL, NULL, &to, 0, NULL);
+	const struct fit_job job = {.d = d, .title = title, .note_rows = "the table's rows"};
+	int code = select_and_report(&job, &to);
 	pmm_design_free(d);
 	return code;
 }
@@ -763,19 +807,6 @@ static int write_provenance(FILE *out, const void *ctx)
 	return ferror(out) ? PMM_EIO : PMM_OK;
 }
 
-static int write_model(const pmm_model *m, const char *path, pmm_error *err)
-{
-	char tmp[PMM_PATH_MAX + 16];
-	if ((size_t)snprintf(tmp, sizeof tmp, "%s.tmp", path) >= sizeof tmp)
-		return pmm_error_set(err, PMM_EIO, path, 0, 0, "path too long");
-	int st = pmm_model_write(m, tmp, err);
-	if (st == PMM_OK && rename(tmp, path) != 0)
-		st = pmm_error_set(err, PMM_EIO, path, 0, 0, "cannot rename %s into place", tmp);
-	if (st != PMM_OK)
-		remove(tmp);
-	return st;
-}
-
 /* -o DIR: the directory (made when it ends in '/'), or NULL when -o names
  * the model file itself. */
 static int output_is_dir(const char *path)
@@ -799,7 +830,7 @@ static int write_all_dir(const pmm_campaign *c, const pmm_campaign_fit *f, const
 	const char *dir = o->output;
 	const char *slash = dir[strlen(dir) - 1] == '/' ? "" : "/";
 	snprintf(path, sizeof path, "%s%smodel.csv", dir, slash);
-	int st = write_model(f->model, path, err);
+	int st = pmm_cli_model_write(f->model, path, err);
 	for (int eq = 0; eq < 3 && st == PMM_OK; eq++) {
 		a.eq = eq;
 		snprintf(path, sizeof path, "%s%scoefficients-%c.csv", dir, slash, "XYN"[eq]);
@@ -821,8 +852,8 @@ static int write_all_dir(const pmm_campaign *c, const pmm_campaign_fit *f, const
 			 "docs/outputs.md\nfiles: model.csv (docs/model-file.md), coefficients-X.csv, "
 			 "coefficients-Y.csv, coefficients-N.csv (Tables 3-5), stages.csv (the Table-2 report of "
 			 "every stage), left-out.csv (flagged runs)",
-			 pmm_version(), c->name, c->path, o->procedure == PMM_FIT_JOINT ? "joint" : "sequential",
-			 (const char *[]){"none", "backward", "forward", "stepwise", "subsets"}[o->sel.method],
+			 pmm_version(), c->name, c->path, pmm_campaign_fit_procedure_name(o->procedure),
+			 pmm_select_method_name(o->sel.method),
 			 o->sel.alpha);
 		snprintf(path, sizeof path, "%s%sprovenance.txt", dir, slash);
 		st = write_atomic(path, write_provenance, &a, err);
@@ -926,8 +957,7 @@ static int fit_all(const pmm_campaign *c, const struct opts *o)
 	pmm_cli_run_notes("fit", f->run, f->nrun);
 	char note[300];
 	snprintf(note, sizeof note, "pmm %s fit --all, %s procedure, selection %s; campaign '%s'", pmm_version(),
-		 o->procedure == PMM_FIT_JOINT ? "joint" : "sequential",
-		 (const char *[]){"none", "backward", "forward", "stepwise", "subsets"}[o->sel.method], c->name);
+		 pmm_campaign_fit_procedure_name(o->procedure), pmm_select_method_name(o->sel.method), c->name);
 	pmm_report_opts ro = o->rep;
 	ro.note = note;
 	for (size_t i = 0; i < f->nleft; i++) {
@@ -969,7 +999,7 @@ static int fit_all(const pmm_campaign *c, const struct opts *o)
 				printf("\n");
 			}
 	if (code == PMM_EXIT_OK && o->output) {
-		st = dir ? write_all_dir(c, f, o, &err) : write_model(f->model, o->output, &err);
+		st = dir ? write_all_dir(c, f, o, &err) : pmm_cli_model_write(f->model, o->output, &err);
 		if (st != PMM_OK) {
 			code = pmm_cli_report("fit", st, &err);
 			if (st == PMM_EIO)  /* the campaign was good: a failed write */
@@ -986,7 +1016,7 @@ static int fit_main(int argc, char **argv, struct opts *o);
 
 int cmd_fit(int argc, char **argv)
 {
-	struct opts o = {.eq = -1, .rows = 'h', .K = 1, .h_T = NAN, .nthreads = pmm_parallel_cores()};
+	struct opts o = {.eq = -1, .rows = PMM_ROWS_HARMONIC, .K = 1, .h_T = NAN, .nthreads = pmm_parallel_cores()};
 	pmm_select_default(&o.sel);
 	pmm_report_default(&o.rep);
 	int st = parse_args(argc, argv, &o);

@@ -117,22 +117,14 @@ static int interpolate(const struct opts *o, pmm_model **m, char *note, size_t s
 	return PMM_EXIT_OK;
 }
 
-/* --output: the interpolated model under a temporary name, renamed when
- * complete (as pmm fit -o): a failed write leaves no half-written model. */
+/* --output: the interpolated model, written whole or not at all
+ * (pmm_cli_model_write, as pmm fit -o). Returns an exit code. */
 static int write_model(const pmm_model *m, const char *output)
 {
 	pmm_error err = {0};
-	char tmp[4096];
-	int st;
-	if ((size_t)snprintf(tmp, sizeof tmp, "%s.tmp", output) >= sizeof tmp)
-		st = pmm_error_set(&err, PMM_EIO, output, 0, 0, "path too long");
-	else
-		st = pmm_model_write(m, tmp, &err);
-	if (st == PMM_OK && rename(tmp, output) != 0)
-		st = pmm_error_set(&err, PMM_EIO, output, 0, 0, "cannot rename %s into place", tmp);
+	int st = pmm_cli_model_write(m, output, &err);
 	if (st == PMM_OK)
 		return PMM_EXIT_OK;
-	remove(tmp);
 	int code = pmm_cli_report("table", st, &err);
 	return st == PMM_EIO ? PMM_EXIT_FAIL : code; /* the input was good */
 }

@@ -105,6 +105,13 @@ void pmm_cli_range_note(FILE *fp, const char *lead, const struct pmm_sim_ship_in
  * left the tested range) or "not checked". */
 const char *pmm_cli_range_mark(const struct pmm_sim_result *r, int outside);
 
+/* Writes model m to path under the name path.tmp and renames it into place
+ * when complete, so that a failed write leaves no half-written model (pmm
+ * fit -o, pmm table -o). Returns PMM_OK, or a status with err filled (the
+ * temporary file removed). */
+struct pmm_model;
+int pmm_cli_model_write(const struct pmm_model *m, const char *path, pmm_error *err);
+
 /* Reads and fits a campaign as `pmm fit --all` does (tools/cmd_mc.c), the
  * runs analysed on nthreads threads; on failure reports it and returns the
  * exit code, else 0. */

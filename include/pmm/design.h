@@ -89,8 +89,13 @@ int pmm_design_add_samples(pmm_design *d, const pmm_campaign *c, const pmm_run *
 typedef enum pmm_rows_kind {
 	PMM_ROWS_HARMONIC = 0, /* mean, cos and sin components (pmm_design_add_harmonic) */
 	PMM_ROWS_REBUILT,      /* time rows rebuilt from the harmonics (pmm_design_add_rebuilt) */
-	PMM_ROWS_SAMPLES       /* every logged sample (pmm_design_add_samples) */
+	PMM_ROWS_SAMPLES,      /* every logged sample (pmm_design_add_samples) */
+	PMM_ROWS_KIND_COUNT
 } pmm_rows_kind;
+/* "harmonic", "rebuilt", "samples" (pmm fit --rows): _parse gives the kind
+ * (-1 if unknown), _name the kind's name (NULL out of range). */
+int pmm_design_rows_kind_parse(const char *s);
+const char *pmm_design_rows_kind_name(int kind);
 
 /* Which runs and rows pmm_design_add_runs adds. */
 typedef struct pmm_rows_opts {

@@ -5,7 +5,13 @@
 #include <pmm/design.h>
 #include <pmm/mode.h>
 
+#include "names.h"
+
 #include <string.h>
+
+static const char *const rows_kind_names[PMM_ROWS_KIND_COUNT] = {
+	[PMM_ROWS_HARMONIC] = "harmonic", [PMM_ROWS_REBUILT] = "rebuilt", [PMM_ROWS_SAMPLES] = "samples"};
+PMM_NAME_PAIR(pmm_design_rows_kind_parse, pmm_design_rows_kind_name, rows_kind_names, PMM_ROWS_KIND_COUNT)
 
 void pmm_design_rows_default(pmm_rows_opts *o)
 {
