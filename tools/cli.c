@@ -11,6 +11,7 @@
 #include <pmm/sim.h>
 
 #include <errno.h>
+#include <getopt.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdlib.h>
@@ -95,7 +96,6 @@ int pmm_cli_sail_option(const char *cmd, int ch, const char *arg, const char *us
 {
 	switch (ch) {
 	case 'f': return pmm_cli_parse_format(cmd, arg, PMM_CLI_FORMATS_TABLE, fmt);
-	case 'h': fputs(usage, stdout); return -1;
 	case PMM_CLI_SIM_RTOL: return pmm_cli_number(cmd, "--rtol", arg, &cfg->rtol);
 	case PMM_CLI_SIM_RUDDER_RATE: return pmm_cli_number(cmd, "--rudder-rate", arg, &cfg->rudder_rate);
 	case PMM_CLI_SIM_RUDDER_MAX: return pmm_cli_number(cmd, "--rudder-max", arg, &cfg->rudder_max);
@@ -106,8 +106,34 @@ int pmm_cli_sail_option(const char *cmd, int ch, const char *arg, const char *us
 		if ((cfg->stepper = pmm_sim_stepper_parse(arg)) < 0)
 			return pmm_cli_usage_error(cmd, "unknown stepper '%s' (rk8pd, rkf45 or rkck)", arg);
 		return 0;
-	default: return pmm_cli_usage_error(cmd, "bad option");
+	default: return pmm_cli_other_option(cmd, ch, usage);
 	}
+}
+
+int pmm_cli_other_option(const char *cmd, int ch, const char *usage)
+{
+	if (ch != 'h')
+		return pmm_cli_usage_error(cmd, "bad option");
+	fputs(usage, stdout);
+	return -1;
+}
+
+int pmm_cli_operands(const char *cmd, int argc, char **argv, const char *what, const char **first,
+		     const char **second)
+{
+	if (argc - optind != (second ? 2 : 1))
+		return pmm_cli_usage_error(cmd, "expected %s", what);
+	*first = argv[optind];
+	if (second)
+		*second = argv[optind + 1];
+	return 0;
+}
+
+int pmm_cli_model_read(const char *cmd, const char *path, pmm_model **m)
+{
+	pmm_error err = {0};
+	int st = pmm_model_read(path, m, &err);
+	return st ? pmm_cli_report(cmd, st, &err) : 0;
 }
 
 int pmm_cli_parse_threads(const char *cmd, const char *s, int *n)

@@ -302,11 +302,8 @@ static int parse_args(int argc, char **argv, struct opts *o)
 			if (pmm_cli_parse_threads("harmonics", optarg, &o->nthreads))
 				return PMM_EXIT_USAGE;
 			break;
-		case 'h':
-			fputs(usage_text, stdout);
-			return -1;
 		default:
-			return pmm_cli_usage_error("harmonics", "bad option");
+			return pmm_cli_other_option("harmonics", ch, usage_text);
 		}
 	}
 	if (optind != argc - 1)

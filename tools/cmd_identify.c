@@ -103,6 +103,8 @@ static int parse_args(int argc, char **argv, struct opts *o)
 		{"prior-campaign", required_argument, NULL, O_CAMPAIGN},
 		{"procedure", required_argument, NULL, O_PROCEDURE},
 		{"help", no_argument, NULL, 'h'}, {NULL, 0, NULL, 0}};
+	*o = (struct opts){.fmt = PMM_REPORT_TEXT};
+	pmm_identify_opts_default(&o->id);
 	int ch, code;
 	long n;
 	pmm_report_format fmt;
@@ -142,11 +144,8 @@ static int parse_args(int argc, char **argv, struct opts *o)
 				return PMM_EXIT_USAGE;
 			o->fmt = fmt;
 			break;
-		case 'h':
-			fputs(usage_text, stdout);
-			return -1;
 		default:
-			return pmm_cli_usage_error("identify", "bad option");
+			return pmm_cli_other_option("identify", ch, usage_text);
 		}
 	}
 	if (!o->terms)
@@ -291,16 +290,13 @@ static int campaign_prior(const struct opts *o, const pmm_condition *mc, double 
 int cmd_identify(int argc, char **argv)
 {
 	struct opts o;
-	memset(&o, 0, sizeof o);
-	o.fmt = PMM_REPORT_TEXT;
-	pmm_identify_opts_default(&o.id);
 	int st = parse_args(argc, argv, &o);
 	if (st)
 		return st < 0 ? pmm_cli_flush_stdout() : st;
-	pmm_error err;
 	pmm_model *m = NULL;
-	if ((st = pmm_model_read(o.model, &m, &err)))
-		return pmm_cli_report("identify", st, &err);
+	if ((st = pmm_cli_model_read("identify", o.model, &m)))
+		return st;
+	pmm_error err = {0};
 	int code = PMM_EXIT_OK;
 	pmm_record **rec = calloc((size_t)o.nrecords + 1, sizeof *rec);
 	pmm_trials *trials = NULL;

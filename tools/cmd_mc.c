@@ -151,6 +151,9 @@ static int parse_args(int argc, char **argv, struct opts *o)
 		{"quiet", no_argument, NULL, 'q'}, {"help", no_argument, NULL, 'h'},
 		{"comments", no_argument, NULL, 'C'},
 		{"measurement", no_argument, NULL, 'U'}, {"inputs", required_argument, NULL, 'I'}, {NULL, 0, NULL, 0}};
+	*o = (struct opts){.fmt = PMM_REPORT_CSV};
+	pmm_mc_default(&o->mc);
+	o->mc.nthreads = pmm_parallel_cores();
 	int ch, nman_default = 1;
 	optind = 1;
 	while ((ch = getopt_long(argc, argv, "M:n:j:d:m:V:t:f:qh", lo, NULL)) != -1) {
@@ -158,9 +161,8 @@ static int parse_args(int argc, char **argv, struct opts *o)
 		if (st)
 			return st;
 	}
-	if (argc - optind != 1)
-		return pmm_cli_usage_error("mc", "expected one CAMPAIGN");
-	o->campaign = argv[optind];
+	if (pmm_cli_operands("mc", argc, argv, "one CAMPAIGN", &o->campaign, NULL))
+		return PMM_EXIT_USAGE;
 	if (o->speed_kn < 0)
 		return pmm_cli_usage_error("mc", "--speed must be > 0");
 	if (o->measurement && o->method == PMM_MC_BOOTSTRAP)
@@ -449,10 +451,6 @@ static int measurement(const struct opts *o, const pmm_campaign *c, pmm_unc_resu
 int cmd_mc(int argc, char **argv)
 {
 	struct opts o;
-	memset(&o, 0, sizeof o);
-	o.fmt = PMM_REPORT_CSV;
-	pmm_mc_default(&o.mc);
-	o.mc.nthreads = pmm_parallel_cores();
 	int st = parse_args(argc, argv, &o);
 	if (st)
 		return st < 0 ? pmm_cli_flush_stdout() : st;

@@ -55,7 +55,9 @@ static int parse_args(int argc, char **argv, struct opts *o)
 		{"paper-rigid-body", no_argument, NULL, PMM_CLI_SIM_PAPER}, {"help", no_argument, NULL, 'h'},
 		{NULL, 0, NULL, 0}};
 	static const char *const outs[] = {"summary", "errors", "measures", "series"};
-	int ch;
+	*o = (struct opts){.fmt = PMM_REPORT_TEXT};
+	pmm_sim_config_default(&o->cfg);
+	int ch, st;
 	optind = 1;
 	while ((ch = getopt_long(argc, argv, "d:o:f:t:h", longopts, NULL)) != -1) {
 		switch (ch) {
@@ -75,20 +77,17 @@ static int parse_args(int argc, char **argv, struct opts *o)
 			o->out = k;
 			break;
 		}
-		default: {
-			int st = pmm_cli_sail_option("replay", ch, optarg, usage_text, &o->fmt, &o->cfg);
-			if (st)
+		default:
+			if ((st = pmm_cli_sail_option("replay", ch, optarg, usage_text, &o->fmt, &o->cfg)))
 				return st;
 		}
-		}
 	}
-	if (argc - optind != 2)
-		return pmm_cli_usage_error("replay", "expected MODEL and RECORD");
+	st = pmm_cli_operands("replay", argc, argv, "MODEL and RECORD", &o->model, &o->record);
+	if (st)
+		return st;
 	if (o->out == OUT_SUMMARY && o->fmt == PMM_REPORT_CSV)
 		return pmm_cli_usage_error("replay", "the summary is text or markdown; -o errors, measures or "
 					   "series give CSV");
-	o->model = argv[optind];
-	o->record = argv[optind + 1];
 	return 0;
 }
 
@@ -226,17 +225,14 @@ static void summary(const struct opts *o, const pmm_replay *r)
 int cmd_replay(int argc, char **argv)
 {
 	struct opts o;
-	memset(&o, 0, sizeof o);
-	o.fmt = PMM_REPORT_TEXT;
-	pmm_sim_config_default(&o.cfg);
 	int st = parse_args(argc, argv, &o);
 	if (st)
 		return st < 0 ? pmm_cli_flush_stdout() : st;
 	pmm_model *m = NULL;
+	if ((st = pmm_cli_model_read("replay", o.model, &m)))
+		return st;
 	pmm_record *rec = NULL;
-	pmm_error err;
-	if ((st = pmm_model_read(o.model, &m, &err)))
-		return pmm_cli_report("replay", st, &err);
+	pmm_error err = {0};
 	if ((st = pmm_replay_record_read(o.record, &rec, &err))) {
 		pmm_model_free(m);
 		return pmm_cli_report("replay", st, &err);

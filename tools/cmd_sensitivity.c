@@ -76,6 +76,7 @@ static int parse_list(const char *opt, const char *arg, int param, struct opts *
 
 static void defaults(struct opts *o)
 {
+	*o = (struct opts){.fmt = PMM_REPORT_CSV};
 	static const double k[] = {0.2, 0.225, 0.25, 0.275, 0.3}, x[] = {-0.02, -0.01, 0.01, 0.02},
 			    r[] = {1.5, 3.5, 5.0}, e[] = {PMM_ETA_RATE, PMM_ETA_RATE_TOTAL};
 	memcpy(o->v[PMM_SENS_GYRATION], k, sizeof k);
@@ -96,6 +97,7 @@ static int parse_args(int argc, char **argv, struct opts *o)
 		{"depth", required_argument, NULL, 'd'}, {"speed", required_argument, NULL, 'V'},
 		{"format", required_argument, NULL, 'f'}, {"quiet", no_argument, NULL, 'q'},
 		{"help", no_argument, NULL, 'h'}, {"comments", no_argument, NULL, 'C'}, {NULL, 0, NULL, 0}};
+	defaults(o);
 	int ch, st = 0;
 	optind = 1;
 	while (!st && (ch = getopt_long(argc, argv, "d:V:f:qh", lo, NULL)) != -1) {
@@ -118,16 +120,10 @@ static int parse_args(int argc, char **argv, struct opts *o)
 			break;
 		case 'q': break;
 		case 'C': o->comments = 1; break;
-		case 'h': fputs(usage_text, stdout); return -1;
-		default: return pmm_cli_usage_error("sensitivity", "bad option");
+		default: return pmm_cli_other_option("sensitivity", ch, usage_text);
 		}
 	}
-	if (st)
-		return st;
-	if (argc - optind != 1)
-		return pmm_cli_usage_error("sensitivity", "expected one MODEL");
-	o->model = argv[optind];
-	return 0;
+	return st ? st : pmm_cli_operands("sensitivity", argc, argv, "one MODEL", &o->model, NULL);
 }
 
 /* The columns: manoeuvre index, measure, length (in L). */
@@ -265,16 +261,12 @@ static int one_condition(const struct opts *o, const pmm_model *m, size_t ci)
 int cmd_sensitivity(int argc, char **argv)
 {
 	struct opts o;
-	memset(&o, 0, sizeof o);
-	o.fmt = PMM_REPORT_CSV;
-	defaults(&o);
 	int st = parse_args(argc, argv, &o);
 	if (st)
 		return st < 0 ? pmm_cli_flush_stdout() : st;
 	pmm_model *m;
-	pmm_error err = {0};
-	if ((st = pmm_model_read(o.model, &m, &err)))
-		return pmm_cli_report("sensitivity", st, &err);
+	if ((st = pmm_cli_model_read("sensitivity", o.model, &m)))
+		return st;
 	const char *lead = o.fmt == PMM_REPORT_MARKDOWN ? "" : "# ";
 	if (o.fmt != PMM_REPORT_CSV || o.comments)
 		printf("%spmm %s sensitivity: model %s; full scale, rudder rate 2.33 deg/s, eta = (n/n0)(U0/u) and the "

@@ -56,6 +56,8 @@ static int parse_args(int argc, char **argv, struct opts *o)
 		{"format", required_argument, NULL, 'f'}, {"no-manoeuvres", no_argument, NULL, 'N'},
 		{"manoeuvres-csv", required_argument, NULL, 'M'},
 		{"help", no_argument, NULL, 'h'}, {NULL, 0, NULL, 0}};
+	memset(o, 0, sizeof *o);
+	pmm_report_default(&o->ro);
 	int ch;
 	optind = 1;
 	while ((ch = getopt_long(argc, argv, "d:f:h", lo, NULL)) != -1) {
@@ -76,14 +78,10 @@ static int parse_args(int argc, char **argv, struct opts *o)
 		}
 		case 'N': o->no_man = 1; break;
 		case 'M': o->man_csv = optarg; break;
-		case 'h': fputs(usage_text, stdout); return -1;
-		default: return pmm_cli_usage_error("remedies", "bad option");
+		default: return pmm_cli_other_option("remedies", ch, usage_text);
 		}
 	}
-	if (argc - optind != 1)
-		return pmm_cli_usage_error("remedies", "expected one CAMPAIGN");
-	o->campaign = argv[optind];
-	return 0;
+	return pmm_cli_operands("remedies", argc, argv, "one CAMPAIGN", &o->campaign, NULL);
 }
 
 /* The measures of one manoeuvre for the selected model and each method. */
@@ -204,8 +202,6 @@ static int one_condition(struct opts *o, const pmm_campaign *c, const pmm_campai
 int cmd_remedies(int argc, char **argv)
 {
 	struct opts o;
-	memset(&o, 0, sizeof o);
-	pmm_report_default(&o.ro);
 	int st = parse_args(argc, argv, &o);
 	if (st)
 		return st < 0 ? pmm_cli_flush_stdout() : st;

@@ -175,10 +175,8 @@ static int parse_args(int argc, char **argv, struct opts *o)
 		if (st)
 			return st;
 	}
-	if (argc - optind != 2)
-		return pmm_cli_usage_error("sim", "expected MODEL and MANOEUVRE");
-	o->model = argv[optind];
-	o->what = argv[optind + 1];
+	if (pmm_cli_operands("sim", argc, argv, "MODEL and MANOEUVRE", &o->model, &o->what))
+		return PMM_EXIT_USAGE;
 	if (!strcmp(o->what, "imo") || !strcmp(o->what, "linear"))
 		o->kind = -1;
 	else if ((o->kind = pmm_sim_kind_parse(o->what)) < 0)
@@ -210,10 +208,9 @@ static void finish_manoeuvre(struct opts *o)
 
 static int load_ship(const struct opts *o, pmm_model **model, size_t *cond, pmm_sim_ship **ship)
 {
-	pmm_error err = {0};
-	int st = pmm_model_read(o->model, model, &err);
+	int st = pmm_cli_model_read("sim", o->model, model);
 	if (st)
-		return pmm_cli_report("sim", st, &err);
+		return st;
 	size_t n = pmm_model_condition_count(*model), i;
 	for (i = 0; i < n; i++) {
 		const pmm_condition *c = pmm_model_condition(*model, i);
@@ -226,6 +223,7 @@ static int load_ship(const struct opts *o, pmm_model **model, size_t *cond, pmm_
 		return PMM_EXIT_USAGE;
 	}
 	*cond = i;
+	pmm_error err = {0};
 	st = pmm_sim_ship_new(*model, i, ship, &err);
 	if (st) {
 		snprintf(err.file, sizeof err.file, "%s", o->model);

@@ -95,11 +95,8 @@ static int parse_args(int argc, char **argv, struct opts *o)
 		case 'q':
 			o->quiet = 1;
 			break;
-		case 'h':
-			fputs(usage_text, stdout);
-			return -1;
 		default:
-			return pmm_cli_usage_error("synth", "bad option");
+			return pmm_cli_other_option("synth", ch, usage_text);
 		}
 	}
 	if (argc - optind != 2)

@@ -78,11 +78,8 @@ static int parse_args(int argc, char **argv, struct opts *o)
 		case 'o':
 			o->output = optarg;
 			break;
-		case 'h':
-			fputs(usage_text, stdout);
-			return -1;
 		default:
-			return pmm_cli_usage_error("table", "bad option");
+			return pmm_cli_other_option("table", ch, usage_text);
 		}
 	}
 	if (optind != argc - 1)
@@ -156,11 +153,9 @@ int cmd_table(int argc, char **argv)
 	int code = parse_args(argc, argv, &o);
 	if (code)
 		return code < 0 ? pmm_cli_flush_stdout() : code;
-	pmm_error err = {0};
 	pmm_model *m;
-	int st = pmm_model_read(o.model, &m, &err);
-	if (st != PMM_OK)
-		return pmm_cli_report("table", st, &err);
+	if ((code = pmm_cli_model_read("table", o.model, &m)))
+		return code;
 	char note[300];
 	snprintf(note, sizeof note, "pmm %s table of %s; prime system (SNAME)", pmm_version(), o.model);
 	if (!isnan(o.h_T)) {

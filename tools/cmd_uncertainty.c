@@ -65,6 +65,9 @@ static int parse_args(int argc, char **argv, struct opts *o)
 		{"table", required_argument, NULL, 't'}, {"format", required_argument, NULL, 'f'},
 		{"plot", required_argument, NULL, 'p'}, {"quiet", no_argument, NULL, 'q'},
 		{"help", no_argument, NULL, 'h'}, {NULL, 0, NULL, 0}};
+	*o = (struct opts){.fmt = PMM_REPORT_TEXT};
+	pmm_unc_opts_default(&o->u);
+	o->u.nthreads = pmm_parallel_cores();
 	int ch;
 	long n;
 	optind = 1;
@@ -110,13 +113,11 @@ static int parse_args(int argc, char **argv, struct opts *o)
 			break;
 		case 'p': o->plot = optarg; break;
 		case 'q': o->quiet = 1; break;
-		case 'h': fputs(usage_text, stdout); return -1;
-		default: return pmm_cli_usage_error("uncertainty", "bad option");
+		default: return pmm_cli_other_option("uncertainty", ch, usage_text);
 		}
 	}
-	if (argc - optind != 1)
-		return pmm_cli_usage_error("uncertainty", "expected one CAMPAIGN");
-	o->campaign = argv[optind];
+	if (pmm_cli_operands("uncertainty", argc, argv, "one CAMPAIGN", &o->campaign, NULL))
+		return PMM_EXIT_USAGE;
 	if (!o->tables_given)
 		o->tables = o->fmt == PMM_REPORT_CSV ? TAB_DERIV : TAB_DERIV | TAB_RUNS;
 	if (o->fmt == PMM_REPORT_CSV && o->tables == (TAB_DERIV | TAB_RUNS))
@@ -128,6 +129,31 @@ static int parse_args(int argc, char **argv, struct opts *o)
 
 static const char *comp_force[3] = {"X'", "Y'", "N'"};
 static const char *comp_part[3] = {"mean", "in", "out"};
+
+/* One reported harmonic component of a run: component q (force q / 3, part
+ * q % 3) of result ur, of campaign run run; k is the place of the walk. */
+struct comp {
+	size_t k;
+	const pmm_unc_run *ur;
+	const pmm_run *run;
+	int q;
+};
+
+/* The next reported component of r's runs into *x (start from k = 0): every
+ * component of a dynamic run, the mean ones of a steady run. 0 at the end. */
+static int next_comp(const pmm_campaign *c, const pmm_unc_result *r, struct comp *x)
+{
+	for (; x->k < r->nrun * PMM_UNC_NCOMP; x->k++) {
+		x->ur = &r->run[x->k / PMM_UNC_NCOMP];
+		x->run = &c->run[x->ur->run];
+		x->q = (int)(x->k % PMM_UNC_NCOMP);
+		if (pmm_mode_is_dynamic(x->run->mode) || x->q % 3 == 0) {
+			x->k++;
+			return 1;
+		}
+	}
+	return 0;
+}
 
 static int stated(const pmm_unc_spec *sp, int s)
 {
@@ -175,20 +201,14 @@ static void csv_runs(const pmm_campaign *c, const pmm_unc_result *r)
 	for (int s = 0; s < PMM_UNC_COUNT; s++)
 		printf(",u_%s", pmm_unc_key(s));
 	printf(",bias,precision,u,k,U\n");
-	for (size_t i = 0; i < r->nrun; i++) {
-		const pmm_unc_run *ur = &r->run[i];
-		const pmm_run *run = &c->run[ur->run];
-		int dyn = pmm_mode_is_dynamic(run->mode);
-		for (int q = 0; q < PMM_UNC_NCOMP; q++) {
-			if (!dyn && q % 3)
-				continue;
-			printf("%s,%c,%g,%c,%s,%.17g", run->id, run->mode, run->h_T, "XYN"[q / 3], comp_part[q % 3],
-			       ur->value[q]);
-			for (int s = 0; s < PMM_UNC_COUNT; s++)
-				printf(",%.17g", ur->contrib[q][s]);
-			printf(",%.17g,%.17g,%.17g,%g,%.17g\n", ur->bias[q], ur->precision[q], ur->u[q], r->k,
-			       r->k * ur->u[q]);
-		}
+	for (struct comp x = {0}; next_comp(c, r, &x);) {
+		const pmm_unc_run *ur = x.ur;
+		printf("%s,%c,%g,%c,%s,%.17g", x.run->id, x.run->mode, x.run->h_T, "XYN"[x.q / 3], comp_part[x.q % 3],
+		       ur->value[x.q]);
+		for (int s = 0; s < PMM_UNC_COUNT; s++)
+			printf(",%.17g", ur->contrib[x.q][s]);
+		printf(",%.17g,%.17g,%.17g,%g,%.17g\n", ur->bias[x.q], ur->precision[x.q], ur->u[x.q], r->k,
+		       r->k * ur->u[x.q]);
 	}
 }
 
@@ -333,25 +353,18 @@ static void table_runs(const struct style *st, const pmm_campaign *c, const pmm_
 		printf("|---|---|---|---|---|---|---|\n");
 	if (st == &tex_style)
 		printf("\\hline\n");
-	for (size_t i = 0; i < r->nrun; i++) {
-		const pmm_unc_run *ur = &r->run[i];
-		const pmm_run *run = &c->run[ur->run];
-		int dyn = pmm_mode_is_dynamic(run->mode);
-		for (int q = 0; q < PMM_UNC_NCOMP; q++) {
-			if (!dyn && q % 3)
-				continue;
-			char m[4] = {(char)run->mode, 0}, comp[16];
-			snprintf(comp, sizeof comp, "%s %s", comp_force[q / 3], comp_part[q % 3]);
-			fputs(st->open, stdout);
-			cell(st, 1, -12, run->id);
-			cell(st, 0, 4, m);
-			cell(st, 0, 10, comp);
-			num_cell(st, 10, ur->value[q] * 1e5, "%.2f");
-			num_cell(st, 9, ur->bias[q] * 1e5, "%.3f");
-			num_cell(st, 9, ur->precision[q] * 1e5, "%.3f");
-			num_cell(st, 9, ur->u[q] * 1e5, "%.3f");
-			fputs(st->close, stdout);
-		}
+	for (struct comp x = {0}; next_comp(c, r, &x);) {
+		char m[4] = {(char)x.run->mode, 0}, comp[16];
+		snprintf(comp, sizeof comp, "%s %s", comp_force[x.q / 3], comp_part[x.q % 3]);
+		fputs(st->open, stdout);
+		cell(st, 1, -12, x.run->id);
+		cell(st, 0, 4, m);
+		cell(st, 0, 10, comp);
+		num_cell(st, 10, x.ur->value[x.q] * 1e5, "%.2f");
+		num_cell(st, 9, x.ur->bias[x.q] * 1e5, "%.3f");
+		num_cell(st, 9, x.ur->precision[x.q] * 1e5, "%.3f");
+		num_cell(st, 9, x.ur->u[x.q] * 1e5, "%.3f");
+		fputs(st->close, stdout);
 	}
 	if (st == &tex_style)
 		printf("\\hline\n\\end{tabular}\n");
@@ -428,10 +441,6 @@ static int progress(void *user, size_t done, size_t total)
 int cmd_uncertainty(int argc, char **argv)
 {
 	struct opts o;
-	memset(&o, 0, sizeof o);
-	o.fmt = PMM_REPORT_TEXT;
-	pmm_unc_opts_default(&o.u);
-	o.u.nthreads = pmm_parallel_cores();
 	int st = parse_args(argc, argv, &o);
 	if (st)
 		return st < 0 ? pmm_cli_flush_stdout() : st;

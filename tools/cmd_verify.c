@@ -55,25 +55,21 @@ static int parse_args(int argc, char **argv, struct opts *o)
 		{"paper-rigid-body", no_argument, NULL, PMM_CLI_SIM_PAPER}, {"help", no_argument, NULL, 'h'},
 		{"comments", no_argument, NULL, 'C'},
 		{NULL, 0, NULL, 0}};
-	int ch;
+	*o = (struct opts){.fmt = PMM_REPORT_TEXT};
+	pmm_sim_config_default(&o->cfg);
+	int ch, st;
 	optind = 1;
 	while ((ch = getopt_long(argc, argv, "f:t:h", longopts, NULL)) != -1) {
 		switch (ch) {
 		case 'C':
 			o->comments = 1;
 			break;
-		default: {
-			int st = pmm_cli_sail_option("verify", ch, optarg, usage_text, &o->fmt, &o->cfg);
-			if (st)
+		default:
+			if ((st = pmm_cli_sail_option("verify", ch, optarg, usage_text, &o->fmt, &o->cfg)))
 				return st;
 		}
-		}
 	}
-	if (argc - optind != 2)
-		return pmm_cli_usage_error("verify", "expected MODEL and TRIALS");
-	o->model = argv[optind];
-	o->trials = argv[optind + 1];
-	return 0;
+	return pmm_cli_operands("verify", argc, argv, "MODEL and TRIALS", &o->model, &o->trials);
 }
 
 static void header(const struct opts *o, const pmm_model *m)
@@ -148,21 +144,17 @@ static void row(const struct opts *o, const pmm_trial *t, int sailed, double pre
 		cell(o->fmt, t->paper - t->trial, 0);
 		pmm_number_put_field(stdout, status);
 		printf("\n");
-	} else if (o->fmt == PMM_REPORT_MARKDOWN) {
-		printf("| %s | %g | %g | %s | %s | %s ", man, t->h_T, t->speed_kn, side, t->measure, t->unit);
-		cell(o->fmt, pred, 0);
-		cell(o->fmt, t->trial, 0);
-		cell(o->fmt, diff, 0);
-		cell(o->fmt, t->paper, 0);
-		printf("| %s |\n", status);
-	} else {
-		printf("%-16s %5g %6g %-9s %-18s %-4s", man, t->h_T, t->speed_kn, side, t->measure, t->unit);
-		cell(o->fmt, pred, 10);
-		cell(o->fmt, t->trial, 8);
-		cell(o->fmt, diff, 10);
-		cell(o->fmt, t->paper, 8);
-		printf("  %s\n", status);
+		return;
 	}
+	/* Markdown and text: the same cells, a table's or fixed widths */
+	const int md = o->fmt == PMM_REPORT_MARKDOWN;
+	const double v[] = {pred, t->trial, diff, t->paper};
+	const int width[] = {10, 8, 10, 8};
+	printf(md ? "| %s | %g | %g | %s | %s | %s " : "%-16s %5g %6g %-9s %-18s %-4s", man, t->h_T, t->speed_kn, side,
+	       t->measure, t->unit);
+	for (size_t k = 0; k < sizeof v / sizeof v[0]; k++)
+		cell(o->fmt, v[k], md ? 0 : width[k]);
+	printf(md ? "| %s |\n" : "  %s\n", status);
 }
 
 static int find_ahead(const pmm_model *m, double h_T, size_t *cond)
@@ -270,16 +262,13 @@ static size_t one(const struct opts *o, const pmm_model *m, const pmm_trial *t, 
 int cmd_verify(int argc, char **argv)
 {
 	struct opts o;
-	memset(&o, 0, sizeof o);
-	o.fmt = PMM_REPORT_TEXT;
-	pmm_sim_config_default(&o.cfg);
 	int st = parse_args(argc, argv, &o);
 	if (st)
 		return st < 0 ? pmm_cli_flush_stdout() : st;
 	pmm_model *m;
+	if ((st = pmm_cli_model_read("verify", o.model, &m)))
+		return st;
 	pmm_error err = {0};
-	if ((st = pmm_model_read(o.model, &m, &err)))
-		return pmm_cli_report("verify", st, &err);
 	pmm_trials *t;
 	if ((st = pmm_trials_read(o.trials, &t, &err))) {
 		pmm_model_free(m);

@@ -46,6 +46,22 @@ int pmm_cli_parse_procedure(const char *cmd, const char *s, int *procedure);
  * returns 0, or 2 after the usage error of command cmd. */
 int pmm_cli_number(const char *cmd, const char *opt, const char *arg, double *v);
 
+/* The end of every command's option switch: -h/--help prints usage on
+ * stdout and returns -1 (the command flushes and exits 0); any other ch
+ * (getopt's '?' too) is the usage error "bad option" of command cmd (2). */
+int pmm_cli_other_option(const char *cmd, int ch, const char *usage);
+
+/* The operands after the options: exactly one (second NULL) or two, into
+ * *first and *second; returns 0, or 2 after the usage error "expected
+ * WHAT" of command cmd. */
+int pmm_cli_operands(const char *cmd, int argc, char **argv, const char *what, const char **first,
+		     const char **second);
+
+/* Reads the model file path (pmm_model_read) into *m: returns 0, or the
+ * exit code after the error report of command cmd. */
+struct pmm_model;
+int pmm_cli_model_read(const char *cmd, const char *path, struct pmm_model **m);
+
 /* The simulator options shared by the commands that sail a model (sim,
  * verify, replay, mc), as getopt codes for their option tables: -t/--rtol
  * and the long options below, each into its field of pmm_sim_config. */
@@ -62,7 +78,7 @@ enum {
  * -f/--format FMT (csv, text or markdown) into *fmt, -h/--help (prints
  * usage, returns -1) and the simulator options above into cfg. Returns 0,
  * -1 after the help, or 2 after a usage error of command cmd; any other ch
- * (getopt's '?' too) is the usage error "bad option". */
+ * is pmm_cli_other_option's. */
 struct pmm_sim_config;
 int pmm_cli_sail_option(const char *cmd, int ch, const char *arg, const char *usage, pmm_report_format *fmt,
 			struct pmm_sim_config *cfg);
@@ -109,7 +125,6 @@ const char *pmm_cli_range_mark(const struct pmm_sim_result *r, int outside);
  * when complete, so that a failed write leaves no half-written model (pmm
  * fit -o, pmm table -o). Returns PMM_OK, or a status with err filled (the
  * temporary file removed). */
-struct pmm_model;
 int pmm_cli_model_write(const struct pmm_model *m, const char *path, pmm_error *err);
 
 /* Reads and fits a campaign as `pmm fit --all` does (tools/cmd_mc.c), the
