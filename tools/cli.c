@@ -118,6 +118,14 @@ int pmm_cli_other_option(const char *cmd, int ch, const char *usage)
 	return -1;
 }
 
+int pmm_cli_choice(const char *s, const char *const *names, int n)
+{
+	for (int i = 0; i < n; i++)
+		if (!strcmp(s, names[i]))
+			return i;
+	return -1;
+}
+
 int pmm_cli_operands(const char *cmd, int argc, char **argv, const char *what, const char **first,
 		     const char **second)
 {

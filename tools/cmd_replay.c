@@ -66,17 +66,11 @@ static int parse_args(int argc, char **argv, struct opts *o)
 				return pmm_cli_usage_error("replay", "--depth: '%s' is not a number > 0", optarg);
 			o->have_depth = 1;
 			break;
-		case 'o': {
-			int k = -1;
-			for (int i = 0; i < 4; i++)
-				if (!strcmp(optarg, outs[i]))
-					k = i;
-			if (k < 0)
+		case 'o':
+			if ((o->out = pmm_cli_choice(optarg, outs, 4)) < 0)
 				return pmm_cli_usage_error("replay", "--output '%s': summary, errors, measures or series",
 							   optarg);
-			o->out = k;
 			break;
-		}
 		default:
 			if ((st = pmm_cli_sail_option("replay", ch, optarg, usage_text, &o->fmt, &o->cfg)))
 				return st;

@@ -105,12 +105,9 @@ static int parse_side(const char *arg, int *side)
 static int parse_choice(const char *arg, const char *const *names, int n, int *out,
 			const char *what)
 {
-	for (int i = 0; i < n; i++)
-		if (!strcmp(arg, names[i])) {
-			*out = i;
-			return 0;
-		}
-	return pmm_cli_usage_error("sim", "unknown %s '%s'", what, arg);
+	if ((*out = pmm_cli_choice(arg, names, n)) < 0)
+		return pmm_cli_usage_error("sim", "unknown %s '%s'", what, arg);
+	return 0;
 }
 
 enum { O_RATIO = 256, O_OVERSHOOTS, O_HEADING, O_RATE, O_SPMAX, O_SPSTEP, O_HOLD, O_DT, O_COMMENTS };

@@ -48,6 +48,8 @@ static const char usage_text[] =
 	"row first. Exit status: 0 ok, 1 a failed computation, 2 bad usage or bad input.\n";
 
 enum { TAB_DERIV = 1, TAB_RUNS = 2 };
+/* --table derivatives, runs, both: choice i is the tables i + 1 */
+_Static_assert(TAB_DERIV == 1 && TAB_RUNS == 2, "--table's choices are its tables less one");
 
 struct opts {
 	const char *campaign, *inputs, *plot;
@@ -65,6 +67,7 @@ static int parse_args(int argc, char **argv, struct opts *o)
 		{"table", required_argument, NULL, 't'}, {"format", required_argument, NULL, 'f'},
 		{"plot", required_argument, NULL, 'p'}, {"quiet", no_argument, NULL, 'q'},
 		{"help", no_argument, NULL, 'h'}, {NULL, 0, NULL, 0}};
+	static const char *const tables[] = {"derivatives", "runs", "both"};
 	*o = (struct opts){.fmt = PMM_REPORT_TEXT};
 	pmm_unc_opts_default(&o->u);
 	o->u.nthreads = pmm_parallel_cores();
@@ -98,13 +101,8 @@ static int parse_args(int argc, char **argv, struct opts *o)
 			break;
 		case 't':
 			o->tables_given = 1;
-			if (!strcmp(optarg, "derivatives"))
-				o->tables = TAB_DERIV;
-			else if (!strcmp(optarg, "runs"))
-				o->tables = TAB_RUNS;
-			else if (!strcmp(optarg, "both"))
-				o->tables = TAB_DERIV | TAB_RUNS;
-			else
+			/* derivatives, runs or both: TAB_DERIV, TAB_RUNS or the two */
+			if ((o->tables = 1 + pmm_cli_choice(optarg, tables, 3)) == 0)
 				return pmm_cli_usage_error("uncertainty", "--table '%s': derivatives, runs or both", optarg);
 			break;
 		case 'f':

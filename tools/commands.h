@@ -51,6 +51,10 @@ int pmm_cli_number(const char *cmd, const char *opt, const char *arg, double *v)
  * (getopt's '?' too) is the usage error "bad option" of command cmd (2). */
 int pmm_cli_other_option(const char *cmd, int ch, const char *usage);
 
+/* The index of s among a command's choices names[0..n) (its own option
+ * values, such as replay --output), or -1. */
+int pmm_cli_choice(const char *s, const char *const *names, int n);
+
 /* The operands after the options: exactly one (second NULL) or two, into
  * *first and *second; returns 0, or 2 after the usage error "expected
  * WHAT" of command cmd. */
