@@ -202,6 +202,48 @@ int pmm_cli_model_write(const pmm_model *m, const char *path, pmm_error *err)
 	return st;
 }
 
+int pmm_cli_ahead_condition(const pmm_model *m, double h_T, size_t *cond)
+{
+	for (size_t i = 0; i < pmm_model_condition_count(m); i++) {
+		const pmm_condition *c = pmm_model_condition(m, i);
+		if (c->regime == PMM_REGIME_AHEAD && (isnan(h_T) || fabs(c->h_T - h_T) < 1e-9)) {
+			*cond = i;
+			return 0;
+		}
+	}
+	return -1;
+}
+
+int pmm_cli_fit_campaign(const char *cmd, const char *path, int procedure, int nthreads,
+			 pmm_campaign **c, pmm_campaign_fit **f)
+{
+	pmm_error err = {0};
+	*c = NULL;
+	*f = NULL;
+	int st = pmm_campaign_read(path, c, &err);
+	if (st)
+		return pmm_cli_report(cmd, st, &err);
+	pmm_campaign_fit_opts fo;
+	pmm_campaign_fit_default(&fo);
+	fo.procedure = procedure;
+	fo.nthreads = nthreads;
+	st = pmm_campaign_fit_run(*c, &fo, f, &err);
+	if (st) {
+		pmm_campaign_free(*c);
+		*c = NULL;
+		return pmm_cli_report(cmd, st, &err);
+	}
+	pmm_cli_run_notes(cmd, (*f)->run, (*f)->nrun);
+	pmm_cli_fit_notes(cmd, *f);
+	return 0;
+}
+
+int pmm_cli_sailed_condition(const pmm_campaign_fit *f, size_t k, int have_depth, double depth)
+{
+	/* an astern block is an overlay, sailed with its ahead condition */
+	return f->cond[k].regime != PMM_REGIME_ASTERN && !(have_depth && fabs(f->cond[k].h_T - depth) > 1e-6);
+}
+
 void pmm_cli_run_notes(const char *cmd, const pmm_run_result *res, size_t n)
 {
 	/* why the channel checks flagged a run: the channel, the time, the values */

@@ -310,17 +310,10 @@ int cmd_identify(int argc, char **argv)
 			h_T = rec[k]->h_T;
 	}
 	if (!code) {
-		size_t i, n = pmm_model_condition_count(m);
-		for (i = 0; i < n; i++) {
-			const pmm_condition *c = pmm_model_condition(m, i);
-			if (c->regime == PMM_REGIME_AHEAD && (isnan(h_T) || fabs(c->h_T - h_T) < 1e-9))
-				break;
-		}
-		if (i == n) {
+		if (pmm_cli_ahead_condition(m, h_T, &cond)) {
 			fprintf(stderr, "pmm identify: %s has no ahead condition at h/T %g\n", o.model, h_T);
 			code = PMM_EXIT_USAGE;
 		}
-		cond = i;
 	}
 	if (!code && o.trials) {
 		if ((st = pmm_trials_read(o.trials, &trials, &err)))

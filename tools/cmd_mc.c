@@ -172,30 +172,6 @@ static int parse_args(int argc, char **argv, struct opts *o)
 	return 0;
 }
 
-int pmm_cli_fit_campaign(const char *cmd, const char *path, int procedure, int nthreads,
-			 pmm_campaign **c, pmm_campaign_fit **f)
-{
-	pmm_error err = {0};
-	*c = NULL;
-	*f = NULL;
-	int st = pmm_campaign_read(path, c, &err);
-	if (st)
-		return pmm_cli_report(cmd, st, &err);
-	pmm_campaign_fit_opts fo;
-	pmm_campaign_fit_default(&fo);
-	fo.procedure = procedure;
-	fo.nthreads = nthreads;
-	st = pmm_campaign_fit_run(*c, &fo, f, &err);
-	if (st) {
-		pmm_campaign_free(*c);
-		*c = NULL;
-		return pmm_cli_report(cmd, st, &err);
-	}
-	pmm_cli_run_notes(cmd, (*f)->run, (*f)->nrun);
-	pmm_cli_fit_notes(cmd, *f);
-	return 0;
-}
-
 /* ---- progress ---- */
 
 struct progress {
@@ -477,9 +453,7 @@ int cmd_mc(int argc, char **argv)
 			fprintf(vf, "h_T,manoeuvre,draw,measure,unit,value\n");
 	}
 	for (size_t k = 0; !st && k < f->ncond; k++) {
-		/* an astern block is an overlay, sailed with its ahead condition */
-		if (f->cond[k].regime == PMM_REGIME_ASTERN ||
-		    (o.have_depth && fabs(f->cond[k].h_T - o.depth) > 1e-6))
+		if (!pmm_cli_sailed_condition(f, k, o.have_depth, o.depth))
 			continue;
 		st = one_condition(&o, c, f, k, vf, ur);
 		done++;

@@ -87,13 +87,8 @@ static int parse_args(int argc, char **argv, struct opts *o)
 
 static int find_condition(const struct opts *o, const pmm_model *m, double h_T, size_t *cond)
 {
-	for (size_t i = 0; i < pmm_model_condition_count(m); i++) {
-		const pmm_condition *c = pmm_model_condition(m, i);
-		if (c->regime == PMM_REGIME_AHEAD && (isnan(h_T) || fabs(c->h_T - h_T) < 1e-9)) {
-			*cond = i;
-			return 0;
-		}
-	}
+	if (pmm_cli_ahead_condition(m, h_T, cond) == 0)
+		return 0;
 	fprintf(stderr, "pmm replay: %s has no ahead condition at h/T %g\n", o->model, h_T);
 	return PMM_EXIT_USAGE;
 }

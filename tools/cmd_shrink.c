@@ -222,9 +222,7 @@ int cmd_remedies(int argc, char **argv)
 	}
 	size_t done = 0;
 	for (size_t k = 0; !st && k < f->ncond; k++) {
-		/* an astern block is an overlay, sailed with its ahead condition */
-		if (f->cond[k].regime == PMM_REGIME_ASTERN ||
-		    (o.have_depth && fabs(f->cond[k].h_T - o.depth) > 1e-6))
+		if (!pmm_cli_sailed_condition(f, k, o.have_depth, o.depth))
 			continue;
 		st = one_condition(&o, c, f, k);
 		done++;

@@ -208,20 +208,13 @@ static int load_ship(const struct opts *o, pmm_model **model, size_t *cond, pmm_
 	int st = pmm_cli_model_read("sim", o->model, model);
 	if (st)
 		return st;
-	size_t n = pmm_model_condition_count(*model), i;
-	for (i = 0; i < n; i++) {
-		const pmm_condition *c = pmm_model_condition(*model, i);
-		if (c->regime == PMM_REGIME_AHEAD && (!o->have_depth || fabs(c->h_T - o->depth) < 1e-9))
-			break;
-	}
-	if (i == n) {
+	if (pmm_cli_ahead_condition(*model, o->have_depth ? o->depth : NAN, cond)) {
 		fprintf(stderr, "pmm sim: %s has no ahead condition%s\n", o->model,
 			o->have_depth ? " at that h/T" : "");
 		return PMM_EXIT_USAGE;
 	}
-	*cond = i;
 	pmm_error err = {0};
-	st = pmm_sim_ship_new(*model, i, ship, &err);
+	st = pmm_sim_ship_new(*model, *cond, ship, &err);
 	if (st) {
 		snprintf(err.file, sizeof err.file, "%s", o->model);
 		return pmm_cli_report("sim", st, &err);

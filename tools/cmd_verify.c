@@ -157,18 +157,6 @@ static void row(const struct opts *o, const pmm_trial *t, int sailed, double pre
 	printf(md ? "| %s |\n" : "  %s\n", status);
 }
 
-static int find_ahead(const pmm_model *m, double h_T, size_t *cond)
-{
-	for (size_t i = 0; i < pmm_model_condition_count(m); i++) {
-		const pmm_condition *c = pmm_model_condition(m, i);
-		if (c->regime == PMM_REGIME_AHEAD && fabs(c->h_T - h_T) < 1e-9) {
-			*cond = i;
-			return 0;
-		}
-	}
-	return -1;
-}
-
 /* What sailing one trial on one side gave, kept until every trial is
  * sailed: bad input in any trial (an unknown measure, a missing condition)
  * must leave stdout empty, so no row is printed before all are known. */
@@ -189,7 +177,7 @@ static void one_side(const struct opts *o, const pmm_model *m, const pmm_trial *
 	out->side = side;
 	out->pred = NAN;
 	out->status[0] = '\0';
-	if (find_ahead(m, t->h_T, &cond)) {
+	if (pmm_cli_ahead_condition(m, t->h_T, &cond)) {
 		fprintf(stderr, "pmm verify: %s:%ld: the model has no ahead condition at h/T %g\n", o->trials,
 			t->line, t->h_T);
 		out->code = PMM_EXIT_USAGE;

@@ -65,6 +65,10 @@ int pmm_cli_operands(const char *cmd, int argc, char **argv, const char *what, c
  * exit code after the error report of command cmd. */
 struct pmm_model;
 int pmm_cli_model_read(const char *cmd, const char *path, struct pmm_model **m);
+/* The condition a command sails on model m: the first ahead condition at
+ * h/T h_T (to 1e-9), or the first ahead condition when h_T is NaN. Returns
+ * 0 with its index in *cond, or -1 when the model has none. */
+int pmm_cli_ahead_condition(const struct pmm_model *m, double h_T, size_t *cond);
 
 /* The simulator options shared by the commands that sail a model (sim,
  * verify, replay, mc), as getopt codes for their option tables: -t/--rtol
@@ -131,13 +135,17 @@ const char *pmm_cli_range_mark(const struct pmm_sim_result *r, int outside);
  * temporary file removed). */
 int pmm_cli_model_write(const struct pmm_model *m, const char *path, pmm_error *err);
 
-/* Reads and fits a campaign as `pmm fit --all` does (tools/cmd_mc.c), the
+/* Reads and fits a campaign as `pmm fit --all` does, the
  * runs analysed on nthreads threads; on failure reports it and returns the
  * exit code, else 0. */
 struct pmm_campaign;
 struct pmm_campaign_fit;
 int pmm_cli_fit_campaign(const char *cmd, const char *path, int procedure, int nthreads,
 			 struct pmm_campaign **c, struct pmm_campaign_fit **f);
+/* Condition k of campaign fit f is one that a command sails (mc, remedies):
+ * an ahead condition (an astern block is an overlay, sailed with its ahead
+ * condition), and at h/T depth (to 1e-6) when have_depth. */
+int pmm_cli_sailed_condition(const struct pmm_campaign_fit *f, size_t k, int have_depth, double depth);
 
 /* How the runs' logs were read (pmm_run_result.note: a header name matched
  * ignoring case, zero readings subtracted...), on stderr, once per distinct
