@@ -8,6 +8,7 @@
 
 #include <pmm/campaign.h>
 #include <pmm/campaignfit.h>
+#include <pmm/design.h>
 #include <pmm/mc.h>
 #include <pmm/model.h>
 #include <pmm/plot.h>
@@ -99,6 +100,7 @@ int main(void)
 	static const char *const etas[] = {"rate-speed", "rate", "rate-total"};
 	static const char *const eta_alias[] = {"default", NULL};
 	static const int eta_alias_value[] = {PMM_ETA_RATE_SPEED};
+	static const char *const rows_kinds[] = {"harmonic", "rebuilt", "samples"};
 	const struct pair pairs[] = {
 		{"report format", pmm_report_format_name, pmm_report_format_parse, PMM_REPORT_FORMAT_COUNT, formats,
 		 format_alias, format_alias_value},
@@ -121,6 +123,8 @@ int main(void)
 		 NULL, NULL},
 		{"eta definition", pmm_sensitivity_eta_name, pmm_sensitivity_eta_parse, PMM_ETA_COUNT, etas, eta_alias,
 		 eta_alias_value},
+		{"row kind", pmm_design_rows_kind_name, pmm_design_rows_kind_parse, PMM_ROWS_KIND_COUNT, rows_kinds,
+		 NULL, NULL},
 	};
 	for (size_t i = 0; i < sizeof pairs / sizeof pairs[0]; i++)
 		check_pair(&pairs[i]);

@@ -4,11 +4,14 @@
 #include "commands.h"
 
 #include <pmm/analysis.h>
+#include <pmm/campaign.h>
 #include <pmm/campaignfit.h>
+#include <pmm/model.h>
 #include <pmm/parallel.h>
 #include <pmm/sim.h>
 
 #include <errno.h>
+#include <getopt.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdlib.h>
@@ -93,7 +96,6 @@ int pmm_cli_sail_option(const char *cmd, int ch, const char *arg, const char *us
 {
 	switch (ch) {
 	case 'f': return pmm_cli_parse_format(cmd, arg, PMM_CLI_FORMATS_TABLE, fmt);
-	case 'h': fputs(usage, stdout); return -1;
 	case PMM_CLI_SIM_RTOL: return pmm_cli_number(cmd, "--rtol", arg, &cfg->rtol);
 	case PMM_CLI_SIM_RUDDER_RATE: return pmm_cli_number(cmd, "--rudder-rate", arg, &cfg->rudder_rate);
 	case PMM_CLI_SIM_RUDDER_MAX: return pmm_cli_number(cmd, "--rudder-max", arg, &cfg->rudder_max);
@@ -104,8 +106,42 @@ int pmm_cli_sail_option(const char *cmd, int ch, const char *arg, const char *us
 		if ((cfg->stepper = pmm_sim_stepper_parse(arg)) < 0)
 			return pmm_cli_usage_error(cmd, "unknown stepper '%s' (rk8pd, rkf45 or rkck)", arg);
 		return 0;
-	default: return pmm_cli_usage_error(cmd, "bad option");
+	default: return pmm_cli_other_option(cmd, ch, usage);
 	}
+}
+
+int pmm_cli_other_option(const char *cmd, int ch, const char *usage)
+{
+	if (ch != 'h')
+		return pmm_cli_usage_error(cmd, "bad option");
+	fputs(usage, stdout);
+	return -1;
+}
+
+int pmm_cli_choice(const char *s, const char *const *names, int n)
+{
+	for (int i = 0; i < n; i++)
+		if (!strcmp(s, names[i]))
+			return i;
+	return -1;
+}
+
+int pmm_cli_operands(const char *cmd, int argc, char **argv, const char *what, const char **first,
+		     const char **second)
+{
+	if (argc - optind != (second ? 2 : 1))
+		return pmm_cli_usage_error(cmd, "expected %s", what);
+	*first = argv[optind];
+	if (second)
+		*second = argv[optind + 1];
+	return 0;
+}
+
+int pmm_cli_model_read(const char *cmd, const char *path, pmm_model **m)
+{
+	pmm_error err = {0};
+	int st = pmm_model_read(path, m, &err);
+	return st ? pmm_cli_report(cmd, st, &err) : 0;
 }
 
 int pmm_cli_parse_threads(const char *cmd, const char *s, int *n)
@@ -151,6 +187,61 @@ int pmm_cli_parse_procedure(const char *cmd, const char *s, int *procedure)
 		return pmm_cli_usage_error(cmd, "--procedure: unknown procedure '%s' (sequential or joint)", s);
 	*procedure = p;
 	return 0;
+}
+
+int pmm_cli_model_write(const pmm_model *m, const char *path, pmm_error *err)
+{
+	char tmp[PMM_PATH_MAX + 16];
+	if ((size_t)snprintf(tmp, sizeof tmp, "%s.tmp", path) >= sizeof tmp)
+		return pmm_error_set(err, PMM_EIO, path, 0, 0, "path too long");
+	int st = pmm_model_write(m, tmp, err);
+	if (st == PMM_OK && rename(tmp, path) != 0)
+		st = pmm_error_set(err, PMM_EIO, path, 0, 0, "cannot rename %s into place", tmp);
+	if (st != PMM_OK)
+		remove(tmp);
+	return st;
+}
+
+int pmm_cli_ahead_condition(const pmm_model *m, double h_T, size_t *cond)
+{
+	for (size_t i = 0; i < pmm_model_condition_count(m); i++) {
+		const pmm_condition *c = pmm_model_condition(m, i);
+		if (c->regime == PMM_REGIME_AHEAD && (isnan(h_T) || fabs(c->h_T - h_T) < 1e-9)) {
+			*cond = i;
+			return 0;
+		}
+	}
+	return -1;
+}
+
+int pmm_cli_fit_campaign(const char *cmd, const char *path, int procedure, int nthreads,
+			 pmm_campaign **c, pmm_campaign_fit **f)
+{
+	pmm_error err = {0};
+	*c = NULL;
+	*f = NULL;
+	int st = pmm_campaign_read(path, c, &err);
+	if (st)
+		return pmm_cli_report(cmd, st, &err);
+	pmm_campaign_fit_opts fo;
+	pmm_campaign_fit_default(&fo);
+	fo.procedure = procedure;
+	fo.nthreads = nthreads;
+	st = pmm_campaign_fit_run(*c, &fo, f, &err);
+	if (st) {
+		pmm_campaign_free(*c);
+		*c = NULL;
+		return pmm_cli_report(cmd, st, &err);
+	}
+	pmm_cli_run_notes(cmd, (*f)->run, (*f)->nrun);
+	pmm_cli_fit_notes(cmd, *f);
+	return 0;
+}
+
+int pmm_cli_sailed_condition(const pmm_campaign_fit *f, size_t k, int have_depth, double depth)
+{
+	/* an astern block is an overlay, sailed with its ahead condition */
+	return f->cond[k].regime != PMM_REGIME_ASTERN && !(have_depth && fabs(f->cond[k].h_T - depth) > 1e-6);
 }
 
 void pmm_cli_run_notes(const char *cmd, const pmm_run_result *res, size_t n)

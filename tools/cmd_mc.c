@@ -151,6 +151,9 @@ static int parse_args(int argc, char **argv, struct opts *o)
 		{"quiet", no_argument, NULL, 'q'}, {"help", no_argument, NULL, 'h'},
 		{"comments", no_argument, NULL, 'C'},
 		{"measurement", no_argument, NULL, 'U'}, {"inputs", required_argument, NULL, 'I'}, {NULL, 0, NULL, 0}};
+	*o = (struct opts){.fmt = PMM_REPORT_CSV};
+	pmm_mc_default(&o->mc);
+	o->mc.nthreads = pmm_parallel_cores();
 	int ch, nman_default = 1;
 	optind = 1;
 	while ((ch = getopt_long(argc, argv, "M:n:j:d:m:V:t:f:qh", lo, NULL)) != -1) {
@@ -158,39 +161,14 @@ static int parse_args(int argc, char **argv, struct opts *o)
 		if (st)
 			return st;
 	}
-	if (argc - optind != 1)
-		return pmm_cli_usage_error("mc", "expected one CAMPAIGN");
-	o->campaign = argv[optind];
+	if (pmm_cli_operands("mc", argc, argv, "one CAMPAIGN", &o->campaign, NULL))
+		return PMM_EXIT_USAGE;
 	if (o->speed_kn < 0)
 		return pmm_cli_usage_error("mc", "--speed must be > 0");
 	if (o->measurement && o->method == PMM_MC_BOOTSTRAP)
 		return pmm_cli_usage_error("mc", "--measurement draws from a covariance: not with --method bootstrap");
 	if (o->inputs && !o->measurement)
 		return pmm_cli_usage_error("mc", "--inputs needs --measurement");
-	return 0;
-}
-
-int pmm_cli_fit_campaign(const char *cmd, const char *path, int procedure, int nthreads,
-			 pmm_campaign **c, pmm_campaign_fit **f)
-{
-	pmm_error err = {0};
-	*c = NULL;
-	*f = NULL;
-	int st = pmm_campaign_read(path, c, &err);
-	if (st)
-		return pmm_cli_report(cmd, st, &err);
-	pmm_campaign_fit_opts fo;
-	pmm_campaign_fit_default(&fo);
-	fo.procedure = procedure;
-	fo.nthreads = nthreads;
-	st = pmm_campaign_fit_run(*c, &fo, f, &err);
-	if (st) {
-		pmm_campaign_free(*c);
-		*c = NULL;
-		return pmm_cli_report(cmd, st, &err);
-	}
-	pmm_cli_run_notes(cmd, (*f)->run, (*f)->nrun);
-	pmm_cli_fit_notes(cmd, *f);
 	return 0;
 }
 
@@ -449,10 +427,6 @@ static int measurement(const struct opts *o, const pmm_campaign *c, pmm_unc_resu
 int cmd_mc(int argc, char **argv)
 {
 	struct opts o;
-	memset(&o, 0, sizeof o);
-	o.fmt = PMM_REPORT_CSV;
-	pmm_mc_default(&o.mc);
-	o.mc.nthreads = pmm_parallel_cores();
 	int st = parse_args(argc, argv, &o);
 	if (st)
 		return st < 0 ? pmm_cli_flush_stdout() : st;
@@ -479,9 +453,7 @@ int cmd_mc(int argc, char **argv)
 			fprintf(vf, "h_T,manoeuvre,draw,measure,unit,value\n");
 	}
 	for (size_t k = 0; !st && k < f->ncond; k++) {
-		/* an astern block is an overlay, sailed with its ahead condition */
-		if (f->cond[k].regime == PMM_REGIME_ASTERN ||
-		    (o.have_depth && fabs(f->cond[k].h_T - o.depth) > 1e-6))
+		if (!pmm_cli_sailed_condition(f, k, o.have_depth, o.depth))
 			continue;
 		st = one_condition(&o, c, f, k, vf, ur);
 		done++;

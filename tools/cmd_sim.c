@@ -105,12 +105,9 @@ static int parse_side(const char *arg, int *side)
 static int parse_choice(const char *arg, const char *const *names, int n, int *out,
 			const char *what)
 {
-	for (int i = 0; i < n; i++)
-		if (!strcmp(arg, names[i])) {
-			*out = i;
-			return 0;
-		}
-	return pmm_cli_usage_error("sim", "unknown %s '%s'", what, arg);
+	if ((*out = pmm_cli_choice(arg, names, n)) < 0)
+		return pmm_cli_usage_error("sim", "unknown %s '%s'", what, arg);
+	return 0;
 }
 
 enum { O_RATIO = 256, O_OVERSHOOTS, O_HEADING, O_RATE, O_SPMAX, O_SPSTEP, O_HOLD, O_DT, O_COMMENTS };
@@ -175,10 +172,8 @@ static int parse_args(int argc, char **argv, struct opts *o)
 		if (st)
 			return st;
 	}
-	if (argc - optind != 2)
-		return pmm_cli_usage_error("sim", "expected MODEL and MANOEUVRE");
-	o->model = argv[optind];
-	o->what = argv[optind + 1];
+	if (pmm_cli_operands("sim", argc, argv, "MODEL and MANOEUVRE", &o->model, &o->what))
+		return PMM_EXIT_USAGE;
 	if (!strcmp(o->what, "imo") || !strcmp(o->what, "linear"))
 		o->kind = -1;
 	else if ((o->kind = pmm_sim_kind_parse(o->what)) < 0)
@@ -210,23 +205,16 @@ static void finish_manoeuvre(struct opts *o)
 
 static int load_ship(const struct opts *o, pmm_model **model, size_t *cond, pmm_sim_ship **ship)
 {
-	pmm_error err = {0};
-	int st = pmm_model_read(o->model, model, &err);
+	int st = pmm_cli_model_read("sim", o->model, model);
 	if (st)
-		return pmm_cli_report("sim", st, &err);
-	size_t n = pmm_model_condition_count(*model), i;
-	for (i = 0; i < n; i++) {
-		const pmm_condition *c = pmm_model_condition(*model, i);
-		if (c->regime == PMM_REGIME_AHEAD && (!o->have_depth || fabs(c->h_T - o->depth) < 1e-9))
-			break;
-	}
-	if (i == n) {
+		return st;
+	if (pmm_cli_ahead_condition(*model, o->have_depth ? o->depth : NAN, cond)) {
 		fprintf(stderr, "pmm sim: %s has no ahead condition%s\n", o->model,
 			o->have_depth ? " at that h/T" : "");
 		return PMM_EXIT_USAGE;
 	}
-	*cond = i;
-	st = pmm_sim_ship_new(*model, i, ship, &err);
+	pmm_error err = {0};
+	st = pmm_sim_ship_new(*model, *cond, ship, &err);
 	if (st) {
 		snprintf(err.file, sizeof err.file, "%s", o->model);
 		return pmm_cli_report("sim", st, &err);

@@ -78,11 +78,8 @@ static int parse_args(int argc, char **argv, struct opts *o)
 		case 'o':
 			o->output = optarg;
 			break;
-		case 'h':
-			fputs(usage_text, stdout);
-			return -1;
 		default:
-			return pmm_cli_usage_error("table", "bad option");
+			return pmm_cli_other_option("table", ch, usage_text);
 		}
 	}
 	if (optind != argc - 1)
@@ -117,22 +114,14 @@ static int interpolate(const struct opts *o, pmm_model **m, char *note, size_t s
 	return PMM_EXIT_OK;
 }
 
-/* --output: the interpolated model under a temporary name, renamed when
- * complete (as pmm fit -o): a failed write leaves no half-written model. */
+/* --output: the interpolated model, written whole or not at all
+ * (pmm_cli_model_write, as pmm fit -o). Returns an exit code. */
 static int write_model(const pmm_model *m, const char *output)
 {
 	pmm_error err = {0};
-	char tmp[4096];
-	int st;
-	if ((size_t)snprintf(tmp, sizeof tmp, "%s.tmp", output) >= sizeof tmp)
-		st = pmm_error_set(&err, PMM_EIO, output, 0, 0, "path too long");
-	else
-		st = pmm_model_write(m, tmp, &err);
-	if (st == PMM_OK && rename(tmp, output) != 0)
-		st = pmm_error_set(&err, PMM_EIO, output, 0, 0, "cannot rename %s into place", tmp);
+	int st = pmm_cli_model_write(m, output, &err);
 	if (st == PMM_OK)
 		return PMM_EXIT_OK;
-	remove(tmp);
 	int code = pmm_cli_report("table", st, &err);
 	return st == PMM_EIO ? PMM_EXIT_FAIL : code; /* the input was good */
 }
@@ -164,11 +153,9 @@ int cmd_table(int argc, char **argv)
 	int code = parse_args(argc, argv, &o);
 	if (code)
 		return code < 0 ? pmm_cli_flush_stdout() : code;
-	pmm_error err = {0};
 	pmm_model *m;
-	int st = pmm_model_read(o.model, &m, &err);
-	if (st != PMM_OK)
-		return pmm_cli_report("table", st, &err);
+	if ((code = pmm_cli_model_read("table", o.model, &m)))
+		return code;
 	char note[300];
 	snprintf(note, sizeof note, "pmm %s table of %s; prime system (SNAME)", pmm_version(), o.model);
 	if (!isnan(o.h_T)) {

@@ -46,6 +46,30 @@ int pmm_cli_parse_procedure(const char *cmd, const char *s, int *procedure);
  * returns 0, or 2 after the usage error of command cmd. */
 int pmm_cli_number(const char *cmd, const char *opt, const char *arg, double *v);
 
+/* The end of every command's option switch: -h/--help prints usage on
+ * stdout and returns -1 (the command flushes and exits 0); any other ch
+ * (getopt's '?' too) is the usage error "bad option" of command cmd (2). */
+int pmm_cli_other_option(const char *cmd, int ch, const char *usage);
+
+/* The index of s among a command's choices names[0..n) (its own option
+ * values, such as replay --output), or -1. */
+int pmm_cli_choice(const char *s, const char *const *names, int n);
+
+/* The operands after the options: exactly one (second NULL) or two, into
+ * *first and *second; returns 0, or 2 after the usage error "expected
+ * WHAT" of command cmd. */
+int pmm_cli_operands(const char *cmd, int argc, char **argv, const char *what, const char **first,
+		     const char **second);
+
+/* Reads the model file path (pmm_model_read) into *m: returns 0, or the
+ * exit code after the error report of command cmd. */
+struct pmm_model;
+int pmm_cli_model_read(const char *cmd, const char *path, struct pmm_model **m);
+/* The condition a command sails on model m: the first ahead condition at
+ * h/T h_T (to 1e-9), or the first ahead condition when h_T is NaN. Returns
+ * 0 with its index in *cond, or -1 when the model has none. */
+int pmm_cli_ahead_condition(const struct pmm_model *m, double h_T, size_t *cond);
+
 /* The simulator options shared by the commands that sail a model (sim,
  * verify, replay, mc), as getopt codes for their option tables: -t/--rtol
  * and the long options below, each into its field of pmm_sim_config. */
@@ -62,7 +86,7 @@ enum {
  * -f/--format FMT (csv, text or markdown) into *fmt, -h/--help (prints
  * usage, returns -1) and the simulator options above into cfg. Returns 0,
  * -1 after the help, or 2 after a usage error of command cmd; any other ch
- * (getopt's '?' too) is the usage error "bad option". */
+ * is pmm_cli_other_option's. */
 struct pmm_sim_config;
 int pmm_cli_sail_option(const char *cmd, int ch, const char *arg, const char *usage, pmm_report_format *fmt,
 			struct pmm_sim_config *cfg);
@@ -105,13 +129,23 @@ void pmm_cli_range_note(FILE *fp, const char *lead, const struct pmm_sim_ship_in
  * left the tested range) or "not checked". */
 const char *pmm_cli_range_mark(const struct pmm_sim_result *r, int outside);
 
-/* Reads and fits a campaign as `pmm fit --all` does (tools/cmd_mc.c), the
+/* Writes model m to path under the name path.tmp and renames it into place
+ * when complete, so that a failed write leaves no half-written model (pmm
+ * fit -o, pmm table -o). Returns PMM_OK, or a status with err filled (the
+ * temporary file removed). */
+int pmm_cli_model_write(const struct pmm_model *m, const char *path, pmm_error *err);
+
+/* Reads and fits a campaign as `pmm fit --all` does, the
  * runs analysed on nthreads threads; on failure reports it and returns the
  * exit code, else 0. */
 struct pmm_campaign;
 struct pmm_campaign_fit;
 int pmm_cli_fit_campaign(const char *cmd, const char *path, int procedure, int nthreads,
 			 struct pmm_campaign **c, struct pmm_campaign_fit **f);
+/* Condition k of campaign fit f is one that a command sails (mc, remedies):
+ * an ahead condition (an astern block is an overlay, sailed with its ahead
+ * condition), and at h/T depth (to 1e-6) when have_depth. */
+int pmm_cli_sailed_condition(const struct pmm_campaign_fit *f, size_t k, int have_depth, double depth);
 
 /* How the runs' logs were read (pmm_run_result.note: a header name matched
  * ignoring case, zero readings subtracted...), on stderr, once per distinct
