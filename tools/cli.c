@@ -12,6 +12,7 @@
 
 #include <errno.h>
 #include <getopt.h>
+#include <limits.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdlib.h>
@@ -191,7 +192,7 @@ int pmm_cli_parse_procedure(const char *cmd, const char *s, int *procedure)
 
 int pmm_cli_model_write(const pmm_model *m, const char *path, pmm_error *err)
 {
-	char tmp[PMM_PATH_MAX + 16];
+	char tmp[PATH_MAX + 8];
 	if ((size_t)snprintf(tmp, sizeof tmp, "%s.tmp", path) >= sizeof tmp)
 		return pmm_error_set(err, PMM_EIO, path, 0, 0, "path too long");
 	int st = pmm_model_write(m, tmp, err);

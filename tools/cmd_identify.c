@@ -360,7 +360,7 @@ int cmd_identify(int argc, char **argv)
 		if (o.campaign)
 			snprintf(prior_text, sizeof prior_text, "prior: the %s fit of campaign %s, its coefficients with their "
 				 "full covariance (correlations included)",
-				 o.procedure == PMM_FIT_JOINT ? "joint" : "sequential", o.campaign);
+				 pmm_campaign_fit_procedure_name(o.procedure), o.campaign);
 		else
 			snprintf(prior_text, sizeof prior_text, "%s", o.id.prior ? "prior: the model's values and std_error "
 				 "(diagonal: the PMM fit's correlations not carried)" : "no prior");

@@ -8,6 +8,7 @@
 #include "commands.h"
 
 #include <pmm/campaign.h>
+#include <pmm/campaignfit.h>
 #include <pmm/mc.h>
 #include <pmm/report.h>
 #include <pmm/uncertainty.h>
@@ -393,7 +394,7 @@ static void preamble(const struct opts *o, const pmm_campaign_fit *f)
 	const char *lead = o->fmt == PMM_REPORT_MARKDOWN ? "- " : "# ";  /* Markdown: a list, one item a line */
 	const pmm_condition *c = pmm_model_condition(f->model, 0);
 	printf("%spmm %s mc: campaign %s, %s procedure; %s draws: %zu, seed %llu, %d thread%s\n", lead,
-	       pmm_version(), o->campaign, o->procedure == PMM_FIT_JOINT ? "joint" : "sequential",
+	       pmm_version(), o->campaign, pmm_campaign_fit_procedure_name(o->procedure),
 	       o->method == PMM_MC_BOOTSTRAP ? "bootstrap (runs resampled within each mode, chosen terms refitted)"
 					     : "covariance (multivariate normal per equation, the static stage carried into the dynamic)",
 	       o->mc.ndraws, (unsigned long long)o->mc.seed, o->mc.nthreads, o->mc.nthreads > 1 ? "s" : "");

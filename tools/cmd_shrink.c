@@ -9,6 +9,7 @@
 #include <pmm/parallel.h>
 
 #include <pmm/campaign.h>
+#include <pmm/campaignfit.h>
 #include <pmm/shrink.h>
 #include <pmm/sim.h>
 #include <pmm/version.h>
@@ -212,7 +213,7 @@ int cmd_remedies(int argc, char **argv)
 	if (o.ro.format != PMM_REPORT_CSV)
 		printf("pmm %s remedies: campaign %s, %s procedure; ridge penalty on unit-length columns, chosen by "
 		       "GCV = n RSS/(n - df)^2; TSVD directions by GCV\n", pmm_version(), o.campaign,
-		       o.procedure == PMM_FIT_JOINT ? "joint" : "sequential");
+		       pmm_campaign_fit_procedure_name(o.procedure));
 	/* the manoeuvres: after each condition's reports for people; a CSV
 	 * stream holds one table, so with -f csv only into --manoeuvres-csv */
 	o.man = o.no_man ? NULL : o.man_csv ? fopen(o.man_csv, "w") : o.ro.format == PMM_REPORT_CSV ? NULL : stdout;

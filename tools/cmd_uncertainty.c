@@ -9,6 +9,7 @@
 #include "commands.h"
 
 #include <pmm/campaign.h>
+#include <pmm/campaignfit.h>
 #include <pmm/plot.h>
 #include <pmm/uncertainty.h>
 #include <pmm/version.h>
@@ -372,7 +373,7 @@ static void preamble(const struct opts *o, const pmm_unc_spec *sp, const pmm_unc
 {
 	const char *lead = o->fmt == PMM_REPORT_MARKDOWN ? "" : o->fmt == PMM_REPORT_LATEX ? "% " : "# ";
 	printf("%spmm %s uncertainty: campaign %s, %s procedure; linear propagation (+-u through the whole "
-	       "chain)%s", lead, pmm_version(), o->campaign, o->procedure == PMM_FIT_JOINT ? "joint" : "sequential",
+	       "chain)%s", lead, pmm_version(), o->campaign, pmm_campaign_fit_procedure_name(o->procedure),
 	       r->ndraws ? "" : "\n");
 	if (r->ndraws)
 		printf(" and Monte Carlo, %zu draws, seed %llu\n", r->ndraws, (unsigned long long)o->u.seed);
