@@ -25,8 +25,10 @@ typedef struct pmm_parallel_job {
 	/* per-worker workspace, made once in the worker's thread; both may be NULL */
 	int (*ws_new)(void *user, void **ws);
 	void (*ws_free)(void *ws);
-	/* called by worker 0 only, between its chunks, with the items done so
-	 * far; nonzero cancels the loop (PMM_EFAILED). May be NULL. */
+	/* called in the calling thread only (worker 0), between its chunks,
+	 * with the items done so far; nonzero cancels the loop (PMM_EFAILED).
+	 * A loop that ends whole always ends with one call with done == total
+	 * (after the join, if another thread did the last chunk). May be NULL. */
 	int (*progress)(void *puser, size_t done, size_t total);
 	void *puser;
 } pmm_parallel_job;
