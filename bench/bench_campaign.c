@@ -28,7 +28,7 @@
 /* The whole chain in this process: read, analyse every run, fit, tables. */
 static int whole_campaign(const char *path, int nthreads)
 {
-	pmm_error e;
+	pmm_error e = {0};
 	pmm_campaign *c = NULL;
 	if (pmm_campaign_read(path, &c, &e) != PMM_OK) {
 		fprintf(stderr, "%s\n", e.text);
@@ -56,7 +56,7 @@ static int whole_campaign(const char *path, int nthreads)
 /* The size of a campaign's logs, MB. */
 static double logs_mb(const char *path)
 {
-	pmm_error e;
+	pmm_error e = {0};
 	pmm_campaign *c = NULL;
 	if (pmm_campaign_read(path, &c, &e) != PMM_OK)
 		return NAN;
@@ -97,7 +97,7 @@ int main(int argc, char **argv)
 {
 	double gb = argc > 1 ? atof(argv[1]) : 1.0;
 	const char *dir = argc > 2 ? argv[2] : "/tmp";
-	pmm_error e;
+	pmm_error e = {0};
 	int cores = pmm_parallel_cores();
 	const char *shipped = "testdata/esso-osaka/campaign/campaign.ini";
 	if (measure("shipped campaign", shipped, logs_mb(shipped), cores))

@@ -81,7 +81,7 @@ int main(int argc, char **argv)
 {
 	const char *path = argc > 1 ? argv[1] : "testdata/esso-osaka/models/esso-osaka-exchanged.csv";
 	pmm_model *m = NULL, *start = NULL;
-	pmm_error err;
+	pmm_error err = {0};
 	size_t c;
 	pmm_sim_ship *s = NULL;
 	if (pmm_model_read(path, &m, &err) || pmm_model_read(path, &start, &err) ||

@@ -70,7 +70,7 @@ static double measure(const char *path, const pmm_series_format *fmt, long rows,
 	double best = 1e30;
 	for (int rep = 0; rep < 3; rep++) {
 		pmm_series *s;
-		pmm_error e;
+		pmm_error e = {0};
 		double t0 = bench_clock();
 		int rc = pmm_series_read_fmt(path, fmt, names, 9, &s, &e);
 		double t1 = bench_clock();
@@ -113,7 +113,7 @@ static int bench_small(const char *dir, int files)
 		for (int k = 0; k < files; k++) {
 			snprintf(path, sizeof path, "%s/pmm_bench_small_%03d.csv", dir, k);
 			pmm_series *s;
-			pmm_error e;
+			pmm_error e = {0};
 			if (pmm_series_read(path, NAMES, 9, &s, &e) != PMM_OK || s->nrow != (size_t)rows) {
 				fprintf(stderr, "read failed: %s\n", e.text);
 				return 1;

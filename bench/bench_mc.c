@@ -24,7 +24,7 @@ static int run(const pmm_mc_source *src, size_t n, int threads)
 	o.nman = 1;
 	pmm_sim_manoeuvre_default(&o.man[0], PMM_SIM_TURN);
 	pmm_mc_result *r;
-	pmm_error err;
+	pmm_error err = {0};
 	double t0 = bench_wall();
 	int st = pmm_mc_run(src, &o, &r, &err);
 	double t = bench_wall() - t0;
@@ -74,7 +74,7 @@ int main(int argc, char **argv)
 	size_t n = argc > 2 ? (size_t)atol(argv[2]) : 20000;
 	double ht = argc > 3 ? atof(argv[3]) : 11.9;
 	pmm_campaign *c;
-	pmm_error err;
+	pmm_error err = {0};
 	if (pmm_campaign_read(path, &c, &err))
 		return bench_fail("bench_mc", path, err.text);
 	pmm_campaign_fit_opts fo;

@@ -44,7 +44,7 @@ static pmm_model *load(int argc, char **argv)
 		"../../testdata/esso-osaka/models/esso-osaka-exchanged.csv",
 	};
 	pmm_model *m = NULL;
-	pmm_error err;
+	pmm_error err = {0};
 	char buf[1200];
 	if (argc > 1) {
 		if (pmm_model_read(argv[1], &m, &err) != PMM_OK)

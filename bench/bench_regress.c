@@ -237,7 +237,7 @@ static void child_fit(size_t n, int sparse)
 	double before = peak_mib();
 	pmm_regress_input in = {.n = n, .p = SP, .X = X, .A = A, .y = y, .has_intercept = 1};
 	pmm_regress_result *r = NULL;
-	pmm_error err;
+	pmm_error err = {0};
 	double t0 = bench_clock();
 	int st = sparse ? pmm_regress_sparse(&in, &r, &err) : pmm_regress_dense(&in, &r, &err);
 	double t = bench_clock() - t0;

@@ -71,7 +71,7 @@ int main(int argc, char **argv)
 		y[i] += 1e-3 * unif(&s);
 	pmm_regress_input in = {.n = n, .p = P, .A = &A, .y = y, .alpha = 0.05};
 	pmm_regress_result *res = NULL;
-	pmm_error e;
+	pmm_error e = {0};
 	double t0 = bench_wall();
 	int st = pmm_regress_sparse(&in, &res, &e);
 	double dt = bench_wall() - t0;

@@ -128,7 +128,7 @@ static double median_subsets(const pmm_design *d, int mode, int rounds, int forc
 	double t[64];
 	for (int k = 0; k < rounds; k++) {
 		pmm_select_result *r = NULL;
-		pmm_error err;
+		pmm_error err = {0};
 		double t0 = now();
 		int status = mode == RUN_EXHAUSTIVE ? pmm_select_run_exhaustive_(d, &o, &r, &err)
 			     : mode == RUN_RSS_ONLY ? pmm_select_run_rss_only_(d, &o, &r, &err)
@@ -159,7 +159,7 @@ static double median_path(const pmm_design *d, pmm_select_method method, int scr
 	double t[64];
 	for (int k = 0; k < rounds; k++) {
 		pmm_select_result *r = NULL;
-		pmm_error err;
+		pmm_error err = {0};
 		double t0 = now();
 		int reps = 0;
 		do { /* at least 20 ms a round: one path takes about a millisecond */
@@ -212,7 +212,7 @@ static int bench_paths(int rounds, size_t rows)
 static int time_one(const pmm_design *d, const char *label, pmm_select_opts *o)
 {
 	pmm_select_result *r = NULL;
-	pmm_error err;
+	pmm_error err = {0};
 	double t0 = now();
 	int status = pmm_select(d, o, &r, &err);
 	double dt = now() - t0;

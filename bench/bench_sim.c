@@ -46,7 +46,7 @@ int main(int argc, char **argv)
 	const char *path = argc > 1 ? argv[1] : "testdata/esso-osaka/models/esso-osaka-exchanged.csv";
 	double seconds = argc > 2 ? atof(argv[2]) : 1.0;
 	pmm_model *m;
-	pmm_error err;
+	pmm_error err = {0};
 	if (pmm_model_read(path, &m, &err))
 		return bench_fail("bench_sim", path, err.text);
 	size_t c;

@@ -72,7 +72,7 @@ static double bench_disk(const pmm_model *m, pmm_synth_plan *plan, int digits, d
 	pmm_synth_summary sum = {0};
 	double best = INFINITY;
 	for (int r = 0; r < REPEATS; r++) {
-		pmm_error e;
+		pmm_error e = {0};
 		double t0 = bench_wall();
 		if (pmm_synth_write(m, "bench", plan, dir, &sum, &e) != PMM_OK) {
 			fprintf(stderr, "bench_synth: %s\n", e.text);
@@ -101,7 +101,7 @@ int main(int argc, char **argv)
 	snprintf(pp, sizeof pp, "%s/testdata/esso-osaka/plan.ini", src);
 	pmm_model *m = NULL;
 	pmm_synth_plan *plan = NULL;
-	pmm_error e;
+	pmm_error e = {0};
 	if (pmm_model_read(mp, &m, &e) != PMM_OK || pmm_synth_plan_read(pp, &plan, &e) != PMM_OK) {
 		fprintf(stderr, "bench_synth: %s: %s\n", e.file, e.text);
 		pmm_model_free(m);

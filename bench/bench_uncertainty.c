@@ -26,7 +26,7 @@ static int run(const pmm_campaign *c, const pmm_unc_spec *sp, size_t ndraws, int
 	o.ndraws = ndraws;
 	o.nthreads = threads;
 	pmm_unc_result *r = NULL;
-	pmm_error e;
+	pmm_error e = {0};
 	double w0 = bench_wall(), c0 = bench_cpu();
 	int st = pmm_uncertainty_run(c, sp, &fo, &o, &r, &e);
 	double w = bench_wall() - w0, cpu = bench_cpu() - c0;
@@ -48,7 +48,7 @@ int main(int argc, char **argv)
 	size_t n = argc > 3 ? (size_t)atol(argv[3]) : 1000;
 	int threads = argc > 4 ? atoi(argv[4]) : 2;
 	pmm_campaign *c = NULL;
-	pmm_error e;
+	pmm_error e = {0};
 	if (pmm_campaign_read(path, &c, &e) != PMM_OK)
 		return bench_fail("bench_uncertainty", path, e.text);
 	pmm_unc_spec sp = c->uncertainty;

@@ -90,7 +90,7 @@ static inline void fuzz_check_campaign(const pmm_campaign *c)
 static inline void fuzz_read_campaign(const char *ini)
 {
 	pmm_campaign *c = NULL;
-	pmm_error err;
+	pmm_error err = {0};
 	int st = pmm_campaign_read(ini, &c, &err);
 	if (fuzz_read_ok(st, &err, c))
 		fuzz_check_campaign(c);

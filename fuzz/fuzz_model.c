@@ -93,7 +93,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
 	const char *path = fuzz_file(0, "model.csv", data, size);
 	pmm_model *m = NULL, *back = NULL;
-	pmm_error err;
+	pmm_error err = {0};
 	int st = pmm_model_read(path, &m, &err);
 	if (!fuzz_read_ok(st, &err, m))
 		return 0;

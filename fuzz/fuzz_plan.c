@@ -18,7 +18,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
 	const char *path = fuzz_file(0, "plan.ini", data, size);
 	pmm_synth_plan *p = NULL;
-	pmm_error err;
+	pmm_error err = {0};
 	int st = pmm_synth_plan_read(path, &p, &err);
 	if (!fuzz_read_ok(st, &err, p))
 		return 0;

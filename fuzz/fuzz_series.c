@@ -35,7 +35,7 @@ static void read_columns(const char *path, const pmm_series_format *fmt, const c
 			 size_t n, size_t size)
 {
 	pmm_series *s = NULL;
-	pmm_error err;
+	pmm_error err = {0};
 	int st = pmm_series_read_fmt(path, fmt, names, n, &s, &err);
 	if (fuzz_read_ok(st, &err, s))
 		check_series(s, n, size);
@@ -47,7 +47,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 	const char *path = fuzz_file(0, "run.csv", data, size);
 	char **hdr = NULL;
 	size_t nf = 0;
-	pmm_error err;
+	pmm_error err = {0};
 	int st = pmm_series_header(path, &hdr, &nf, &err);
 	if (st == PMM_OK) {
 		const char *names[16];

@@ -17,7 +17,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 	s[n] = '\0';
 	n = strlen(s);
 	pmm_term t;
-	pmm_error err;
+	pmm_error err = {0};
 	int st = pmm_term_parse(s, &t, &err);
 	if (st != PMM_OK) {
 		fuzz_check_error(st, &err);

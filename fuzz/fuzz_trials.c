@@ -12,7 +12,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
 	const char *path = fuzz_file(0, "trials.csv", data, size);
 	pmm_trials *t = NULL;
-	pmm_error err;
+	pmm_error err = {0};
 	int st = pmm_trials_read(path, &t, &err);
 	if (!fuzz_read_ok(st, &err, t))
 		return 0;

@@ -13,7 +13,7 @@
 static inline pmm_campaign *test_campaign_load(const char *path)
 {
 	pmm_campaign *c = NULL;
-	pmm_error e;
+	pmm_error e = {0};
 	int st = pmm_campaign_read(path, &c, &e);
 	CHECK(st == PMM_OK, "campaign %s: %s (line %ld)", path, e.text, e.line);
 	return c;
@@ -23,7 +23,7 @@ static inline pmm_campaign *test_campaign_load(const char *path)
  * are failed checks. Returns the analysis's status, -1 for no such run. */
 static inline int test_run_analyse(const pmm_campaign *c, const char *id, pmm_run_result *r)
 {
-	pmm_error e;
+	pmm_error e = {0};
 	const pmm_run *run = pmm_campaign_find_run(c, id);
 	CHECK(run != NULL, "run %s", id);
 	if (!run)

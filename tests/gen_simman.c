@@ -529,7 +529,7 @@ static void monte_carlo(const char *dir, const gen *g, const plan *p, const fitd
 				pmm_regress_input in = {.n = nr, .p = np, .X = X, .y = y,
 							.flags = PMM_REGRESS_NO_ROW_VECTORS};
 				pmm_regress_result *res = NULL;
-				pmm_error err;
+				pmm_error err = {0};
 				int rc = pmm_regress_dense(&in, &res, &err);
 				if (rc != PMM_OK) {
 					fprintf(stderr, "gen_simman: Monte Carlo fit %s %c failed: %s\n",
@@ -569,7 +569,7 @@ int main(int argc, char **argv)
 		return 2;
 	}
 	pmm_model *model = NULL;
-	pmm_error err;
+	pmm_error err = {0};
 	if (pmm_model_read(argv[1], &model, &err) != PMM_OK) {
 		fprintf(stderr, "%s:%ld: %s\n", err.file, err.line, err.text);
 		return 2;

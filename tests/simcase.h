@@ -13,7 +13,7 @@
 static inline pmm_sim_ship *test_sim_ship(const pmm_model *m, size_t cond)
 {
 	pmm_sim_ship *s = NULL;
-	pmm_error err;
+	pmm_error err = {0};
 	CHECK(pmm_sim_ship_new(m, cond, &s, &err) == PMM_OK, "%s", err.text);
 	return s;
 }

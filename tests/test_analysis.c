@@ -273,7 +273,7 @@ static void static_drift(void)
 		CHECK(r.nused == 1080, "steady window %zu samples (10 %% skipped)", r.nused);
 		CHECK(r.flags == 0, "flags %u", r.flags);
 	}
-	pmm_error e;
+	pmm_error e = {0};
 	/* the same run with its Y zero drifting 6 N (a fifth of Y) over the minute: flagged;
 	 * without the drift (above) the noise alone is not */
 	struct logspec gd = g;

@@ -20,7 +20,7 @@ static pmm_run_result *serial;  /* pmm_analysis_run, run by run */
 
 static void test_equal_to_serial(const pmm_campaign *c)
 {
-	pmm_error e;
+	pmm_error e = {0};
 	for (size_t i = 0; i < c->nrun; i++)
 		CHECK(pmm_analysis_run(c, &c->run[i], &serial[i], &e) == PMM_OK, "serial run %zu: %s", i, e.text);
 	const int threads[] = {1, 2, 3, 7};
@@ -63,7 +63,7 @@ static void test_failures(pmm_campaign *c)
 	pmm_error *errs = calloc(c->nrun, sizeof *errs);
 	for (int nthreads = 1; nthreads <= 4; nthreads++) {
 		/* stop at the first failure */
-		pmm_error e;
+		pmm_error e = {0};
 		pmm_run_batch b = {.want = want, .nthreads = nthreads, .res = res, .status = status};
 		int st = pmm_analysis_runs(c, &b, &e);
 		CHECK(st == PMM_EIO, "%d threads, stop: status %d", nthreads, st);
@@ -145,7 +145,7 @@ static void test_regime(void)
 
 static void test_arguments(const pmm_campaign *c)
 {
-	pmm_error e;
+	pmm_error e = {0};
 	pmm_run_result r;
 	pmm_run_batch b = {.nthreads = PMM_MAX_THREADS + 1, .res = &r};
 	CHECK(pmm_analysis_runs(c, &b, &e) == PMM_ERANGE && strstr(e.text, "threads"), "too many threads: %s",
@@ -158,7 +158,7 @@ static void test_arguments(const pmm_campaign *c)
 
 int main(void)
 {
-	pmm_error e;
+	pmm_error e = {0};
 	pmm_campaign *c = NULL;
 	if (pmm_campaign_read(CAMPAIGN, &c, &e) != PMM_OK) {
 		fprintf(stderr, "%s\n", e.text);

@@ -134,7 +134,7 @@ static void table2_case(const pmm_campaign *c)
 		if (r->mode != 'A' || fabs(r->h_T - 1.5) > 1e-6)
 			continue;
 		pmm_run_result res;
-		pmm_error e;
+		pmm_error e = {0};
 		if (pmm_analysis_run(c, r, &res, &e) == PMM_OK && !res.flags)
 			pmm_design_add_steady(d, &res, (int)i);
 	}
@@ -143,7 +143,7 @@ static void table2_case(const pmm_campaign *c)
 	o.method = PMM_SELECT_BACKWARD;
 	o.intercept_col = -1;
 	pmm_select_result *sel = NULL;
-	pmm_error e;
+	pmm_error e = {0};
 	int st = pmm_select(d, &o, &sel, &e);
 	CHECK(st == PMM_OK, "select: %s", e.text);
 	if (st == PMM_OK) {
@@ -175,7 +175,7 @@ static pmm_campaign *sail(const pmm_model *truth, const char *plan, const char *
 {
 	dir[0] = '\0';
 	pmm_synth_plan *p = NULL;
-	pmm_error e;
+	pmm_error e = {0};
 	int st = pmm_synth_plan_read(plan, &p, &e);
 	CHECK(st == PMM_OK, "plan %s: %s", plan, e.text);
 	if (st != PMM_OK)
@@ -217,7 +217,7 @@ static void noiseless_plan(pmm_synth_plan *p)
 static void noiseless(const pmm_model *truth)
 {
 	char dir[256];
-	pmm_error e;
+	pmm_error e = {0};
 	int st;
 	pmm_campaign *c = sail(truth, "testdata/esso-osaka/plan.ini", "campaignfit", dir, sizeof dir, noiseless_plan);
 	if (c) {
@@ -303,7 +303,7 @@ static void eta_alias(const pmm_model *truth)
 int main(void)
 {
 	pmm_model *truth = NULL;
-	pmm_error e;
+	pmm_error e = {0};
 	CHECK(pmm_model_read(TRUTH, &truth, &e) == PMM_OK, "%s", e.text);
 	pmm_campaign *c = NULL;
 	CHECK(pmm_campaign_read(CAMPAIGN, &c, &e) == PMM_OK, "%s", e.text);

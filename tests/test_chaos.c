@@ -183,7 +183,7 @@ static int temp_left(const char *parent)
 
 static int step_model(struct ctx *cx, long n, struct outcome *o, const char *path)
 {
-	pmm_error e;
+	pmm_error e = {0};
 	pmm_model *m = NULL;
 	arm(n);
 	int st = pmm_model_read(path, &m, &e);
@@ -205,7 +205,7 @@ static int step_esso(struct ctx *cx, long n, struct outcome *o)
 
 static int step_plan(struct ctx *cx, long n, struct outcome *o)
 {
-	pmm_error e;
+	pmm_error e = {0};
 	pmm_synth_plan *p = NULL;
 	arm(n);
 	int st = pmm_synth_plan_read(PMM_SOURCE_DIR "/testdata/table2/plan.ini", &p, &e);
@@ -217,7 +217,7 @@ static int step_plan(struct ctx *cx, long n, struct outcome *o)
 
 static int step_campaign(struct ctx *cx, long n, struct outcome *o)
 {
-	pmm_error e;
+	pmm_error e = {0};
 	pmm_campaign *c = NULL;
 	arm(n);
 	int st = pmm_campaign_read(cx->camp_ini, &c, &e);
@@ -229,7 +229,7 @@ static int step_campaign(struct ctx *cx, long n, struct outcome *o)
 
 static int step_fit(struct ctx *cx, long n, struct outcome *o)
 {
-	pmm_error e;
+	pmm_error e = {0};
 	pmm_campaign_fit *f = NULL;
 	pmm_campaign_fit_opts fo;
 	pmm_campaign_fit_default(&fo);
@@ -250,7 +250,7 @@ static int step_fit(struct ctx *cx, long n, struct outcome *o)
 
 static int step_sim(struct ctx *cx, long n, struct outcome *o)
 {
-	pmm_error e;
+	pmm_error e = {0};
 	pmm_sim_ship *ship = NULL;
 	pmm_sim_result r;
 	pmm_sim_result_init(&r);
@@ -282,7 +282,7 @@ static int step_sim(struct ctx *cx, long n, struct outcome *o)
  * and no temporary folder. */
 static int step_synth(struct ctx *cx, long n, struct outcome *o)
 {
-	pmm_error e;
+	pmm_error e = {0};
 	pmm_synth_summary sum = {0};
 	arm(n);
 	int st = pmm_synth_write(cx->model4, "model-4.csv", cx->plan, cx->small_dir, &sum, &e);
@@ -366,7 +366,7 @@ int main(void)
 	snprintf(cx.small_dir, sizeof cx.small_dir, "%s/small", cx.scratch);
 	snprintf(cx.small_ref, sizeof cx.small_ref, "%s/small.ref", cx.scratch);
 	/* the inputs, made once without failures */
-	pmm_error e;
+	pmm_error e = {0};
 	int st = pmm_model_read(PMM_SOURCE_DIR "/testdata/table2/model-4.csv", &cx.model4, &e);
 	if (st == PMM_OK)
 		st = pmm_model_read(PMM_SOURCE_DIR "/testdata/esso-osaka/models/esso-osaka-exchanged.csv",

@@ -53,7 +53,7 @@ static void test_grouping(int reverse)
 		int k = reverse ? NRUNS - 1 - i : i;
 		strcat(text, run_text(one, sizeof one, runs[k].id, runs[k].h_T, runs[k].speed));
 	}
-	pmm_error err;
+	pmm_error err = {0};
 	pmm_campaign *c = read_campaign(reverse ? "rev.ini" : "fwd.ini", text, &err);
 	CHECK(c != NULL, "read: %s", err.text);
 	if (!c)
@@ -80,7 +80,7 @@ static void test_grouping(int reverse)
 
 static void test_named(void)
 {
-	pmm_error err;
+	pmm_error err = {0};
 	pmm_campaign *c = read_campaign("named.ini",
 		"[conditions]\nspeed_tolerance = 1 %\ngroup_tolerance = 0.005\n"
 		"[condition deep]\nh_T = 10\nspeed = 1.0 m/s\npropeller_rate = 10 rps\npool = yes\n"
@@ -149,7 +149,7 @@ static void test_refused(void)
 		 "[run b]\nfile = b.csv\nmode = A\nh_T = 10\nspeed = 1.00002\n", "have one key (h/T 10, Fn 0.2258)"},
 	};
 	for (size_t i = 0; i < sizeof bad / sizeof *bad; i++) {
-		pmm_error err;
+		pmm_error err = {0};
 		pmm_campaign *c = read_campaign("bad.ini", bad[i].text, &err);
 		CHECK(!c && strstr(err.text, bad[i].want), "case %zu: '%s', expected '%s'", i, err.text, bad[i].want);
 		pmm_campaign_free(c);

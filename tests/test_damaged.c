@@ -139,7 +139,7 @@ static void test_growing(void)
 	     *c = strdup(log + n / 3 + 1 + n / 3);
 	const char *piece[] = {a, b, c};
 	pmm_series *s = NULL, *ref = NULL;
-	pmm_error err, e2;
+	pmm_error err = {0}, e2 = {0};
 	int st = read_fifo("grow.fifo", piece, 3, &s, &err);
 	CHECK(st == PMM_OK, "growing log: %s", err.text);
 	CHECK(read_file("whole.csv", &ref, &e2) == PMM_OK, "%s", e2.text);
@@ -161,7 +161,7 @@ static void test_writer_dies_mid_row(void)
 	cut[1 + 9] = '\0';                     /* "40.25,5,-" */
 	const char *piece[] = {log};
 	pmm_series *s = NULL;
-	pmm_error err;
+	pmm_error err = {0};
 	int st = read_fifo("dies.fifo", piece, 1, &s, &err);
 	CHECK(st == PMM_EPARSE, "status %d (%s)", st, err.text);
 	CHECK(err.line == 43 && err.column == 3, "at %ld:%ld, expected 43:3", err.line, err.column);
@@ -177,7 +177,7 @@ static void test_logger_restarts(void)
 	char *first = make_log(10), *again = make_log(10);
 	const char *piece[] = {first, again};
 	pmm_series *s = NULL;
-	pmm_error err;
+	pmm_error err = {0};
 	int st = read_fifo("restart.fifo", piece, 2, &s, &err);
 	CHECK(st == PMM_EPARSE, "status %d (%s)", st, err.text);
 	/* 2 + 10 lines, the repeated comment (13) is skipped, its header is 14 */
@@ -199,7 +199,7 @@ static void test_replaced_between_reads(void)
 	path_of(p, sizeof p, "moving.csv");
 	char **hdr = NULL;
 	size_t nh = 0;
-	pmm_error err;
+	pmm_error err = {0};
 	CHECK(pmm_series_header(p, &hdr, &nh, &err) == PMM_OK && nh == 4, "header: %s", err.text);
 	pmm_series_names_free(hdr, nh);
 	put("moving.csv", "N,Y,X,time\n3,2,1,0\n6,5,4,1\n");
@@ -251,7 +251,7 @@ static void test_truncated_last_row(void)
 		snprintf(text, sizeof text, "time,X,Y,N\n0,1,2,3\n%s", cases[i].tail);
 		put("cut.csv", text);
 		pmm_series *s = NULL;
-		pmm_error err;
+		pmm_error err = {0};
 		pmm_error_clear(&err);
 		int st = read_file("cut.csv", &s, &err);
 		CHECK(st == cases[i].status, "'%s': status %d, expected %d (%s)", cases[i].tail, st,
@@ -294,7 +294,7 @@ static void test_block_boundaries(void)
 	fwrite(log + half + 1, 1, len - half - 1, f);
 	fclose(f);
 	pmm_series *s = NULL;
-	pmm_error err;
+	pmm_error err = {0};
 	int st = pmm_series_read(p, names, NNAMES, &s, &err);
 	CHECK(st == PMM_OK, "big log: %s", err.text);
 	if (s) {
@@ -327,7 +327,7 @@ static void test_not_a_log(void)
 	if (f)
 		fclose(f);
 	pmm_series *s = NULL;
-	pmm_error err;
+	pmm_error err = {0};
 	int st = pmm_series_read(p, names, NNAMES, &s, &err);
 	CHECK(st == PMM_EPARSE || st == PMM_ENOTFOUND || st == PMM_EDATA, "garbage: status %d", st);
 	CHECK(err.text[0] != '\0' && s == NULL, "garbage: no message");
@@ -362,7 +362,7 @@ static void test_multiline_cell(void)
 	char p[128];
 	path_of(p, sizeof p, "ml.ini");
 	pmm_campaign *c = NULL;
-	pmm_error err;
+	pmm_error err = {0};
 	int st = pmm_campaign_read(p, &c, &err);
 	CHECK(st == PMM_OK, "multi-line cells: %s", err.text);
 	if (c) {

@@ -157,7 +157,7 @@ static void within(const char *what, double a, double b, double se, double k)
 static void resolution(const pmm_campaign *c)
 {
 	pmm_check_report *rep = NULL;
-	pmm_error e;
+	pmm_error e = {0};
 	CHECK(pmm_check_campaign(c, &rep, &e) == PMM_OK, "check: %s", e.text);
 	if (!rep)
 		return;

@@ -111,7 +111,7 @@ static int says(const pmm_error *e, const char *want)
 static void test_zero_speed(void)
 {
 	pmm_run_result res;
-	pmm_error err;
+	pmm_error err = {0};
 	int st = run_case("zero-nominal", 'A', "0", 0.5848, 0, 0, 0, &res, &err);
 	CHECK(st == PMM_EDATA && says(&err, "run 'R1' needs a positive nominal speed"),
 	      "nominal 0: %d %s", st, err.text);
@@ -141,7 +141,7 @@ static void test_zero_speed(void)
 static void test_zero_amplitude(void)
 {
 	pmm_run_result res;
-	pmm_error err;
+	pmm_error err = {0};
 	int st = run_case("c-still", 'C', "0.5848", 0.5848, 0, 2, 1, &res, &err);
 	CHECK(st == PMM_EDATA && says(&err, "its sway amplitude is 0 m") &&
 		      says(&err, "the motion does not match the mode"),
@@ -199,7 +199,7 @@ static void cubic(double *X, double *y, double noise)
 static void test_single_run(void)
 {
 	double X[9] = {1, 1, 1, 1, 2, 8, 1, 3, 27}, y[3] = {2, 3, 4};
-	pmm_error err;
+	pmm_error err = {0};
 	int st;
 	pmm_regress_result *r = fit(3, 3, X, y, 1, 0, &st, &err);
 	CHECK(st == PMM_EDATA && r == NULL && says(&err, "least squares needs n > p"),
@@ -253,7 +253,7 @@ static void test_single_run(void)
 static void test_constant_columns(void)
 {
 	double X[3 * NR], y[NR];
-	pmm_error err;
+	pmm_error err = {0};
 	int st;
 	cubic(X, y, 0.01);
 	for (int i = 0; i < NR; i++)
@@ -315,7 +315,7 @@ static void test_collinear(void)
 		X[3 * i + 2] = x - 2 * x * x;
 		y[i] = 3 * x + 0.5 * x * x + 0.01 * sin(3.7 * i);
 	}
-	pmm_error err;
+	pmm_error err = {0};
 	int st;
 	pmm_regress_result *r = fit(NR, 3, X, y, 0, 0, &st, &err);
 	CHECK(st == PMM_ESINGULAR && r, "collinear: %d %s", st, err.text);
@@ -353,7 +353,7 @@ static void test_collinear(void)
 static void test_magnitudes(void)
 {
 	double X[3 * NR], y[NR], Xs[3 * NR], ys[NR];
-	pmm_error err;
+	pmm_error err = {0};
 	int st;
 	cubic(X, y, 0.01);
 	pmm_regress_result *ref = fit(NR, 3, X, y, 1, 0, &st, &err);

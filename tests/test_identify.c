@@ -96,7 +96,7 @@ static double coef(const pmm_model *m, int eq, const char *t)
 
 static void test_recovery(pmm_model *truth, size_t deep)
 {
-	pmm_error err;
+	pmm_error err = {0};
 	pmm_sim_ship *s = test_sim_ship(truth, deep);
 	pmm_identify_opts o;
 	pmm_identify_opts_default(&o);
@@ -146,7 +146,7 @@ static void test_recovery(pmm_model *truth, size_t deep)
 
 static void test_uninformed(pmm_model *truth, size_t deep)
 {
-	pmm_error err;
+	pmm_error err = {0};
 	pmm_sim_ship *s = test_sim_ship(truth, deep);
 	pmm_identify_opts o;
 	pmm_identify_opts_default(&o);
@@ -186,7 +186,7 @@ static void test_uninformed(pmm_model *truth, size_t deep)
 
 static void test_trials(pmm_model *truth, size_t deep)
 {
-	pmm_error err;
+	pmm_error err = {0};
 	pmm_identify_opts o;
 	pmm_identify_opts_default(&o);
 	o.prior = 1;
@@ -242,7 +242,7 @@ static size_t resid(const pmm_model *m0, size_t cond, const pmm_identify_opts *o
 		    const pmm_record *rec, double *f)
 {
 	pmm_model *m = NULL;
-	pmm_error err;
+	pmm_error err = {0};
 	CHECK(pmm_model_read(ESSO, &m, &err) == PMM_OK, "%s", err.text);
 	(void)m0;
 	for (size_t j = 0; j < o->nterm; j++) {
@@ -277,7 +277,7 @@ static size_t resid(const pmm_model *m0, size_t cond, const pmm_identify_opts *o
 
 static void test_full_prior(pmm_model *truth, size_t deep)
 {
-	pmm_error err;
+	pmm_error err = {0};
 	pmm_sim_ship *s = test_sim_ship(truth, deep);
 	pmm_identify_opts o;
 	pmm_identify_opts_default(&o);
@@ -402,7 +402,7 @@ static void test_prior_from_fit(void)
 {
 	pmm_campaign *cp = NULL;
 	pmm_campaign_fit *f = NULL;
-	pmm_error err;
+	pmm_error err = {0};
 	CHECK(pmm_campaign_read(PMM_SOURCE_DIR "/testdata/esso-osaka/campaign/campaign.ini", &cp, &err) == PMM_OK,
 	      "%s", err.text);
 	pmm_campaign_fit_opts fo;
@@ -443,7 +443,7 @@ static void test_prior_from_fit(void)
 int main(void)
 {
 	pmm_model *truth = NULL;
-	pmm_error err;
+	pmm_error err = {0};
 	CHECK(pmm_model_read(ESSO, &truth, &err) == PMM_OK, "%s", err.text);
 	size_t deep = 0;
 	CHECK(pmm_model_find(truth, 11.9, 0.0655, PMM_REGIME_AHEAD, 1e-9, &deep) == PMM_OK, "deep");

@@ -23,7 +23,7 @@ static double coef(const pmm_model *m, size_t cond, int eq, const char *term)
 int main(void)
 {
 	pmm_model *m = NULL, *r = NULL;
-	pmm_error e;
+	pmm_error e = {0};
 	int st = pmm_model_read(MODEL, &m, &e);
 	CHECK(st == PMM_OK, "read %s: %s", MODEL, e.text);
 	if (st != PMM_OK)

@@ -165,7 +165,7 @@ static int linear_measure(void *user, const double *coef, double *out)
 static void test_linear(const pmm_campaign_fit *f, size_t k)
 {
 	pmm_mc_source *src;
-	pmm_error err;
+	pmm_error err = {0};
 	CHECK(pmm_mc_source_covariance(f, k, &src, &err) == PMM_OK, "%s", err.text);
 	size_t n = pmm_mc_source_ncoef(src);
 	double *S = fit_covariance(f, &f->cond[k], n);
@@ -257,7 +257,7 @@ static double stat_of(const pmm_mc_manoeuvre *M, const char *name, double *sd)
 static void test_delta_turn(const pmm_campaign_fit *f, size_t k)
 {
 	pmm_mc_source *src;
-	pmm_error err;
+	pmm_error err = {0};
 	pmm_mc_source_covariance(f, k, &src, &err);
 	size_t n = pmm_mc_source_ncoef(src);
 	double *S = fit_covariance(f, &f->cond[k], n), *J = malloc(n * sizeof *J);
@@ -305,7 +305,7 @@ static pmm_mc_result *run_mc(const pmm_mc_source *src, uint64_t seed, int thread
 	o.keep_values = 1;
 	o.man[0].heading_end = 180;
 	pmm_mc_result *r = NULL;
-	pmm_error err;
+	pmm_error err = {0};
 	CHECK(pmm_mc_run(src, &o, &r, &err) == PMM_OK, "%s", err.text);
 	return r;
 }
@@ -345,7 +345,7 @@ static void test_determinism(const pmm_mc_source *src, const char *what)
 static void test_bootstrap(const pmm_campaign *c, const pmm_campaign_fit *f, size_t k)
 {
 	pmm_mc_source *src;
-	pmm_error err;
+	pmm_error err = {0};
 	CHECK(pmm_mc_source_bootstrap(c, f, k, &src, &err) == PMM_OK, "%s", err.text);
 	if (!src)
 		return;
@@ -387,7 +387,7 @@ static int stop_at_half(void *user, size_t done, size_t total)
 static void test_bookkeeping(const pmm_campaign_fit *f, size_t k)
 {
 	pmm_mc_source *src;
-	pmm_error err;
+	pmm_error err = {0};
 	pmm_mc_source_covariance(f, k, &src, &err);
 	pmm_mc_opts o;
 	pmm_mc_default(&o);
@@ -450,7 +450,7 @@ int main(void)
 {
 	test_quantiles();
 	pmm_campaign *c;
-	pmm_error err;
+	pmm_error err = {0};
 	const char *path = PMM_SOURCE_DIR "/testdata/esso-osaka/campaign/campaign.ini";
 	if (pmm_campaign_read(path, &c, &err) != PMM_OK) {
 		fprintf(stderr, "%s: %s\n", path, err.text);

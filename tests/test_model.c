@@ -22,7 +22,7 @@ static char tmpdir[64];
 static pmm_model *load(const char *path)
 {
 	pmm_model *m = NULL;
-	pmm_error err;
+	pmm_error err = {0};
 	int st = pmm_model_read(path, &m, &err);
 	char buf[1200];
 	CHECK(st == PMM_OK, "read %s: %s", path,
@@ -416,7 +416,7 @@ static void test_round_trip(void)
 	snprintf(p1, sizeof p1, "%s/a.csv", tmpdir);
 	snprintf(p2, sizeof p2, "%s/b.csv", tmpdir);
 	pmm_model *m = build_model();
-	pmm_error err;
+	pmm_error err = {0};
 	CHECK(pmm_model_write(m, p1, &err) == PMM_OK, "write: %s", err.text);
 	pmm_model *r = load(p1);
 	if (r) {
@@ -472,7 +472,7 @@ static void check_bad(const char *name, const char *text, int code,
 		return;
 	}
 	pmm_model *m = (pmm_model *)&m;
-	pmm_error err;
+	pmm_error err = {0};
 	int st = pmm_model_read(path, &m, &err);
 	CHECK(st == code, "%s: status %d, want %d (%s)", name, st, code, err.text);
 	CHECK(m == NULL, "%s: no model on failure", name);
@@ -557,7 +557,7 @@ static void test_bad_files(void)
 		  PMM_EPARSE, 2, 5, "U0");
 
 	pmm_model *m = NULL;
-	pmm_error err;
+	pmm_error err = {0};
 	CHECK(pmm_model_read("/nonexistent/model.csv", &m, &err) == PMM_EIO &&
 		      !m, "missing file");
 	CHECK(pmm_model_read(NULL, &m, &err) == PMM_EINVAL, "NULL path");

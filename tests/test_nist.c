@@ -177,7 +177,7 @@ static void run(const char *name)
 	double need = strcmp(name, "Filip") == 0 ? 7.0 : 9.0;
 
 	pmm_regress_result *rd = NULL, *rs = NULL;
-	pmm_error err;
+	pmm_error err = {0};
 	int st = pmm_regress_dense(&in, &rd, &err);
 	CHECK(st == PMM_OK, "%s dense: %s (rank %zu)", name, err.text,
 	      rd ? rd->rank : 0);

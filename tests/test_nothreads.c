@@ -45,7 +45,7 @@ int main(void)
 	CHECK(st == PMM_OK && once, "every item once on the calling thread: status %d", st);
 	CHECK(refused > 0, "the threads were asked for and refused (%d)", refused);
 
-	pmm_error e;
+	pmm_error e = {0};
 	pmm_campaign *c = NULL;
 	if (pmm_campaign_read("testdata/esso-osaka/campaign/campaign.ini", &c, &e) != PMM_OK) {
 		fprintf(stderr, "%s\n", e.text);

@@ -65,7 +65,7 @@ static void test_api_failures(void)
 	/* a panel with series but no axes is refused before PLplot sees it */
 	CHECK(pmm_plot_add_series(p, 1, "s", x, y, 2, PMM_PLOT_LINE, 0) == PMM_OK, "series");
 	char path[512];
-	pmm_error err;
+	pmm_error err = {0};
 	tmp_path(path, sizeof path, "noaxes.svg");
 	CHECK(pmm_plot_write(p, path, &err) == PMM_EINVAL, "no axes: %s", err.text);
 	tmp_path(path, sizeof path, "x.jpg");
@@ -90,7 +90,7 @@ static int write_quietly(pmm_plot *p, const char *path, long *stdout_bytes)
 	int saved = dup(1);
 	FILE *f = fopen(cap, "w");
 	dup2(fileno(f), 1);
-	pmm_error err;
+	pmm_error err = {0};
 	pmm_error_clear(&err);
 	int st = pmm_plot_write(p, path, &err);
 	fflush(stdout);
@@ -198,7 +198,7 @@ static void test_fit_formulas(void)
 		o.equations = 1u << PMM_EQ_Y;
 		pmm_plot *p = NULL;
 		pmm_plot_fit_info info;
-		pmm_error err;
+		pmm_error err = {0};
 		int st = pmm_plot_fit(csv, m, &o, &p, &info, &err);
 		CHECK(st == PMM_OK, "%s: %s", pmm_plot_fit_kind_name(kinds[i]), err.text);
 		if (st != PMM_OK)
@@ -242,7 +242,7 @@ static void test_bad_tables(void)
 	pmm_plot_fit_opts o;
 	pmm_plot_fit_opts_default(&o, PMM_PLOT_FIT_DRIFT);
 	pmm_plot *p = NULL;
-	pmm_error err;
+	pmm_error err = {0};
 	CHECK(pmm_plot_fit(path, NULL, &o, &p, NULL, &err) == PMM_EPARSE && err.line == 4 && err.column == 6,
 	      "bad number at 4:6, got %ld:%ld %s", err.line, err.column, err.text);
 	CHECK(p == NULL, "no figure");

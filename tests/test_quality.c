@@ -170,7 +170,7 @@ static pmm_campaign *campaign(const char *runs)
 		L, runs);
 	fclose(f);
 	pmm_campaign *c = NULL;
-	pmm_error e;
+	pmm_error e = {0};
 	CHECK(pmm_campaign_read(path, &c, &e) == PMM_OK, "campaign: %s", e.text);
 	return c;
 }
@@ -220,7 +220,7 @@ static void analysed_runs(void)
 	for (size_t i = 0; i < c->nrun; i++) {
 		const pmm_run *r = &c->run[i];
 		pmm_run_result res;
-		pmm_error e;
+		pmm_error e = {0};
 		int st = pmm_analysis_run(c, r, &res, &e);
 		CHECK(st == PMM_OK, "run %s: %s", r->id, e.text);
 		if (st != PMM_OK)
@@ -256,7 +256,7 @@ static void analysed_runs(void)
 	 * drift run is not a rudder angle the run carries: judged as logged */
 	const pmm_run *a0 = pmm_campaign_find_run(c, "A00");
 	pmm_run_log *lg = NULL;
-	pmm_error e;
+	pmm_error e = {0};
 	if (a0 && pmm_analysis_log_read(c, a0, &lg, &e) == PMM_OK) {
 		pmm_run_perturbation pt = {0};
 		pt.offset[PMM_CH_RUDDER] = M_PI / 180;

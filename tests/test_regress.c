@@ -250,7 +250,7 @@ static void test_collinear(int sparse)
 	pmm_regress_csc_from_dense(X, N, P, &A);
 	in.A = A;
 	pmm_regress_result *r = NULL;
-	pmm_error err;
+	pmm_error err = {0};
 	int st = sparse ? pmm_regress_sparse(&in, &r, &err) : pmm_regress_dense(&in, &r, &err);
 	CHECK(st == PMM_ESINGULAR, "collinear: status %d", st);
 	CHECK(r != NULL, "result describes the problem");
@@ -353,7 +353,7 @@ static void test_refusals(void)
 	double X[9] = {1, 1, 2, 1, 2, 3, 1, 3, 5}, y[3] = {1, 2, 4};
 	pmm_regress_input in = input(3, 3, X, y, 1);
 	pmm_regress_result *r = (pmm_regress_result *)&in; /* must be reset */
-	pmm_error err;
+	pmm_error err = {0};
 	CHECK(pmm_regress_dense(&in, &r, &err) == PMM_EDATA && r == NULL, "n == p refused");
 	CHECK(strstr(err.text, "n > p") != NULL, "text: %s", err.text);
 	in.n = 2;

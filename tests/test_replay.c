@@ -25,7 +25,7 @@
 static pmm_sim_ship *deep_ship(void)
 {
 	pmm_model *m = NULL;
-	pmm_error err;
+	pmm_error err = {0};
 	CHECK(pmm_model_read(ESSO, &m, &err) == PMM_OK, "%s", err.text);
 	if (!m)
 		return NULL;
@@ -72,7 +72,7 @@ static pmm_record *recorded(const pmm_sim_ship *s, const pmm_sim_config *c, cons
 	CHECK(write_record(path, sim, 1.0, every, noise[0], noise[1], noise[2], noise[3], noise[4], noise[5]) == 0,
 	      "write");
 	pmm_record *rec = NULL;
-	pmm_error err;
+	pmm_error err = {0};
 	CHECK(pmm_replay_record_read(path, &rec, &err) == PMM_OK, "read: %s", err.text);
 	if (!rec)
 		pmm_sim_result_free(sim);
@@ -195,7 +195,7 @@ static void bad(const char *dir, const char *name, const char *text, int code, c
 	if (test_write_text(path, text) != 0)
 		return;
 	pmm_record *rec = NULL;
-	pmm_error err;
+	pmm_error err = {0};
 	int st = pmm_replay_record_read(path, &rec, &err);
 	CHECK(st == code && !rec && strstr(err.text, says), "%s: %d %s", name, st, err.text);
 	pmm_replay_record_free(rec);

@@ -123,7 +123,7 @@ static int column(const pmm_design *d, const char *name)
 static pmm_select_result *run(const pmm_design *d, const pmm_select_opts *o, int expect)
 {
 	pmm_select_result *r = NULL;
-	pmm_error err;
+	pmm_error err = {0};
 	pmm_error_clear(&err);
 	int status = pmm_select(d, o, &r, &err);
 	CHECK(status == expect, "pmm_select: %d (%s), expected %d", status, err.text, expect);
@@ -354,7 +354,7 @@ static void test_forced(void)
 	fout[vvv] = 1;
 	o.method = PMM_SELECT_BACKWARD;
 	pmm_select_result *r = (pmm_select_result *)1;
-	pmm_error err;
+	pmm_error err = {0};
 	CHECK(pmm_select(d, &o, &r, &err) == PMM_EINVAL && !r, "forced both in and out");
 	CHECK(strstr(err.text, "vvv"), "%s", err.text);
 	pmm_design_free(d);
@@ -366,7 +366,7 @@ static void test_refusals(void)
 	pmm_select_opts o;
 	pmm_select_default(&o);
 	pmm_select_result *r = NULL;
-	pmm_error err;
+	pmm_error err = {0};
 	o.method = PMM_SELECT_STEPWISE;
 	o.p_enter = 0.10;
 	o.p_remove = 0.05;
@@ -408,7 +408,7 @@ static void test_parity(void)
 	pmm_select_opts o;
 	pmm_select_default(&o);
 	pmm_select_result *r = NULL;
-	pmm_error err;
+	pmm_error err = {0};
 	CHECK(pmm_select(d, &o, &r, &err) == PMM_EDATA && !r, "parity-breaking vv refused");
 	CHECK(strstr(err.text, "vv") && strstr(err.text, "parity"), "%s", err.text);
 	o.parity = 0;
@@ -583,7 +583,7 @@ static void test_eta_children(void)
 	/* a forced-in child that would fold is refused, and the message says why */
 	unsigned char fin[7] = {0, 0, 0, 0, 1, 0, 0};
 	o.force_in = fin;
-	pmm_error err;
+	pmm_error err = {0};
 	r = NULL;
 	CHECK(pmm_select(d, &o, &r, &err) == PMM_EDATA && !r, "forced-in vn refused");
 	CHECK(strstr(err.text, "forced-in term vn: vn not determined: eta = 1 in the 10 runs that determine v; "
@@ -717,7 +717,7 @@ static void test_cycle_guard(void)
 	o.p_enter = 0.10;
 	o.p_remove = 0.05;
 	pmm_select_result *r = NULL;
-	pmm_error err;
+	pmm_error err = {0};
 	CHECK(pmm_select_run_(d, &o, &r, &err) == PMM_OK, "%s", err.text);
 	if (r) {
 		printf("cycle guard: %s\n", r->why);
@@ -975,7 +975,7 @@ static pmm_design *random_design(uint64_t seed, size_t n, int collinear)
 static void same_as_exhaustive(const pmm_design *d, const pmm_select_opts *o, const char *what)
 {
 	pmm_select_result *a = NULL, *b = NULL;
-	pmm_error err;
+	pmm_error err = {0};
 	int sa = pmm_select(d, o, &a, &err);
 	int sb = pmm_select_run_exhaustive_(d, o, &b, &err);
 	CHECK(sa == PMM_OK && sb == PMM_OK, "%s: %d %d (%s)", what, sa, sb, err.text);
@@ -1298,7 +1298,7 @@ static int fits_agree(const pmm_regress_result *u, const pmm_regress_result *s, 
 static size_t same_as_scratch(const pmm_design *d, const pmm_select_opts *o, const char *what)
 {
 	pmm_select_result *u = NULL, *s = NULL;
-	pmm_error e1, e2;
+	pmm_error e1 = {0}, e2 = {0};
 	int st1 = pmm_select_run_updated_(d, o, &u, &e1), st2 = pmm_select_run_scratch_(d, o, &s, &e2);
 	size_t updated = 0;
 	CHECK(st1 == st2, "%s: status %d updated, %d scratch", what, st1, st2);
@@ -1385,7 +1385,7 @@ static void test_updated_refits(void)
 		for (int k = 0; dd && k < 4; k++) {
 			ob.method = m[k];
 			pmm_select_result *a = NULL, *b = NULL;
-			pmm_error e1, e2;
+			pmm_error e1 = {0}, e2 = {0};
 			int s1 = pmm_select(dd, &ob, &a, &e1);
 			int s2 = big ? pmm_select_run_updated_(dd, &ob, &b, &e2)
 				     : pmm_select_run_scratch_(dd, &ob, &b, &e2);

@@ -25,7 +25,7 @@ static double direct(const pmm_model *m, size_t cond, const pmm_sim_config *cfg,
 		     const pmm_sim_manoeuvre *man, const char *what)
 {
 	pmm_sim_ship *s;
-	pmm_error err;
+	pmm_error err = {0};
 	if (pmm_sim_ship_new(m, cond, &s, &err))
 		return NAN;
 	pmm_sim_result r;
@@ -68,7 +68,7 @@ static pmm_model *eta_folded(const pmm_model *m, size_t cond, size_t *out)
 int main(void)
 {
 	pmm_model *m;
-	pmm_error err;
+	pmm_error err = {0};
 	const char *path = PMM_SOURCE_DIR "/testdata/esso-osaka/models/esso-osaka-exchanged.csv";
 	if (pmm_model_read(path, &m, &err)) {
 		fprintf(stderr, "%s: %s\n", path, err.text);

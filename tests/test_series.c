@@ -15,7 +15,7 @@ static const char *const want3[] = {"time", "a", "b"};
 static pmm_series *read_ok(const char *path, const char *const *names, size_t n)
 {
 	pmm_series *s = NULL;
-	pmm_error e;
+	pmm_error e = {0};
 	int st = pmm_series_read(path, names, n, &s, &e);
 	CHECK(st == PMM_OK, "%s: status %d: %s", path, st, e.text);
 	return st == PMM_OK ? s : NULL;
@@ -64,7 +64,7 @@ static void quoted_and_plain(void)
 static void read_bad(const char *file, int code, long line, long column, const char *needle)
 {
 	pmm_series *s = (pmm_series *)1;
-	pmm_error e;
+	pmm_error e = {0};
 	char path[256];
 	snprintf(path, sizeof path, "testdata/series/%s", file);
 	int st = pmm_series_read(path, want3, 3, &s, &e);
@@ -91,7 +91,7 @@ static void bad_files(void)
 	read_bad("does-not-exist.csv", PMM_EIO, 0, 0, "cannot open");
 	static const char *const missing[] = {"time", "c"};
 	pmm_series *s;
-	pmm_error e;
+	pmm_error e = {0};
 	int st = pmm_series_read("testdata/series/semicolon.csv", missing, 2, &s, &e);
 	CHECK(st == PMM_ENOTFOUND && strstr(e.text, "no column 'c'"), "missing column: %d %s", st, e.text);
 }

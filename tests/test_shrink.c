@@ -58,7 +58,7 @@ static void test_ols_identity(void)
 	CHECK(read_longley(X, y, cert, cse) == 0, "Longley data");
 	pmm_regress_input in = {.n = 16, .p = 7, .X = X, .y = y, .has_intercept = 1};
 	pmm_regress_result *ols = NULL;
-	pmm_error err;
+	pmm_error err = {0};
 	CHECK(pmm_regress_dense(&in, &ols, &err) == PMM_OK, "QR fit");
 	pmm_shrink_fit *r = NULL, *t = NULL;
 	CHECK(pmm_shrink_ridge(X, y, 16, 7, 0.0, &r) == PMM_OK, "ridge 0");
@@ -201,7 +201,7 @@ static void test_ridge_and_gcv(void)
 static void test_campaign(void)
 {
 	pmm_campaign *c;
-	pmm_error err;
+	pmm_error err = {0};
 	if (pmm_campaign_read(PMM_SOURCE_DIR "/testdata/esso-osaka/campaign/campaign.ini", &c, &err)) {
 		CHECK(0, "campaign: %s", err.text);
 		return;

@@ -20,7 +20,7 @@ static pmm_model *model_;
 
 static pmm_sim_ship *ship(const char *file)
 {
-	pmm_error err;
+	pmm_error err = {0};
 	pmm_model_free(model_);
 	model_ = NULL;
 	int st = pmm_model_read(file, &model_, &err);

@@ -20,7 +20,7 @@
 
 static pmm_sim_ship *ship(const char *file, double h_T)
 {
-	pmm_error err;
+	pmm_error err = {0};
 	pmm_model *m = NULL;
 	int st = pmm_model_read(file, &m, &err);
 	CHECK(st == PMM_OK, "read %s: %s", file, err.text);
@@ -241,7 +241,7 @@ static void test_stopping(void)
 static void test_trials_file(void)
 {
 	pmm_trials *t = NULL;
-	pmm_error err;
+	pmm_error err = {0};
 	int st = pmm_trials_read(ESSO "trials.csv", &t, &err);
 	CHECK(st == PMM_OK, "trials: %s", err.text);
 	if (st)

@@ -32,7 +32,7 @@ static void set_campaign_range(pmm_model *m, size_t c)
 static pmm_model *deep_model(int earlier_reading, size_t *deep)
 {
 	pmm_model *m = NULL;
-	pmm_error err;
+	pmm_error err = {0};
 	CHECK(pmm_model_read(ESSO, &m, &err) == PMM_OK, "%s", err.text);
 	if (!m)
 		return NULL;
@@ -56,7 +56,7 @@ static void test_file(void)
 	set_campaign_range(m, deep);
 	pmm_model_set_range(m, deep, PMM_RANGE_U, -0.1, 0.1, 0);
 	snprintf(path, sizeof path, "%s/m.csv", dir);
-	pmm_error err;
+	pmm_error err = {0};
 	CHECK(pmm_model_write(m, path, &err) == PMM_OK, "write: %s", err.text);
 	pmm_model *b = NULL;
 	CHECK(pmm_model_read(path, &b, &err) == PMM_OK, "read back: %s", err.text);
@@ -173,7 +173,7 @@ static void test_deep_turn(int earlier, double heading_lo, double heading_hi)
 static void test_no_range(void)
 {
 	pmm_model *m = NULL;
-	pmm_error err;
+	pmm_error err = {0};
 	CHECK(pmm_model_read(ESSO, &m, &err) == PMM_OK, "%s", err.text);
 	if (!m)
 		return;

@@ -145,7 +145,7 @@ static int crossing(gsl_multiroot_fsolver *s, eq_ctx *e, const curve *cv, double
 static void test_depth(double h_T, double spiral_max)
 {
 	pmm_model *m = NULL;
-	pmm_error err;
+	pmm_error err = {0};
 	CHECK(pmm_model_read(ESSO, &m, &err) == PMM_OK, "%s", err.text);
 	if (!m)
 		return;

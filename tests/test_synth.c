@@ -106,7 +106,7 @@ static pmm_model *linear_model(double h)
 static pmm_model *esso_model(void)
 {
 	pmm_model *m = NULL;
-	pmm_error e;
+	pmm_error e = {0};
 	int st = pmm_model_read(PMM_SOURCE_DIR "/testdata/esso-osaka/models/esso-osaka-exchanged.csv",
 				&m, &e);
 	CHECK(st == PMM_OK, "reading the Esso Osaka model: %s", e.text);
@@ -118,7 +118,7 @@ static pmm_model *esso_model(void)
 static size_t sail(const pmm_model *m, const pmm_synth_plan *p, const char *name,
 		   pmm_run_result *res, size_t nmax)
 {
-	pmm_error e;
+	pmm_error e = {0};
 	pmm_synth_summary sum;
 	int st = pmm_synth_write(m, "test-model", p, tpath(name), &sum, &e);
 	CHECK(st == PMM_OK, "synth %s: %s", name, e.text);
@@ -475,7 +475,7 @@ static void test_reproducible(void)
 	test_set_list(&g->yaw, ra, 1);
 	g->yaw_kind = PMM_SYNTH_AMP_PRIME;
 	test_add_grid(p, 'A');
-	pmm_error e;
+	pmm_error e = {0};
 	CHECK(pmm_synth_write(m, "m", p, tpath("seed-a"), NULL, &e) == PMM_OK, "%s", e.text);
 	CHECK(pmm_synth_write(m, "m", p, tpath("seed-b"), NULL, &e) == PMM_OK, "%s", e.text);
 	p->seed = 78;
@@ -514,7 +514,7 @@ static int read_plan(const char *body, pmm_synth_plan **p, pmm_error *e)
 static void test_plan_file(void)
 {
 	pmm_synth_plan *p;
-	pmm_error e;
+	pmm_error e = {0};
 	int st = read_plan("[mode A]\ndrift = -20:10:20 deg\neta = 0.5, 1,\n  1.5\n"
 			   "[mode D drift]\ndrift = 5\nr_amplitude = 0.1, 0.2\n"
 			   "[mode E]\nsway_amplitude = 10, 20 cm\nyaw_amplitude = 0.05 rad, 4\n"
@@ -580,7 +580,7 @@ static void test_missing_condition(void)
 		return;
 	pmm_synth_plan *p = new_plan(2.0, W);  /* the paper tested 2.0 but gave no table */
 	test_add_grid(p, 'A');
-	pmm_error e;
+	pmm_error e = {0};
 	int st = pmm_synth_write(m, "m", p, tpath("missing"), NULL, &e);
 	CHECK(st == PMM_ENOTFOUND, "status %d", st);
 	CHECK(strstr(e.text, "h/T 2") && strstr(e.text, "h/T 11.9"), "message: %s", e.text);

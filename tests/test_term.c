@@ -12,7 +12,7 @@
 static pmm_term parse_ok(const char *s)
 {
 	pmm_term t;
-	pmm_error err;
+	pmm_error err = {0};
 	int st = pmm_term_parse(s, &t, &err);
 	CHECK(st == PMM_OK, "parse \"%s\": %s", s, err.text);
 	return t;
@@ -215,7 +215,7 @@ static void test_values(void)
 static void check_bad(const char *s, long column, const char *fragment)
 {
 	pmm_term t;
-	pmm_error err;
+	pmm_error err = {0};
 	pmm_error_clear(&err);
 	int st = pmm_term_parse(s, &t, &err);
 	CHECK(st == PMM_EPARSE, "\"%s\" gave %d", s, st);

@@ -50,7 +50,7 @@ static void test_run_log(const pmm_campaign *c, const pmm_campaign_fit *f)
 		int m = c->run[i].mode - 'A';
 		if (seen[m]++)
 			continue;
-		pmm_error e;
+		pmm_error e = {0};
 		pmm_run_log *log = NULL;
 		pmm_run_result a, b;
 		CHECK(pmm_analysis_log_read(c, &c->run[i], &log, &e) == PMM_OK, "%s", e.text);
@@ -71,7 +71,7 @@ static void test_refit(const pmm_campaign *c, const pmm_campaign_fit *f)
 {
 	pmm_campaign_fit_opts o;
 	pmm_campaign_fit_default(&o);
-	pmm_error e;
+	pmm_error e = {0};
 	for (size_t k = 0; k < f->ncond; k++) {
 		size_t n = pmm_campaign_fit_ncoef(f, k);
 		double *b = malloc((n + 1) * sizeof *b), *b2 = malloc((n + 1) * sizeof *b2);
@@ -123,7 +123,7 @@ static pmm_unc_result *run_spec(const pmm_campaign *c, const pmm_unc_spec *sp, s
 	o.ndraws = ndraws;
 	o.nthreads = 2;
 	pmm_unc_result *r = NULL;
-	pmm_error e;
+	pmm_error e = {0};
 	int st = pmm_uncertainty_run(c, sp, &fo, &o, &r, &e);
 	CHECK(st == PMM_OK, "uncertainty: %s", e.text);
 	return r;
@@ -258,7 +258,7 @@ static void test_regression_only(const pmm_campaign *c)
 		if (!r->cond_n[k])
 			continue;
 		pmm_mc_source *s = NULL;
-		pmm_error e;
+		pmm_error e = {0};
 		CHECK(pmm_mc_source_covariance(r->fit, k, &s, &e) == PMM_OK, "%s", e.text);
 		size_t n = pmm_mc_source_ncoef(s);
 		CHECK(n == r->cond_n[k], "%zu coefficients", n);
@@ -299,7 +299,7 @@ static void test_water_and_spec(void)
 
 	pmm_unc_spec s;
 	pmm_unc_spec_default(&s);
-	pmm_error e;
+	pmm_error e = {0};
 	CHECK(pmm_unc_spec_set(&s, "Y", "0.25 % of reading, rectangular, per run", "f", 3, &e) == PMM_OK, "%s", e.text);
 	CHECK(s.in[PMM_UNC_Y].basis == PMM_UNC_OF_READING && s.in[PMM_UNC_Y].u == 0.0025 &&
 	      s.in[PMM_UNC_Y].dist == PMM_UNC_RECTANGULAR && s.in[PMM_UNC_Y].per_run, "Y");
@@ -357,7 +357,7 @@ int main(void)
 	if (test_tmpdir_make(tmp, sizeof tmp, "uncertainty"))
 		return 1;
 	pmm_campaign *c = NULL;
-	pmm_error e;
+	pmm_error e = {0};
 	CHECK(pmm_campaign_read(CAMPAIGN, &c, &e) == PMM_OK, "%s", e.text);
 	/* the deep-water conditions only: a third of the cost, every mode */
 	size_t keep = 0;

@@ -147,7 +147,7 @@ static void test_repeats(const pmm_model *m, pmm_synth_plan *p, const pmm_campai
 	char dir[600], ini[700];
 	snprintf(dir, sizeof dir, "%s/rep", tmp);
 	snprintf(ini, sizeof ini, "%s/campaign.ini", dir);
-	pmm_error e;
+	pmm_error e = {0};
 	pmm_campaign *c = NULL;
 	CHECK(pmm_synth_write(m, "linear", p, dir, NULL, &e) == PMM_OK, "%s", e.text);
 	CHECK(pmm_campaign_read(ini, &c, &e) == PMM_OK, "%s", e.text);
@@ -224,7 +224,7 @@ int main(void)
 		snprintf(dir, sizeof dir, "%s/r", tmp);
 		snprintf(ini, sizeof ini, "%s/campaign.ini", dir);
 		plan(p, 1000 + (uint64_t)rep);
-		pmm_error e;
+		pmm_error e = {0};
 		int st = pmm_synth_write(m, "linear", p, dir, NULL, &e);
 		CHECK(st == PMM_OK, "synth: %s", e.text);
 		pmm_campaign *c = NULL;

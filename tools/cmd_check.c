@@ -251,7 +251,7 @@ int cmd_check(int argc, char **argv)
 	if (optind != argc - 1)
 		return pmm_cli_usage_error("check", optind >= argc ? "missing CAMPAIGN file"
 								   : "expected one CAMPAIGN file");
-	pmm_error err;
+	pmm_error err = {0};
 	pmm_campaign *c;
 	int st = pmm_campaign_read(argv[optind], &c, &err);
 	if (st != PMM_OK)

@@ -159,7 +159,7 @@ static int parse_args(int argc, char **argv, struct opts *o)
 		return pmm_cli_usage_error("identify", "--procedure is the campaign fit's: give --prior-campaign");
 	if (!o->nrecords && !o->trials)
 		return pmm_cli_usage_error("identify", "give RECORDs, --trials or both");
-	pmm_error err;
+	pmm_error err = {0};
 	if (pmm_identify_parse_terms(o->terms, &o->id, &err))
 		return pmm_cli_usage_error("identify", "--terms: %s", err.text);
 	return 0;
@@ -183,7 +183,7 @@ static int write_atomic(const pmm_model *m, const char *path)
 	if (fchmod(fd, 0666 & ~mask))
 		fprintf(stderr, "pmm identify: %s: cannot set its permissions: %s\n", tmp, strerror(errno));
 	close(fd);
-	pmm_error err;
+	pmm_error err = {0};
 	int st = pmm_model_write(m, tmp, &err);
 	if (st || rename(tmp, path)) {
 		remove(tmp);
@@ -275,7 +275,7 @@ static int campaign_prior(const struct opts *o, const pmm_condition *mc, double 
 			"model's condition): give the campaign the model came from\n", o->campaign, mc->h_T, mc->Fn);
 		code = PMM_EXIT_USAGE;
 	} else {
-		pmm_error err;
+		pmm_error err = {0};
 		int st = pmm_identify_prior_from_fit(f, k, &o->id, mean, cov, &err);
 		if (st)
 			code = st == PMM_ENOTFOUND ? (fprintf(stderr, "pmm identify: %s: %s\n", o->campaign, err.text),

@@ -409,7 +409,7 @@ static void preamble(const struct opts *o, const pmm_campaign_fit *f)
 /* The combined measurement covariance: pmm uncertainty's linear method. */
 static int measurement(const struct opts *o, const pmm_campaign *c, pmm_unc_result **ur)
 {
-	pmm_error err;
+	pmm_error err = {0};
 	pmm_unc_spec sp = c->uncertainty;
 	int st = o->inputs ? pmm_unc_spec_read(o->inputs, &sp, &err) : PMM_OK;
 	pmm_campaign_fit_opts fo;

@@ -443,7 +443,7 @@ int cmd_uncertainty(int argc, char **argv)
 	int st = parse_args(argc, argv, &o);
 	if (st)
 		return st < 0 ? pmm_cli_flush_stdout() : st;
-	pmm_error err;
+	pmm_error err = {0};
 	pmm_campaign *c = NULL;
 	st = pmm_campaign_read(o.campaign, &c, &err);
 	if (st)

@@ -45,7 +45,7 @@ static int add_warning(pmm_check_run *cr, const char *text)
 static int sampling(const pmm_campaign *c, const pmm_run *r, pmm_check_run *cr, const pmm_series *s,
 		    const double *t)
 {
-	pmm_error e;
+	pmm_error e = {0};
 	pmm_error_clear(&e);
 	cr->nrow = s->nrow;
 	if (s->nrow == 0)
@@ -84,7 +84,7 @@ static int time_only(const pmm_campaign *c, const pmm_run *r, pmm_check_run *cr)
 {
 	const char *name = cr->ch[PMM_CH_TIME].column;
 	pmm_series *s = NULL;
-	pmm_error e;
+	pmm_error e = {0};
 	int st = pmm_series_read_fmt(r->file, &r->logs, &name, 1, &s, &e);
 	if (st == PMM_ENOMEM)
 		return st;
@@ -102,7 +102,7 @@ static int check_fourier(const pmm_campaign *c, const pmm_run *r, pmm_check_run 
 {
 	pmm_series *s = NULL;
 	struct columns cols;
-	pmm_error e;
+	pmm_error e = {0};
 	int st = pmm_run_read_channels(c, r, &s, &cols, cr->note, sizeof cr->note, &e);
 	if (st == PMM_ENOMEM)
 		return st;
@@ -159,7 +159,7 @@ static int verdict(const pmm_campaign *c, const pmm_run *r, pmm_check_run *cr, p
 	pmm_run_result *res = malloc(sizeof *res);
 	if (!res)
 		return PMM_ENOMEM;
-	pmm_error e;
+	pmm_error e = {0};
 	pmm_error_clear(&e);
 	int st = pmm_run_analyse_read(c, r, s, cols, res, &e);
 	if (st == PMM_ENOMEM) {
@@ -187,7 +187,7 @@ static int verdict(const pmm_campaign *c, const pmm_run *r, pmm_check_run *cr, p
 static int check_run(const pmm_campaign *c, const pmm_run *r, pmm_check_run *cr)
 {
 	cr->run = r;
-	pmm_error e;
+	pmm_error e = {0};
 	pmm_error_clear(&e);
 	if (pmm_run_is_table(r))
 		return check_table(r, cr);
@@ -223,7 +223,7 @@ static int check_run(const pmm_campaign *c, const pmm_run *r, pmm_check_run *cr)
 			ch->factor = u->factor;
 		}
 		if (u->problem) {
-			pmm_error pe;
+			pmm_error pe = {0};
 			pmm_error_set(&pe, u->problem, r->file, cr->header_line, 0, "%s", u->why);
 			st = add_error(cr, &pe);
 			cr->unresolved = 1;

@@ -43,7 +43,7 @@ int pmm_identify_parse_terms(const char *text, pmm_identify_opts *o, pmm_error *
 					     "term '%s': expected EQUATION:TERM, e.g. N:r or Y:vvr", tok);
 		if (o->nterm == PMM_IDENTIFY_MAX_TERMS)
 			return pmm_error_set(err, PMM_EPARSE, NULL, 0, 0, "at most %d terms", PMM_IDENTIFY_MAX_TERMS);
-		pmm_error te;
+		pmm_error te = {0};
 		if (pmm_term_parse(tok + 2, &o->term[o->nterm], &te) != PMM_OK)
 			return pmm_error_set(err, PMM_EPARSE, NULL, 0, 0, "term '%s': %s", tok, te.text);
 		o->eq[o->nterm++] = eq;

@@ -139,7 +139,7 @@ static int campaign_key(struct parse *p, const char *section, const char *name, 
 	if (!strcmp(name, "name")) {
 		snprintf(c->name, sizeof c->name, "%s", value);
 	} else if (!strcmp(name, "runs")) {
-		pmm_error pe;
+		pmm_error pe = {0};
 		if (pmm_text_path_check(value, "the file name", &pe) != PMM_OK)
 			return bad_value(p, section, name, value, pe.text);
 		snprintf(p->runs_file, sizeof p->runs_file, "%s", value);
@@ -754,7 +754,7 @@ static int run_set(pmm_run *r, const char *dir, const char *key, const char *val
 			snprintf(msg, msgsize, "expected a file name");
 			return -1;
 		}
-		pmm_error pe;
+		pmm_error pe = {0};
 		if (pmm_text_path_check(value, "the file name", &pe) != PMM_OK) {
 			snprintf(msg, msgsize, "%.200s", pe.text);
 			return -1;

@@ -281,7 +281,7 @@ static int linear(const unc_eng *E, const pmm_unc_opts *o, lin_ctx *L, size_t nt
 		unc_ws *w;
 		if (unc_ws_new(E, &w) != PMM_OK)
 			return pmm_error_set(err, PMM_ENOMEM, NULL, 0, 0, "out of memory");
-		pmm_error e1;
+		pmm_error e1 = {0};
 		pmm_error_clear(&e1);
 		int s1 = lin_one(L, w, t, &e1);
 		unc_ws_free(w);
@@ -622,7 +622,7 @@ static int precision_sources(const unc_eng *E, unc_bufs *B, pmm_unc_result *R)
 		const unc_cond *C = &E->cinfo[k];
 		if (C->nkeep == 0)
 			continue;
-		pmm_error e1;
+		pmm_error e1 = {0};
 		if (pmm_mc_source_covariance(E->fit, k, &B->prec[k], &e1) != PMM_OK) {
 			B->prec[k] = NULL;
 			snprintf(R->note, sizeof R->note, "h/T %g: no precision draws (%s)", E->fit->cond[k].h_T,

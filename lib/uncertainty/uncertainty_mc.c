@@ -86,7 +86,7 @@ int unc_monte_carlo(const unc_eng *E, const pmm_unc_opts *o, mc_ctx *M, pmm_unc_
 			continue;
 		if (R->n_failed++ == 0) {
 			unc_ws *w;
-			pmm_error e1;
+			pmm_error e1 = {0};
 			pmm_error_clear(&e1);
 			if (unc_ws_new(E, &w) == PMM_OK) {
 				mc_one(M, w, i, &e1);
