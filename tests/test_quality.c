@@ -110,6 +110,7 @@ static void quantised_and_constant(void)
 struct fault {
 	double spike_x;      /* added to X at t = 40 s, in noise sd */
 	double spike_rudder; /* added to the rudder at t = 40 s, deg */
+	double spike_speed;  /* added to the carriage speed at t = 40 s, m/s */
 	int dead;            /* every force 0 */
 	int freeze_y;        /* Y held at its first value */
 	double big;          /* a force sample set to this at t = 40 s (0: none) */
@@ -140,8 +141,9 @@ static void write_run(const char *name, char mode, unsigned long seed, const str
 		X += 0.2 * test_gauss(&s);
 		Y += 0.5 * test_gauss(&s);
 		N += 2.0 * test_gauss(&s);
-		double delta = 0.05 * test_gauss(&s);
+		double delta = 0.05 * test_gauss(&s), u = U + 0.0005 * test_gauss(&s);
 		if (i == 400) {
+			u += f->spike_speed;
 			X += f->spike_x * 0.2;
 			delta += f->spike_rudder;
 			if (f->big)
@@ -154,7 +156,7 @@ static void write_run(const char *name, char mode, unsigned long seed, const str
 				y0 = Y;
 			Y = y0;
 		}
-		fprintf(o, "%.1f,%.6f,%.6f,%.6f,%.4f,%.6g,%.6g,%.6g\n", t, U + 0.0005 * test_gauss(&s),
+		fprintf(o, "%.1f,%.6f,%.6f,%.6f,%.4f,%.6g,%.6g,%.6g\n", t, u,
 			y + 1e-4 * test_gauss(&s), (psi + 1.745e-4 * test_gauss(&s)) * 180 / M_PI, delta, X, Y, N);
 	}
 	fclose(o);
@@ -203,10 +205,12 @@ static void analysed_runs(void)
 			write_run(id, modes[m], 1000u + (unsigned)(100 * m + k), &spike);
 			run_section(runs, sizeof runs, id, modes[m]);
 		}
-	const struct fault rudder = {.spike_rudder = 5}, dead = {.dead = 1}, frozen = {.freeze_y = 1},
-			   big = {.big = 1e300};
+	const struct fault rudder = {.spike_rudder = 5}, speed = {.spike_speed = 0.05}, dead = {.dead = 1},
+			   frozen = {.freeze_y = 1}, big = {.big = 1e300};
 	write_run("Drudder", 'D', 7, &rudder);
 	run_section(runs, sizeof runs, "Drudder", 'D');
+	write_run("Cspeed", 'C', 7, &speed);
+	run_section(runs, sizeof runs, "Cspeed", 'C');
 	write_run("Adead", 'A', 7, &dead);
 	run_section(runs, sizeof runs, "Adead", 'A');
 	write_run("Cfrozen", 'C', 7, &frozen);
@@ -239,6 +243,9 @@ static void analysed_runs(void)
 		} else if (!strcmp(r->id, "Drudder")) {
 			CHECK(res.flags == PMM_FLAG_SPIKE && strstr(res.quality, "spike in the rudder angle at t = 40 s"),
 			      "rudder spike in a yaw run: %u '%s'", res.flags, res.quality);
+		} else if (!strcmp(r->id, "Cspeed")) {
+			CHECK(res.flags == PMM_FLAG_SPIKE && strstr(res.quality, "spike in the speed at t = 40 s"),
+			      "a 5 cm/s speed glitch in a sway run: %u '%s'", res.flags, res.quality);
 		} else if (!strcmp(r->id, "Adead")) {
 			CHECK(res.flags == PMM_FLAG_DEAD && strstr(res.quality, "Y is 0 in all") &&
 				      strstr(res.quality, "N is 0 in all"),

@@ -416,11 +416,26 @@ int pmm_quality_channels(const pmm_campaign *c, const pmm_run *r, const pmm_seri
 		st = spike_channel(pmm_campaign_channel_key(ids[k]), unit_of(k), 1.0, fit ? "harmonic fit" : "line through the window",
 				   t, x, e, n, res);
 	}
-	/* the rudder is held in every mode: its mean enters the design rows */
-	if (st == PMM_OK && cols->idx[PMM_CH_RUDDER] >= 0) {
-		const double *x = s->col[cols->idx[PMM_CH_RUDDER]] + i0;
+	/* the channels whose means enter the design rows or the prime system:
+	 * the rudder (held in every mode), the carriage speed (U of every
+	 * nondimensional value), the propeller rate and eta (the eta terms).
+	 * A surge oscillation of the speed stays within about one robust sd of
+	 * its line, far below the limit. */
+	static const struct {
+		int id;
+		const char *name, *unit;
+		double scale;
+	} held[] = {{PMM_CH_RUDDER, "the rudder angle", "deg", DEG},
+		    {PMM_CH_SPEED, "the speed", "m/s", 1.0},
+		    {PMM_CH_PROPELLER, "the propeller rate", "1/s", 1.0},
+		    {PMM_CH_ETA, "eta", "-", 1.0}};
+	for (size_t k = 0; k < sizeof held / sizeof held[0] && st == PMM_OK; k++) {
+		if (cols->idx[held[k].id] < 0)
+			continue;
+		const double *x = s->col[cols->idx[held[k].id]] + i0;
 		line_residuals(t, x, n, e);
-		st = spike_channel("the rudder angle", "deg", DEG, "line through the window", t, x, e, n, res);
+		st = spike_channel(held[k].name, held[k].unit, held[k].scale, "line through the window", t, x, e,
+				   n, res);
 	}
 	free(e);
 	return st;
