@@ -1,12 +1,16 @@
 #!/bin/sh
 # Two pmm synths into one campaign folder at once keep the user's files (a
-# README) whichever wins. The race is made to happen every time by a
+# README) whichever wins. The races are made to happen every time by a
 # preloaded shim (tests/synth_race_shim.c, built beside pmm as
-# tests/libpmm_synth_race_shim.so): synth B opens the old folder to list the
-# user's files, then waits; synth A starts, swaps its campaign in and deletes
-# the old folder, so B's listing comes back empty. Without the second look at the folder B swaps out,
-# B's campaign wins without the README (pmm before 2026-12-21 lost it here
-# every time).
+# tests/libpmm_synth_race_shim.so) that holds synth B until synth A has
+# swapped its campaign in and deleted the old folder:
+#   list  B holds after opening the old folder to list the user's files: its
+#         listing comes back empty. Without the second look at the folder B
+#         swaps out, B's campaign wins without the README (pmm before
+#         2026-12-21 lost it every time).
+#   link  B holds after listing, before linking the README: the file is gone
+#         (ENOENT). pmm before 2026-12-21 failed there with "cannot carry the
+#         file over" (exit 1), about one make test in ten under load.
 # Usage: sh e2e_synth_race.sh PMM_BINARY SOURCE_DIR
 . "$(dirname "$0")/e2e-lib.sh"
 e2e_begin "$@"
@@ -21,10 +25,11 @@ echo "our notes" >"$T/ref1/README.md"
 cp "$T/ref1/README.md" "$T/ref7/README.md"
 cp -r "$T/ref1" "$T/camp"
 
-for i in 1 2; do
+for i in list-1 list-2 link-1 link-2; do
 	rm -f "$T/mark"
-	# B (seed 7) holds at its listing; A (seed 1) runs free
-	PMM_RACE_DIR=$T/camp PMM_RACE_MARK=$T/mark LD_PRELOAD=$SHIM \
+	# B (seed 7) holds at its listing (list) or at its link of the README
+	# (link); A (seed 1) runs free
+	PMM_RACE_HOLD=${i%-*} PMM_RACE_DIR=$T/camp PMM_RACE_MARK=$T/mark LD_PRELOAD=$SHIM \
 		ASAN_OPTIONS=${ASAN_OPTIONS:+$ASAN_OPTIONS:}verify_asan_link_order=0 \
 		"$PMM" synth -q --seed 7 "$MODEL" "$PLAN" -o "$T/camp" 2>"$T/errB" &
 	b=$!

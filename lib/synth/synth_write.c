@@ -616,7 +616,14 @@ static int carry_file(int from, int to, const char *name, const char *shown, pmm
 		return PMM_OK;
 	if (linkat(from, name, to, name, 0) == 0 || errno == EEXIST)
 		return PMM_OK;
+	/* gone since it was listed: another synth swapped FROM out and removed
+	 * it; what it held is in that synth's campaign, which this one reads
+	 * again when it swaps it out */
+	if (errno == ENOENT)
+		return PMM_OK;
 	int fi = openat(from, name, O_RDONLY | O_CLOEXEC);
+	if (fi < 0 && errno == ENOENT)
+		return PMM_OK;
 	int fo = fi >= 0 ? openat(to, name, O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666) : -1;
 	if (fi >= 0 && fo < 0 && errno == EEXIST) {
 		close(fi);
