@@ -207,6 +207,10 @@ static void data_row(int c, void *data)
 	if (r->status == PMM_OK) {
 		r->lines[r->nrow] = r->line > (long)UINT32_MAX ? UINT32_MAX : (uint32_t)r->line;
 		r->nrow++;
+		/* libcsv ends a row at a bare CR too, so one line may hold several
+		 * rows: room for the next one before its first field */
+		if (r->nrow == r->cap)
+			grow(r, 0);
 	}
 	r->field = 0;
 }
@@ -609,6 +613,16 @@ static int process_line(struct reader *r, struct csv_parser *p, const char *s, s
 		return PMM_OK;
 	if (is_blank_line(s, len))
 		return PMM_OK;
+	/* a header line with a carriage return before its end: libcsv would
+	 * end the header there and take the rest as rows of the header line */
+	const char *cr = r->in_header ? memchr(s, '\r', len) : NULL;
+	if (cr && cr < s + len - 1) {
+		char at[32];
+		snprintf(at, sizeof at, "%zu", (size_t)(cr - s) + 1);
+		return fail(r, PMM_EPARSE, 0,
+			    "carriage return inside the header line (byte %s): the file has classic Mac "
+			    "(CR-only) line endings; save it with LF or CRLF line endings%s", at, "");
+	}
 	if (r->in_header) {
 		if (read_header(r, p, s, len, names, nnames, map) != PMM_OK || !r->fmt.no_header)
 			return r->status;
