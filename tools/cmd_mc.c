@@ -178,7 +178,6 @@ static int parse_args(int argc, char **argv, struct opts *o)
 struct progress {
 	double t0, last;
 	const char *what;
-	int finished;
 };
 
 static double now(void)
@@ -198,10 +197,8 @@ static int show_progress(void *user, size_t done, size_t total)
 	double el = t - p->t0, rate = done / (el > 0 ? el : 1e-9);
 	fprintf(stderr, "\rpmm mc: %s: %zu/%zu draws (%.0f%%), %.0f/s, %.0f s left   ", p->what, done, total,
 		100.0 * done / total, rate, (total - done) / (rate > 0 ? rate : 1));
-	if (done == total) {
+	if (done == total)
 		fputc('\n', stderr);
-		p->finished = 1;
-	}
 	return 0;
 }
 
@@ -350,7 +347,7 @@ static int one_condition(const struct opts *o, const pmm_campaign *c, const pmm_
 	char what[64], srcnote[400];
 	snprintf(srcnote, sizeof srcnote, "%s", pmm_mc_source_note(src));
 	snprintf(what, sizeof what, "h/T %g", f->cond[k].h_T);
-	struct progress p = {now(), 0, what, 0};
+	struct progress p = {now(), 0, what};
 	if (!o->quiet && mo.ndraws >= 200) {
 		mo.progress = show_progress;
 		mo.user = &p;
@@ -367,10 +364,6 @@ static int one_condition(const struct opts *o, const pmm_campaign *c, const pmm_
 	pmm_mc_result *r = NULL;
 	st = pmm_mc_run(src, &mo, &r, &err);
 	pmm_mc_source_free(src);
-	if (mo.progress && !st && !p.finished) {
-		p.last = 0;
-		show_progress(&p, mo.ndraws, mo.ndraws);
-	}
 	if (st)
 		return pmm_cli_report("mc", st, &err);
 	rows(o, f->cond[k].h_T, r);

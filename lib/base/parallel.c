@@ -20,7 +20,6 @@ typedef struct loop {
 	const pmm_parallel_job *job;
 	atomic_size_t next, done;
 	atomic_int stop;
-	int told_all;                /* worker 0 has reported done == n */
 	int code[PMM_MAX_THREADS];   /* first failure of each thread */
 	size_t code_at[PMM_MAX_THREADS];
 } loop;
@@ -66,11 +65,9 @@ static void *worker(void *arg)
 			}
 		}
 		size_t done = atomic_fetch_add(&lp->done, i1 - i0) + (i1 - i0);
-		if (w->id == 0 && j->progress) {
-			lp->told_all = done == j->n;
-			if (j->progress(j->puser, done, j->n))
-				fail(lp, w->id, PMM_EFAILED, j->n);
-		}
+		/* the whole is told once, after the join */
+		if (w->id == 0 && j->progress && done < j->n && j->progress(j->puser, done, j->n))
+			fail(lp, w->id, PMM_EFAILED, j->n);
 	}
 	if (j->ws_free)
 		j->ws_free(ws);
@@ -114,8 +111,8 @@ int pmm_parallel_run(const pmm_parallel_job *job, size_t *failed_at)
 		pthread_join(tid[t], NULL);
 	/* the last chunk may have been another thread's: the caller hears of the
 	 * whole once, from the calling thread, after the join */
-	if (job->progress && job->n && !atomic_load(&lp->stop) && !lp->told_all)
-		job->progress(job->puser, job->n, job->n);
+	if (job->progress && job->n && !atomic_load(&lp->stop) && job->progress(job->puser, job->n, job->n))
+		fail(lp, 0, PMM_EFAILED, job->n);
 	size_t at = (size_t)-1;
 	for (int t = 0; t < nthreads; t++)
 		if (lp->code[t] && lp->code_at[t] <= at) {
