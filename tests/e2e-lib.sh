@@ -95,6 +95,12 @@ shipped_campaign() {
 	fi
 }
 
+# no_temp WHAT: one check, no temporary folder of pmm synth left in $T
+no_temp() {
+	left=$(ls -a "$T" | grep '\.synth-' || true)
+	[ -z "$left" ] && ok || fail "$1: temporary names left: $left"
+}
+
 # e2e_end: the summary; exit 1 on a failure or when no check ran
 e2e_end() {
 	echo "$E2E_NAME: $pass passed, $fails failed"

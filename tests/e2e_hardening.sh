@@ -22,11 +22,6 @@ same() {
 	diff -r "$1" "$2" >/dev/null 2>&1
 }
 
-# no temporary folder of pmm synth is left beside the target
-no_temp() {
-	left=$(ls -a "$T" | grep '\.synth-' || true)
-	[ -z "$left" ] && ok || fail "$1: temporary names left: $left"
-}
 
 # ---- a good campaign and model: the outputs that must survive ----
 "$PMM" synth -q "$MODEL" "$PLAN" -o "$T/camp" 2>"$T/err" && ok || fail "synth: $(cat "$T/err")"

@@ -54,5 +54,15 @@ for i in list-1 list-2 link-1 link-2; do
 	check "round $i: B's campaign, whole, with the README" 'diff -r "$T/camp" "$T/ref7" >/dev/null'
 	rm -rf "$T/camp" && cp -r "$T/ref1" "$T/camp"  # the start again
 done
-check "no temporary folder left" '[ -z "$(ls -a "$T" | grep "\.synth-")" ]'
+# a file system without hard links: the README is carried by a copy
+rm -f "$T/mark"
+PMM_RACE_HOLD=nolink PMM_RACE_DIR=$T/camp PMM_RACE_MARK=$T/mark LD_PRELOAD=$SHIM \
+	ASAN_OPTIONS=${ASAN_OPTIONS:+$ASAN_OPTIONS:}verify_asan_link_order=0 \
+	"$PMM" synth -q --seed 7 "$MODEL" "$PLAN" -o "$T/camp" 2>"$T/errB"
+check "no hard links: synth succeeds ($(cat "$T/errB"))" '[ $? -eq 0 ]'
+if grep -q called "$T/mark" 2>/dev/null; then
+	check "no hard links: the README copied" '[ -f "$T/camp/README.md" ] && [ ! "$T/camp/README.md" -ef "$T/ref1/README.md" ]'
+	check "no hard links: B's campaign, whole, with the README" 'diff -r "$T/camp" "$T/ref7" >/dev/null'
+fi
+no_temp "after the races"
 e2e_end

@@ -8,7 +8,9 @@
  *         files to carry over): the listing is then read from a deleted
  *         folder, empty;
  *   link  the first linkat() of a file named README.md: the file it links
- *         is then gone (ENOENT).
+ *         is then gone (ENOENT);
+ *   nolink  no hold: every linkat() of README.md fails with EPERM, as on a
+ *         file system without hard links, so the file is carried by a copy.
  * PMM_RACE_MARK names a file the shim writes its progress to: "called" when
  * it is in use at all (a sanitizer's own interceptor can shadow it),
  * "holding" when the hold begins (the test starts the other synth then),
@@ -16,6 +18,7 @@
 #define _GNU_SOURCE
 #include <dirent.h>
 #include <dlfcn.h>
+#include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -78,6 +81,10 @@ int linkat(int olddirfd, const char *oldpath, int newdirfd, const char *newpath,
 		real = (int (*)(int, const char *, int, const char *, int))dlsym(RTLD_NEXT, "linkat");
 	if (!real)
 		return -1;
+	if (holds_at("nolink") && !strcmp(oldpath, "README.md")) {
+		errno = EPERM;
+		return -1;
+	}
 	if (holds_at("link") && !held && !strcmp(oldpath, "README.md")) {
 		held = 1;
 		hold_until_deleted(olddirfd);

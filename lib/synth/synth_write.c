@@ -605,6 +605,29 @@ static int check_target(const struct target *t, pmm_error *err)
 	return st;
 }
 
+/* Copies the open file in to the open file out; 0, or -1 with errno. */
+static int copy_fd(int in, int out)
+{
+	char buf[8192];
+	for (;;) {
+		ssize_t n = read(in, buf, sizeof buf);
+		if (n == 0)
+			return 0;
+		if (n < 0) {
+			if (errno == EINTR)
+				continue;
+			return -1;
+		}
+		for (ssize_t w = 0; w < n;) {
+			ssize_t k = write(out, buf + w, (size_t)(n - w));
+			if (k < 0 && errno != EINTR)
+				return -1;
+			if (k > 0)
+				w += k;
+		}
+	}
+}
+
 /* Carries one of the user's files, NAME in the folder FROM, into the folder
  * TO (both open descriptors, so a concurrent rename of either does not
  * matter): a hard link, a copy where the file system has none. A file TO
@@ -624,23 +647,18 @@ static int carry_file(int from, int to, const char *name, const char *shown, pmm
 	int fi = openat(from, name, O_RDONLY | O_CLOEXEC);
 	if (fi < 0 && errno == ENOENT)
 		return PMM_OK;
-	int fo = fi >= 0 ? openat(to, name, O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666) : -1;
+	int fo = fi < 0 ? -1 : openat(to, name, O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
 	if (fi >= 0 && fo < 0 && errno == EEXIST) {
 		close(fi);
 		return PMM_OK;
 	}
-	FILE *in = fi >= 0 ? fdopen(fi, "rb") : NULL, *out = fo >= 0 ? fdopen(fo, "wb") : NULL;
-	char buf[8192];
-	size_t n;
-	while (in && out && (n = fread(buf, 1, sizeof buf, in)) > 0)
-		if (fwrite(buf, 1, n, out) != n)
-			break;
-	int e = errno, bad = !in || !out || ferror(in) || ferror(out);
-	if (out ? fclose(out) != 0 : (fo >= 0 && close(fo) != 0))
+	int bad = fi < 0 || fo < 0 || copy_fd(fi, fo) != 0;
+	int e = errno;
+	if (fo >= 0 && close(fo) != 0 && !bad) {
 		bad = 1;
-	if (in)
-		fclose(in);
-	else if (fi >= 0)
+		e = errno;
+	}
+	if (fi >= 0)
 		close(fi);
 	if (bad)
 		return pmm_error_set(err, PMM_EIO, shown, 0, 0, "cannot carry the file over into the new "
